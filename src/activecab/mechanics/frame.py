@@ -1,0 +1,235 @@
+"""The nonlinear three-degree-of-freedom model of the upper frame (thesis 3.5-3.9).
+
+States (eq. 3.15, :class:`State`): the earth-frame heave z_e of O and the body heave
+velocity v_bz, roll phi and body roll rate r, pitch theta and body pitch rate p of the upper
+frame, and the angle differences phi_d = phi - phi_l, theta_d = theta - theta_l to the lower
+frame. The thesis lists the body heave z_b as the first state; we integrate the first row of
+3.9 (z_e' = v_bz cos(phi) cos(theta)) instead so that the heave is a position the strokes
+can be computed from; the two agree at rest and to first order.
+
+The lower frame's motion is the disturbance (3.7, :class:`Dist`): its heave, roll and pitch
+in the earth frame and their rates.
+
+Equations of motion about O (3.16-3.17), with the CG of the cabin h_cab above O:
+
+    m v_bz'       = sum(F_i) c - m g cos(phi) cos(theta) + m_cab h_cab (r^2 + p^2)
+    M [r', p']^T  = [sum(y_i F_i) c + T_phi + (g m_cab h_cab cos(theta) + coeff_rod) sin(phi),
+                     -sum(x_i F_i) c + T_theta + (g m_cab h_cab + coeff_rod) sin(theta)]^T
+    z_e', phi', theta' from eq. 3.9;  phi_d' = phi' - phi_l',  theta_d' = theta' - theta_l'
+
+with c = cos(phi_d) cos(theta_d), the cylinders pushing along the lower frame's normal
+(3.18), the bushing torques T_phi = -d_1 (r - r_l) - k_1 phi_d and T_theta = -d_2 (p - p_l)
+- k_2 theta_d (3.20-3.23), gravity (3.19), the centrifugal force (3.32) and the inclination
+torques (3.33-3.36). M is the 2x2 inertia about O. Notes on the print:
+
+- 3.18's heave row lacks the factor c its torque rows carry; a force along the lower
+  frame's normal has the body-z component F c, so the plant applies it to all three rows.
+  (The allocation of chapter 4 keeps the row of ones of 4.3: it allocates axial forces.)
+- 3.35 writes m g h_cab sin(phi); about O the tipping torque is m_cab g h_cab sin(phi)
+  cos(theta): the frame's own CG lies in the joint plane, so only the cabin's mass tips,
+  and gravity's body-y component carries the cos(theta).
+- 3.36 has a stray factor c on T_theta_rod.
+
+Every function here is a numba kernel over flat arrays (:mod:`activecab.params.flat`).
+"""
+
+from __future__ import annotations
+
+import math
+from enum import IntEnum
+
+import numpy as np
+from numba import njit
+
+from activecab.mechanics.kinematics import body_rates, euler_rates, pose_to_strokes, stroke_rates
+from activecab.params.flat import Mech
+from activecab.params.schema import ParameterSet
+
+__all__ = [
+    "State",
+    "Dist",
+    "frame_derivatives",
+    "frame_rhs",
+    "generalized_forces",
+    "input_matrix",
+    "cylinder_displacements",
+    "cylinder_velocities",
+    "static_forces",
+    "mechanical_energy",
+]
+
+
+class State(IntEnum):
+    """Indices of the state vector of eq. 3.15."""
+
+    Z_E = 0
+    V_BZ = 1
+    PHI = 2
+    R = 3
+    THETA = 4
+    P = 5
+    PHI_D = 6
+    THETA_D = 7
+    SIZE = 8
+
+
+class Dist(IntEnum):
+    """Indices of the lower-frame disturbance vector (earth frame)."""
+
+    Z_L = 0
+    Z_L_DOT = 1
+    PHI_L = 2
+    PHI_L_DOT = 3
+    THETA_L = 4
+    THETA_L_DOT = 5
+    SIZE = 6
+
+
+@njit(cache=True)
+def generalized_forces(F, phi_d, theta_d, p):
+    """Body-frame heave force and roll and pitch torques of the four cylinders (eq. 3.18).
+
+    Parameters
+    ----------
+    F : ndarray, shape (4,)
+        Cylinder forces (N), positive pushing the frames apart.
+    phi_d, theta_d : float
+        Angle differences between the frames (rad).
+    p : ndarray
+        Mechanical parameters (:func:`activecab.params.flat.mechanics_array`).
+
+    Returns
+    -------
+    F_z, tau_phi, tau_theta : float
+    """
+    c = math.cos(phi_d) * math.cos(theta_d)
+    fz = 0.0
+    t_phi = 0.0
+    t_theta = 0.0
+    for i in range(4):
+        fz += F[i]
+        t_phi += p[Mech.Y1 + i] * F[i]
+        t_theta -= p[Mech.X1 + i] * F[i]
+    return fz * c, t_phi * c, t_theta * c
+
+
+def input_matrix(params: ParameterSet, phi_d: float = 0.0, theta_d: float = 0.0,
+                 project_heave: bool = False) -> np.ndarray:
+    """The 3x4 matrix from cylinder forces to [U_z, U_phi, U_theta] (eqs. 3.18, 4.3).
+
+    With ``project_heave=False`` (the thesis' A_eq of 4.3) the heave row is all ones; with
+    ``True`` it carries the same factor cos(phi_d) cos(theta_d) as the torque rows, as the
+    plant applies it.
+    """
+    x, y = params.geometry.joints()
+    c = math.cos(phi_d) * math.cos(theta_d)
+    return np.vstack([np.full(4, c if project_heave else 1.0), y * c, -x * c])
+
+
+@njit(cache=True)
+def frame_derivatives(x, F, w, p, dx):
+    """Right-hand side of the nonlinear 3-DOF model, written into ``dx``.
+
+    Parameters
+    ----------
+    x : ndarray, shape (8,)
+        State (:class:`State`).
+    F : ndarray, shape (4,)
+        Cylinder forces (N).
+    w : ndarray, shape (6,)
+        Lower-frame disturbance (:class:`Dist`).
+    p : ndarray
+        Mechanical parameters (:class:`activecab.params.flat.Mech`).
+    dx : ndarray, shape (8,)
+        Receives the time derivative of the state.
+    """
+    phi = x[State.PHI]
+    theta = x[State.THETA]
+    r = x[State.R]
+    q = x[State.P]
+    phi_d = x[State.PHI_D]
+    theta_d = x[State.THETA_D]
+
+    fz, u_phi, u_theta = generalized_forces(F, phi_d, theta_d, p)
+    r_l, p_l = body_rates(w[Dist.PHI_L], w[Dist.THETA_L], w[Dist.PHI_L_DOT],
+                          w[Dist.THETA_L_DOT])
+    t_phi = -p[Mech.D_ROLL] * (r - r_l) - p[Mech.K_ROLL] * phi_d            # 3.20
+    t_theta = -p[Mech.D_PITCH] * (q - p_l) - p[Mech.K_PITCH] * theta_d      # 3.21
+
+    m = p[Mech.MASS]
+    g = p[Mech.G]
+    s = p[Mech.STATIC_MOMENT]
+    gravity_z = -m * g * math.cos(phi) * math.cos(theta)                    # 3.19
+    centrifugal = s * (r * r + q * q)                                       # 3.32
+    tip_phi = (g * s * math.cos(theta) + p[Mech.COEFF_ROD]) * math.sin(phi)  # 3.33, 3.35
+    tip_theta = (g * s + p[Mech.COEFF_ROD]) * math.sin(theta)               # 3.34, 3.36
+
+    m_phi = u_phi + t_phi + tip_phi
+    m_theta = u_theta + t_theta + tip_theta
+    ixx = p[Mech.I_XX]
+    ixy = p[Mech.I_XY]
+    iyy = p[Mech.I_YY]
+    det = ixx * iyy - ixy * ixy
+
+    z_dot, phi_dot, theta_dot = euler_rates(phi, theta, x[State.V_BZ], r, q)  # 3.9
+    dx[State.Z_E] = z_dot
+    dx[State.V_BZ] = (fz + gravity_z + centrifugal) / m
+    dx[State.PHI] = phi_dot
+    dx[State.R] = (iyy * m_phi - ixy * m_theta) / det
+    dx[State.THETA] = theta_dot
+    dx[State.P] = (ixx * m_theta - ixy * m_phi) / det
+    dx[State.PHI_D] = phi_dot - w[Dist.PHI_L_DOT]
+    dx[State.THETA_D] = theta_dot - w[Dist.THETA_L_DOT]
+    return dx
+
+
+def frame_rhs(x, F, w, p) -> np.ndarray:
+    """Allocating convenience form of :func:`frame_derivatives`."""
+    dx = np.empty(State.SIZE)
+    return frame_derivatives(np.asarray(x, float), np.asarray(F, float),
+                             np.asarray(w, float), p, dx)
+
+
+@njit(cache=True)
+def cylinder_displacements(x, w, p, out):
+    """Cylinder displacements z_1..z_4 from mid-stroke (m) for a state and disturbance."""
+    return pose_to_strokes(x[State.Z_E] - w[Dist.Z_L], x[State.PHI_D], x[State.THETA_D],
+                           p[Mech.X1:Mech.X1 + 4], p[Mech.Y1:Mech.Y1 + 4], out)
+
+
+@njit(cache=True)
+def cylinder_velocities(x, w, p, out):
+    """Cylinder extension rates (m/s): the time derivative of the displacements."""
+    z_dot, phi_dot, theta_dot = euler_rates(x[State.PHI], x[State.THETA], x[State.V_BZ],
+                                            x[State.R], x[State.P])
+    return stroke_rates(x[State.PHI_D], x[State.THETA_D], z_dot - w[Dist.Z_L_DOT],
+                        phi_dot - w[Dist.PHI_L_DOT], theta_dot - w[Dist.THETA_L_DOT],
+                        p[Mech.X1:Mech.X1 + 4], p[Mech.Y1:Mech.Y1 + 4], out)
+
+
+def static_forces(params: ParameterSet) -> np.ndarray:
+    """The least-norm cylinder forces that hold the suspended body level at rest (N).
+
+    Solves A_eq F = [m g, 0, 0] (eq. 4.3 at zero angles) in the least-squares sense of 4.2.
+    """
+    a_eq = input_matrix(params)
+    target = np.array([params.mass * params.environment.g, 0.0, 0.0])
+    return np.linalg.pinv(a_eq) @ target
+
+
+def mechanical_energy(x, params: ParameterSet) -> np.ndarray:
+    """Kinetic plus bushing energy (J) of states ``x`` (..., 8), with gravity excluded.
+
+    Used to check passivity: with gravity and cylinder forces absent, the bushings can only
+    dissipate. The gravity potential is left out on purpose: callers set g = 0.
+    """
+    x = np.asarray(x, float)
+    m = params.mass
+    inertia = params.inertia
+    omega = x[..., [State.R, State.P]]
+    kinetic = 0.5 * m * x[..., State.V_BZ] ** 2 + 0.5 * np.einsum(
+        "...i,ij,...j->...", omega, inertia, omega)
+    b = params.bushings
+    elastic = 0.5 * (b.k_roll * x[..., State.PHI_D] ** 2 + b.k_pitch * x[..., State.THETA_D] ** 2)
+    return kinetic + elastic
+

@@ -1,0 +1,135 @@
+"""Kinematics of the upper frame (thesis 3.4, eqs. 3.5-3.14).
+
+Conventions (see :mod:`activecab.params.schema`): x backward, y right, z up; Euler angles
+roll phi about x and pitch theta about y in the z-y-x order of vehicle dynamics (yaw is
+suppressed by the rods, 3.1). A body point (x, y, 0) of the upper frame, rotated by the
+relative angles (phi_d, theta_d) and lifted by the relative heave z_d, stands at the height
+
+    z_i = z_d + y_i sin(phi_d) cos(theta_d) - x_i sin(theta_d)
+
+above its mid-stroke position in the lower frame: this is the forward map from the pose to
+the four cylinder displacements z_1..z_4 (thesis 3.4.2) used throughout, with the cylinders
+taken perpendicular to the lower frame (3.1, assumption 2). Its inverse is
+:func:`strokes_to_pose`; the thesis' eqs. 3.12-3.14 are its special case (see the notes
+there). All functions are compiled with numba and run as plain Python under
+``NUMBA_DISABLE_JIT=1``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "pose_to_strokes",
+    "stroke_rates",
+    "strokes_to_pose",
+    "rigid_body_residual",
+    "euler_rates",
+    "body_rates",
+]
+
+
+@njit(cache=True)
+def pose_to_strokes(z_d, phi_d, theta_d, x, y, out):
+    """Cylinder displacements from mid-stroke for a relative pose (inverse of 3.12-3.14).
+
+    Parameters
+    ----------
+    z_d, phi_d, theta_d : float
+        Relative heave (m), roll and pitch (rad) of the upper frame over the lower frame.
+    x, y : ndarray, shape (4,)
+        Body coordinates of the upper cylinder joints (m), cylinders 1-4.
+    out : ndarray, shape (4,)
+        Receives z_1..z_4 (m), positive when the cylinder is extended.
+    """
+    s_roll = math.sin(phi_d) * math.cos(theta_d)
+    s_pitch = math.sin(theta_d)
+    for i in range(4):
+        out[i] = z_d + y[i] * s_roll - x[i] * s_pitch
+    return out
+
+
+@njit(cache=True)
+def stroke_rates(phi_d, theta_d, z_d_dot, phi_d_dot, theta_d_dot, x, y, out):
+    """Time derivative of :func:`pose_to_strokes` (m/s), written into ``out``."""
+    c_phi, s_phi = math.cos(phi_d), math.sin(phi_d)
+    c_th, s_th = math.cos(theta_d), math.sin(theta_d)
+    roll_rate = c_phi * c_th * phi_d_dot - s_phi * s_th * theta_d_dot
+    pitch_rate = c_th * theta_d_dot
+    for i in range(4):
+        out[i] = z_d_dot + y[i] * roll_rate - x[i] * pitch_rate
+    return out
+
+
+def strokes_to_pose(z, x, y):
+    """Relative heave, roll and pitch from the four cylinder displacements (3.12-3.14).
+
+    The exact inverse of :func:`pose_to_strokes` for a rigid upper frame, using all four
+    cylinders (a least-squares fit where 3.10-3.11 do not hold exactly):
+
+    - theta_d = arcsin(((z1 + z2) - (z3 + z4)) / (2 l_length)), eq. 3.13 with the sign of
+      3.18 (positive pitch lifts the front); the print has z3 - z1.
+    - phi_d = arcsin(((z2 - z1) + (z4 - z3)) / (2 l_width cos theta_d)), eq. 3.12; the print
+      omits the cos theta_d, exact only at zero pitch.
+    - z_d = mean(z) - mean(y) sin(phi_d) cos(theta_d) + mean(x) sin(theta_d), eq. 3.14,
+      which is the plain mean of the print only when the CG is central (l_w1 = l_w2,
+      l_l1 = l_l2).
+
+    Parameters
+    ----------
+    z : array_like, shape (4,) or (N, 4)
+        Cylinder displacements from mid-stroke (m).
+    x, y : ndarray, shape (4,)
+        Body coordinates of the upper joints (m).
+
+    Returns
+    -------
+    z_d, phi_d, theta_d : float or ndarray
+    """
+    z = np.asarray(z, dtype=float)
+    l_length = x[2] - x[0]
+    l_width = y[1] - y[0]
+    s_pitch = ((z[..., 0] + z[..., 1]) - (z[..., 2] + z[..., 3])) / (2.0 * l_length)
+    theta_d = np.arcsin(np.clip(s_pitch, -1.0, 1.0))
+    s_roll = ((z[..., 1] - z[..., 0]) + (z[..., 3] - z[..., 2])) / (2.0 * l_width)
+    phi_d = np.arcsin(np.clip(s_roll / np.cos(theta_d), -1.0, 1.0))
+    z_d = (z.mean(axis=-1) - y.mean() * np.sin(phi_d) * np.cos(theta_d)
+           + x.mean() * np.sin(theta_d))
+    return z_d, phi_d, theta_d
+
+
+def rigid_body_residual(z):
+    """Residuals of the rigid-body conditions 3.10 and 3.11 (m).
+
+    Returns ``(z1 - z2) - (z3 - z4)`` and ``(z1 - z3) - (z2 - z4)``; both vanish for any
+    displacements a rigid upper frame can take.
+    """
+    z = np.asarray(z, dtype=float)
+    return ((z[..., 0] - z[..., 1]) - (z[..., 2] - z[..., 3]),
+            (z[..., 0] - z[..., 2]) - (z[..., 1] - z[..., 3]))
+
+
+@njit(cache=True)
+def euler_rates(phi, theta, v_bz, r, p):
+    """Earth-frame rates from body-frame velocities, eq. 3.9.
+
+    Returns ``(z_e_dot, phi_dot, theta_dot)`` for the heave velocity v_bz along body z, the
+    roll rate r and the pitch rate p about the body axes (the thesis names the roll rate r
+    and the pitch rate p), with zero yaw rate.
+    """
+    c_phi = math.cos(phi)
+    z_dot = c_phi * math.cos(theta) * v_bz
+    phi_dot = r + math.sin(phi) * math.tan(theta) * p
+    theta_dot = c_phi * p
+    return z_dot, phi_dot, theta_dot
+
+
+@njit(cache=True)
+def body_rates(phi, theta, phi_dot, theta_dot):
+    """Body roll and pitch rates (r, p) from Euler angle rates: the inverse of eq. 3.9."""
+    p = theta_dot / math.cos(phi)
+    r = phi_dot - math.sin(phi) * math.tan(theta) * p
+    return r, p

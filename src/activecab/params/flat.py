@@ -1,0 +1,80 @@
+"""The one place that turns a parameter set into the flat arrays compiled kernels take.
+
+Kernels index these arrays with the :class:`enum.IntEnum` members below (numba treats them
+as compile-time integer constants), so a kernel reads ``p[Mech.MASS]`` rather than a magic
+number, and adding a parameter means adding it here once.
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+import numpy as np
+
+from activecab.params.schema import ParameterSet
+
+__all__ = ["Mech", "mechanics_array", "Cyl", "cylinder_array"]
+
+
+class Mech(IntEnum):
+    """Indices of the suspended body's parameters (thesis chapter 3)."""
+
+    MASS = 0            # m, frame plus cabin (kg)
+    I_XX = 1            # roll inertia about O (kg m^2)
+    I_XY = 2            # product of inertia (kg m^2)
+    I_YY = 3            # pitch inertia about O (kg m^2)
+    STATIC_MOMENT = 4   # m_cab h_cab (kg m): centrifugal force 3.32, tipping torque 3.35
+    G = 5               # gravity (m/s^2)
+    K_ROLL = 6          # k_1 (N m/rad), eq. 3.25
+    D_ROLL = 7          # d_1 (N m s/rad), eq. 3.28
+    K_PITCH = 8         # k_2 (N m/rad), eq. 3.26
+    D_PITCH = 9         # d_2 (N m s/rad)
+    COEFF_ROD = 10      # coeff_rod (N m), eqs. 3.33-3.34
+    X1 = 11             # body x of the joints of cylinders 1..4 (m): X1 + i
+    Y1 = 15             # body y of the joints of cylinders 1..4 (m): Y1 + i
+    SIZE = 19
+
+
+def mechanics_array(params: ParameterSet) -> np.ndarray:
+    """Flat float64 array of the mechanical parameters, indexed by :class:`Mech`."""
+    p = np.zeros(Mech.SIZE)
+    inertia = params.inertia
+    p[Mech.MASS] = params.mass
+    p[Mech.I_XX] = inertia[0, 0]
+    p[Mech.I_XY] = inertia[0, 1]
+    p[Mech.I_YY] = inertia[1, 1]
+    p[Mech.STATIC_MOMENT] = params.static_moment
+    p[Mech.G] = params.environment.g
+    b = params.bushings
+    p[Mech.K_ROLL], p[Mech.D_ROLL] = b.k_roll, b.d_roll
+    p[Mech.K_PITCH], p[Mech.D_PITCH] = b.k_pitch, b.d_pitch
+    p[Mech.COEFF_ROD] = params.cabin.coeff_rod if params.cabin else 0.0
+    x, y = params.geometry.joints()
+    p[Mech.X1:Mech.X1 + 4] = x
+    p[Mech.Y1:Mech.Y1 + 4] = y
+    return p
+
+
+class Cyl(IntEnum):
+    """Indices of one cylinder's parameters (thesis chapter 5)."""
+
+    A_A = 0             # piston area (m^2)
+    A_B = 1             # annulus area (m^2)
+    BETA = 2            # bulk modulus (Pa)
+    STROKE = 3          # stroke (m); the cylinder position runs from 0 to STROKE
+    DEAD_A = 4          # dead length at the piston side (m)
+    DEAD_B = 5          # dead length at the rod side (m)
+    FRICTION = 6        # viscous friction (N s/m)
+    P_FLOOR = 7         # absolute pressure floor (Pa)
+    SIZE = 8
+
+
+def cylinder_array(params: ParameterSet) -> np.ndarray:
+    """Flat float64 array of the cylinder parameters, indexed by :class:`Cyl`."""
+    h = params.hydraulics
+    p = np.zeros(Cyl.SIZE)
+    p[Cyl.A_A], p[Cyl.A_B], p[Cyl.BETA] = h.A_A, h.A_B, h.beta
+    p[Cyl.STROKE] = params.geometry.stroke
+    p[Cyl.DEAD_A], p[Cyl.DEAD_B] = h.dead_length_A, h.dead_length_B
+    p[Cyl.FRICTION], p[Cyl.P_FLOOR] = h.viscous_friction, h.p_floor
+    return p
