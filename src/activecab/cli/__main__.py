@@ -1,0 +1,5 @@
+import sys
+
+from activecab.cli import main
+
+sys.exit(main())

@@ -1,0 +1,46 @@
+"""Options and output helpers shared by the commands."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+from activecab.params import CONFIGURATIONS, ParameterSet, resolve
+
+
+def add_params_options(parser, config: bool = True) -> None:
+    """``--config`` and ``--params``, the parameter-set options every command takes."""
+    if config:
+        parser.add_argument("--config", choices=CONFIGURATIONS, default=None,
+                            help="named default configuration (default: cabin, or the "
+                                 "file's base)")
+    parser.add_argument("--params", metavar="FILE", default=None,
+                        help="TOML file overriding the defaults")
+
+
+def params_from(args) -> ParameterSet:
+    """The parameter set the options name."""
+    return resolve(getattr(args, "config", None), args.params)
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Convert numpy scalars and arrays (and nested containers) for :func:`json.dumps`."""
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return to_jsonable(obj.item())
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+    return obj
+
+
+def dumps(obj: Any) -> str:
+    """JSON text of ``obj`` (numpy-aware, indented)."""
+    return json.dumps(to_jsonable(obj), indent=2)

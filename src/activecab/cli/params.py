@@ -1,0 +1,43 @@
+"""``activecab params show|check``: print or validate a parameter set."""
+
+from __future__ import annotations
+
+from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.params import describe, load
+
+
+def register(sub) -> None:
+    parser = sub.add_parser("params", help="show or check a parameter set")
+    verbs = parser.add_subparsers(dest="verb", required=True, parser_class=type(parser))
+    show = verbs.add_parser("show", help="print every value with its unit, tag and source")
+    add_params_options(show)
+    show.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    show.set_defaults(run=_show)
+    check = verbs.add_parser("check", help="validate a TOML parameter file")
+    check.add_argument("file", help="the TOML file")
+    check.set_defaults(run=_check)
+
+
+def _show(args) -> int:
+    params = params_from(args)
+    rows = describe(params)
+    if args.json:
+        print(dumps({"name": params.name, "base": params.base,
+                     "parameters": {r.key: {"value": r.value, "unit": r.unit, "tag": r.tag,
+                                            "source": r.source} for r in rows}}))
+        return 0
+    print(f"parameter set {params.name!r} (base: {params.base})")
+    width = max(len(r.key) for r in rows)
+    print(f"{'key':<{width}}  {'value':>12}  {'unit':<16} {'tag':<9} source")
+    for r in rows:
+        value = f"{r.value:.6g}" if isinstance(r.value, float) else str(r.value)
+        print(f"{r.key:<{width}}  {value:>12}  {r.unit:<16} {r.tag:<9} {r.source}")
+    return 0
+
+
+def _check(args) -> int:
+    params = load(args.file)
+    n = sum(1 for r in describe(params) if r.tag == "user")
+    print(f"{args.file}: ok ({n} value{'s' if n != 1 else ''} overridden on base "
+          f"{params.base!r})")
+    return 0
