@@ -13,8 +13,10 @@ in the earth frame and their rates.
 Equations of motion about O (3.16-3.17), with the CG of the cabin h_cab above O:
 
     m v_bz'       = sum(F_i) c - m g cos(phi) cos(theta) + m_cab h_cab (r^2 + p^2)
-    M [r', p']^T  = [sum(y_i F_i) c + T_phi + (g m_cab h_cab cos(theta) + coeff_rod) sin(phi),
-                     -sum(x_i F_i) c + T_theta + (g m_cab h_cab + coeff_rod) sin(theta)]^T
+    M [r', p']^T  = [sum(y_i F_i) c + T_phi + (g m_cab h_cab cos(theta) + coeff_rod) sin(phi)
+                     - m_cab h_cab v_bz r,
+                     -sum(x_i F_i) c + T_theta + (g m_cab h_cab + coeff_rod) sin(theta)
+                     - m_cab h_cab v_bz p]^T
     z_e', phi', theta' from eq. 3.9;  phi_d' = phi' - phi_l',  theta_d' = theta' - theta_l'
 
 with c = cos(phi_d) cos(theta_d), the cylinders pushing along the lower frame's normal
@@ -29,6 +31,9 @@ torques (3.33-3.36). M is the 2x2 inertia about O. Notes on the print:
   cos(theta): the frame's own CG lies in the joint plane, so only the cabin's mass tips,
   and gravity's body-y component carries the cos(theta).
 - 3.36 has a stray factor c on T_theta_rod.
+- Beyond the print: the moments about O carry the transport term -m_cab h_cab v_bz (r, p)
+  (m c x a_O with a_O = v_bz' e_z + omega x v_bz e_z). It is the counterpart of the
+  centrifugal force 3.32 (same order); without it the model would create energy.
 
 Every function here is a numba kernel over flat arrays (:mod:`activecab.params.flat`).
 """
@@ -164,14 +169,15 @@ def frame_derivatives(x, F, w, p, dx):
     tip_phi = (g * s * math.cos(theta) + p[Mech.COEFF_ROD]) * math.sin(phi)  # 3.33, 3.35
     tip_theta = (g * s + p[Mech.COEFF_ROD]) * math.sin(theta)               # 3.34, 3.36
 
-    m_phi = u_phi + t_phi + tip_phi
-    m_theta = u_theta + t_theta + tip_theta
+    v = x[State.V_BZ]
+    m_phi = u_phi + t_phi + tip_phi - s * v * r          # transport moment of 3.32's pair
+    m_theta = u_theta + t_theta + tip_theta - s * v * q
     ixx = p[Mech.I_XX]
     ixy = p[Mech.I_XY]
     iyy = p[Mech.I_YY]
     det = ixx * iyy - ixy * ixy
 
-    z_dot, phi_dot, theta_dot = euler_rates(phi, theta, x[State.V_BZ], r, q)  # 3.9
+    z_dot, phi_dot, theta_dot = euler_rates(phi, theta, v, r, q)            # 3.9
     dx[State.Z_E] = z_dot
     dx[State.V_BZ] = (fz + gravity_z + centrifugal) / m
     dx[State.PHI] = phi_dot

@@ -1,0 +1,70 @@
+"""Figures (matplotlib), each stamped with where its numbers came from."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")  # figures are files; never needs a display
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from activecab import __version__  # noqa: E402
+from activecab.report.files import atomic_path  # noqa: E402
+
+__all__ = ["stamp", "save", "valve_closed_figure"]
+
+
+def stamp(fig, params: str, excitation: str, model: str) -> None:
+    """Write the provenance (parameter set, excitation, model, version) under a figure."""
+    fig.text(0.01, 0.005, f"params: {params} | excitation: {excitation} | model: {model} | "
+             f"activecab {__version__}", fontsize=6.5, color="0.35", ha="left", va="bottom",
+             wrap=True)
+
+
+def save(fig, path: str | Path, dpi: int = 130) -> Path:
+    """Save a figure atomically and close it."""
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=dpi)
+    plt.close(fig)
+    return Path(path)
+
+
+def valve_closed_figure(results: Sequence, axis: str):
+    """Upper versus lower frame, and the strokes, for valve-closed runs (cf. fig. 3.5).
+
+    Parameters
+    ----------
+    results : sequence of :class:`~activecab.studies.valve_closed.ValveClosedResult`
+        One per excitation frequency, all in the same axis.
+    axis : {"heave", "roll", "pitch"}
+    """
+    from activecab.excitation.motion import AXES
+
+    j = AXES.index(axis)
+    scale, unit = (1e3, "mm") if axis == "heave" else (np.degrees(1.0), "deg")
+    fig, axes = plt.subplots(2, len(results), figsize=(3.2 * len(results), 5.2),
+                             squeeze=False, sharex="col")
+    for col, res in enumerate(results):
+        top, bottom = axes[0, col], axes[1, col]
+        top.plot(res.t, res.lower[:, j] * scale, lw=2.2, color="0.7", label="lower frame")
+        top.plot(res.t, res.upper[:, j] * scale, lw=1.0, color="C0", label="upper frame")
+        top.set_title(f"{res.excitation.split(' ')[-2]} Hz: gain {res.gain[axis]:.4f}",
+                      fontsize=9)
+        top.set_ylabel(f"{axis} ({unit})")
+        for i in range(4):
+            bottom.plot(res.t, res.strokes[:, i] * 1e3, lw=0.8, label=f"cyl {i + 1}")
+        bottom.set_xlabel("time (s)")
+        bottom.set_ylabel("stroke from mid (mm)")
+        if col == 0:
+            top.legend(fontsize=7)
+            bottom.legend(fontsize=7, ncol=2)
+    fig.suptitle(f"Valve closed: the upper frame follows the lower frame ({axis})",
+                 fontsize=11)
+    fig.tight_layout(rect=(0, 0.03, 1, 0.97))
+    first = results[0]
+    stamp(fig, first.params, f"{first.excitation.rsplit(' ', 2)[0]} at "
+          f"{', '.join(r.excitation.split(' ')[-2] for r in results)} Hz", first.model)
+    return fig
