@@ -32,6 +32,15 @@ def sealed_pressures(x, x0, p_a0, p_b0, c):
     """Chamber pressures (P_A, P_B) in Pa of a sealed cylinder moved from ``x0`` to ``x``.
 
     Pressures are floored at the cavitation floor ``c[Cyl.P_FLOOR]``, never negative.
+
+    Parameters
+    ----------
+    x, x0 : float
+        Cylinder position now and where the valve closed (m, from fully retracted).
+    p_a0, p_b0 : float
+        Chamber pressures when the valve closed (Pa).
+    c : ndarray
+        Cylinder parameters (:func:`activecab.params.flat.cylinder_array`).
     """
     v_a, v_b = chamber_volumes(x, c)
     v_a0, v_b0 = chamber_volumes(x0, c)
@@ -61,13 +70,36 @@ def valve_closed_force(x, x_dot, x0, p_a0, p_b0, c):
 
 
 def oil_column_stiffness(x, c) -> float:
-    """Small-displacement stiffness beta (A_A^2/V_A + A_B^2/V_B) of a sealed cylinder (N/m)."""
+    """Small-displacement stiffness beta (A_A^2/V_A + A_B^2/V_B) of a sealed cylinder (N/m).
+
+    Parameters
+    ----------
+    x : float
+        Cylinder position (m, from fully retracted).
+    c : ndarray
+        Cylinder parameters (:func:`activecab.params.flat.cylinder_array`).
+    """
     v_a, v_b = chamber_volumes(x, c)
     return float(c[Cyl.BETA] * (c[Cyl.A_A] ** 2 / v_a + c[Cyl.A_B] ** 2 / v_b))
 
 
 def holding_pressures(force, p_b, c) -> tuple[np.ndarray, np.ndarray]:
-    """Piston-side pressures that hold ``force`` (N) with rod-side pressure ``p_b`` (Pa)."""
+    """Piston-side pressures that hold ``force`` with a given rod-side pressure.
+
+    Parameters
+    ----------
+    force : array_like
+        Cylinder forces to hold (N).
+    p_b : float or array_like
+        Rod-side pressures (Pa).
+    c : ndarray
+        Cylinder parameters (:func:`activecab.params.flat.cylinder_array`).
+
+    Returns
+    -------
+    p_a, p_b : ndarray
+        Piston-side and rod-side pressures (Pa).
+    """
     force = np.asarray(force, float)
     p_b = np.broadcast_to(np.asarray(p_b, float), force.shape)
     return (force + p_b * c[Cyl.A_B]) / c[Cyl.A_A], p_b.copy()

@@ -122,9 +122,14 @@ def input_matrix(params: ParameterSet, phi_d: float = 0.0, theta_d: float = 0.0,
                  project_heave: bool = False) -> np.ndarray:
     """The 3x4 matrix from cylinder forces to [U_z, U_phi, U_theta] (eqs. 3.18, 4.3).
 
-    With ``project_heave=False`` (the thesis' A_eq of 4.3) the heave row is all ones; with
-    ``True`` it carries the same factor cos(phi_d) cos(theta_d) as the torque rows, as the
-    plant applies it.
+    Parameters
+    ----------
+    params : ParameterSet
+    phi_d, theta_d : float
+        Angle differences between the frames (rad).
+    project_heave : bool
+        ``False`` (the thesis' A_eq of 4.3): the heave row is all ones. ``True``: it carries
+        the same factor cos(phi_d) cos(theta_d) as the torque rows, as the plant applies it.
     """
     x, y = params.geometry.joints()
     c = math.cos(phi_d) * math.cos(theta_d)
@@ -190,7 +195,19 @@ def frame_derivatives(x, F, w, p, dx):
 
 
 def frame_rhs(x, F, w, p) -> np.ndarray:
-    """Allocating convenience form of :func:`frame_derivatives`."""
+    """Allocating convenience form of :func:`frame_derivatives`.
+
+    Parameters
+    ----------
+    x, F, w, p : array_like
+        State, cylinder forces, disturbance and mechanical parameters, as for
+        :func:`frame_derivatives`.
+
+    Returns
+    -------
+    ndarray, shape (8,)
+        The time derivative of the state.
+    """
     dx = np.empty(State.SIZE)
     return frame_derivatives(np.asarray(x, float), np.asarray(F, float),
                              np.asarray(w, float), p, dx)
@@ -198,14 +215,32 @@ def frame_rhs(x, F, w, p) -> np.ndarray:
 
 @njit(cache=True)
 def cylinder_displacements(x, w, p, out):
-    """Cylinder displacements z_1..z_4 from mid-stroke (m) for a state and disturbance."""
+    """Cylinder displacements z_1..z_4 from mid-stroke (m) for a state and disturbance.
+
+    Parameters
+    ----------
+    x, w, p : ndarray
+        State, lower-frame disturbance and mechanical parameters (see
+        :func:`frame_derivatives`).
+    out : ndarray, shape (4,)
+        Receives the displacements.
+    """
     return pose_to_strokes(x[State.Z_E] - w[Dist.Z_L], x[State.PHI_D], x[State.THETA_D],
                            p[Mech.X1:Mech.X1 + 4], p[Mech.Y1:Mech.Y1 + 4], out)
 
 
 @njit(cache=True)
 def cylinder_velocities(x, w, p, out):
-    """Cylinder extension rates (m/s): the time derivative of the displacements."""
+    """Cylinder extension rates (m/s): the time derivative of the displacements.
+
+    Parameters
+    ----------
+    x, w, p : ndarray
+        State, lower-frame disturbance and mechanical parameters (see
+        :func:`frame_derivatives`).
+    out : ndarray, shape (4,)
+        Receives the rates.
+    """
     z_dot, phi_dot, theta_dot = euler_rates(x[State.PHI], x[State.THETA], x[State.V_BZ],
                                             x[State.R], x[State.P])
     return stroke_rates(x[State.PHI_D], x[State.THETA_D], z_dot - w[Dist.Z_L_DOT],
@@ -228,6 +263,12 @@ def mechanical_energy(x, params: ParameterSet) -> np.ndarray:
 
     Used to check passivity: with gravity and cylinder forces absent, the bushings can only
     dissipate. The gravity potential is left out on purpose: callers set g = 0.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., 8)
+        States.
+    params : ParameterSet
     """
     x = np.asarray(x, float)
     m = params.mass

@@ -54,7 +54,19 @@ def pose_to_strokes(z_d, phi_d, theta_d, x, y, out):
 
 @njit(cache=True)
 def stroke_rates(phi_d, theta_d, z_d_dot, phi_d_dot, theta_d_dot, x, y, out):
-    """Time derivative of :func:`pose_to_strokes` (m/s), written into ``out``."""
+    """Time derivative of :func:`pose_to_strokes` (m/s), written into ``out``.
+
+    Parameters
+    ----------
+    phi_d, theta_d : float
+        Relative roll and pitch (rad).
+    z_d_dot, phi_d_dot, theta_d_dot : float
+        Their rates and the relative heave rate (m/s, rad/s).
+    x, y : ndarray, shape (4,)
+        Body coordinates of the upper joints (m).
+    out : ndarray, shape (4,)
+        Receives the four extension rates.
+    """
     c_phi, s_phi = math.cos(phi_d), math.sin(phi_d)
     c_th, s_th = math.cos(theta_d), math.sin(theta_d)
     roll_rate = c_phi * c_th * phi_d_dot - s_phi * s_th * theta_d_dot
@@ -106,6 +118,11 @@ def rigid_body_residual(z):
 
     Returns ``(z1 - z2) - (z3 - z4)`` and ``(z1 - z3) - (z2 - z4)``; both vanish for any
     displacements a rigid upper frame can take.
+
+    Parameters
+    ----------
+    z : array_like, shape (4,) or (N, 4)
+        Cylinder displacements (m).
     """
     z = np.asarray(z, dtype=float)
     return ((z[..., 0] - z[..., 1]) - (z[..., 2] - z[..., 3]),
@@ -116,9 +133,19 @@ def rigid_body_residual(z):
 def euler_rates(phi, theta, v_bz, r, p):
     """Earth-frame rates from body-frame velocities, eq. 3.9.
 
-    Returns ``(z_e_dot, phi_dot, theta_dot)`` for the heave velocity v_bz along body z, the
-    roll rate r and the pitch rate p about the body axes (the thesis names the roll rate r
-    and the pitch rate p), with zero yaw rate.
+    Parameters
+    ----------
+    phi, theta : float
+        Roll and pitch of the upper frame (rad).
+    v_bz : float
+        Heave velocity along body z (m/s).
+    r, p : float
+        Roll and pitch rates about the body axes (rad/s); the thesis names the roll rate r
+        and the pitch rate p. Yaw rate is zero.
+
+    Returns
+    -------
+    z_e_dot, phi_dot, theta_dot : float
     """
     c_phi = math.cos(phi)
     z_dot = c_phi * math.cos(theta) * v_bz
@@ -129,7 +156,15 @@ def euler_rates(phi, theta, v_bz, r, p):
 
 @njit(cache=True)
 def body_rates(phi, theta, phi_dot, theta_dot):
-    """Body roll and pitch rates (r, p) from Euler angle rates: the inverse of eq. 3.9."""
+    """Body roll and pitch rates (r, p) from Euler angle rates: the inverse of eq. 3.9.
+
+    Parameters
+    ----------
+    phi, theta : float
+        Roll and pitch (rad).
+    phi_dot, theta_dot : float
+        Their time derivatives (rad/s).
+    """
     p = theta_dot / math.cos(phi)
     r = phi_dot - math.sin(phi) * math.tan(theta) * p
     return r, p

@@ -152,7 +152,13 @@ def axis_plant(params: ParameterSet, axis: str, kind: str = "design") -> control
 
 
 def axis_plants(params: ParameterSet, kind: str = "design") -> dict[str, control.TransferFunction]:
-    """:func:`axis_plant` for heave, roll and pitch."""
+    """:func:`axis_plant` for heave, roll and pitch.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    kind : {"design", "with_bushings", "open_loop"}
+    """
     return {axis: axis_plant(params, axis, kind) for axis in AXES}
 
 
@@ -161,6 +167,12 @@ def linearisation_error(params: ParameterSet, eps: float = 1e-6) -> float:
 
     The nonlinear model is evaluated at rest with the cylinder forces
     F = F_0 + A_eq^+ u, F_0 the static forces, so that u are the virtual inputs.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    eps : float
+        Finite-difference step.
     """
     p = mechanics_array(params)
     f0 = static_forces(params)

@@ -18,14 +18,31 @@ __all__ = ["stamp", "save", "valve_closed_figure"]
 
 
 def stamp(fig, params: str, excitation: str, model: str) -> None:
-    """Write the provenance (parameter set, excitation, model, version) under a figure."""
+    """Write the provenance (parameter set, excitation, model, version) under a figure.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    params, excitation, model : str
+        Names of the parameter set, the excitation (with its seed if synthetic) and the
+        model.
+    """
     fig.text(0.01, 0.005, f"params: {params} | excitation: {excitation} | model: {model} | "
              f"activecab {__version__}", fontsize=6.5, color="0.35", ha="left", va="bottom",
              wrap=True)
 
 
 def save(fig, path: str | Path, dpi: int = 130) -> Path:
-    """Save a figure atomically and close it."""
+    """Save a figure atomically and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : str or Path
+        Destination; the format follows its suffix.
+    dpi : int
+        Resolution.
+    """
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=dpi)
     plt.close(fig)
