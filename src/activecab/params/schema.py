@@ -27,6 +27,7 @@ __all__ = [
     "Bushings",
     "Hydraulics",
     "Control",
+    "Sensors",
     "Environment",
     "ParameterSet",
     "Tag",
@@ -204,6 +205,51 @@ class Control(_Section):
     imc_lambda: float = quantity(0.012, "s", "given", "5.6: printed IMC time constant", gt=0)
 
 
+class Sensors(_Section):
+    """Sensor models for the simulated measurement chain (thesis chapter 7).
+
+    Each channel is a first-order low-pass at its bandwidth, white noise of the given RMS,
+    quantisation at its resolution and clipping to its range. ``enabled = false`` feeds the
+    controllers the true values.
+    """
+
+    enabled: bool = quantity(True, "1", "estimate", "switch for the sensor models")
+    gyro_bandwidth_hz: float = quantity(330.0, "Hz", "given", "7.1: ADIS16362", gt=0)
+    gyro_noise_rms: float = quantity(math.radians(0.1), "rad/s", "given", "7.1: accuracy "
+                                     "0.1 deg/s", ge=0)
+    gyro_resolution: float = quantity(math.radians(0.05), "rad/s", "estimate", "ADIS16362 "
+                                      "class: 0.05 deg/s per LSB", ge=0)
+    gyro_range: float = quantity(math.radians(300.0), "rad/s", "estimate", "ADIS16362 "
+                                 "class: +/-300 deg/s", gt=0)
+    accel_bandwidth_hz: float = quantity(330.0, "Hz", "given", "7.1: ADIS16362", gt=0)
+    accel_noise_rms: float = quantity(0.05, "m/s^2", "estimate", "MEMS accelerometer in the "
+                                      "ADIS16362 class", ge=0)
+    accel_resolution: float = quantity(0.333e-3 * 9.80665, "m/s^2", "estimate", "ADIS16362 "
+                                       "class: 0.333 mg per LSB", ge=0)
+    accel_range: float = quantity(18 * 9.80665, "m/s^2", "estimate", "ADIS16362 class: "
+                                  "+/-18 g", gt=0)
+    incl_bandwidth_hz: float = quantity(18.0, "Hz", "given", "7.2: IS2A 33P18", gt=0)
+    incl_noise_rms: float = quantity(math.radians(0.05), "rad", "estimate", "within the "
+                                     "+/-0.125 deg accuracy of 7.2", ge=0)
+    incl_resolution: float = quantity(math.radians(0.01), "rad", "estimate", "IS2A class",
+                                      ge=0)
+    incl_range: float = quantity(math.radians(33.0), "rad", "given", "7.2: +/-33 deg", gt=0)
+    position_bandwidth_hz: float = quantity(1000.0, "Hz", "estimate", "in-cylinder position "
+                                            "sensor (1.4.2)", gt=0)
+    position_noise_rms: float = quantity(2e-5, "m", "estimate", "in-cylinder position "
+                                         "sensor", ge=0)
+    position_resolution: float = quantity(1e-5, "m", "estimate", "in-cylinder position "
+                                          "sensor", ge=0)
+    pressure_bandwidth_hz: float = quantity(1000.0, "Hz", "estimate", "piezo-resistive "
+                                            "transducer", gt=0)
+    pressure_noise_rms: float = quantity(0.2e5, "Pa", "estimate", "0.05 % of 400 bar", ge=0)
+    pressure_resolution: float = quantity(400e5 / 4096, "Pa", "estimate", "12-bit converter "
+                                          "over the 0-10 V of 7.3", ge=0)
+    pressure_range: float = quantity(400e5, "Pa", "given", "7.3: 0-400 bar", gt=0)
+    compute_delay_steps: int = quantity(0, "1", "estimate", "9.2 item 3: computation delay "
+                                        "of the force loop, in 500 Hz samples", ge=0, le=10)
+
+
 class Environment(_Section):
     """Physical constants."""
 
@@ -229,6 +275,7 @@ class ParameterSet(BaseModel):
     bushings: Bushings = Bushings()
     hydraulics: Hydraulics = Hydraulics()
     control: Control = Control()
+    sensors: Sensors = Sensors()
     environment: Environment = Environment()
     # dotted key -> file, for every value a user file overrode (see params.provenance)
     _overrides: dict[str, str] = PrivateAttr(default_factory=dict)

@@ -1,0 +1,1 @@
+"""The integrated simulation: kernel, cascade wiring, sensors, results."""

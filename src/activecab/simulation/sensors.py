@@ -1,0 +1,131 @@
+"""Sensor models of the measurement chain (thesis chapter 7).
+
+Every channel is a first-order low-pass at the sensor's bandwidth (discretised exactly at
+the sample time of the loop that reads it), white Gaussian noise of the stated RMS,
+quantisation at the resolution and clipping to the range. Parameters come from
+:class:`activecab.params.schema.Sensors`; a bank of channels is one (K, 5) array so that a
+compiled loop can measure all of them without allocating. The noise is drawn from numba's
+generator, seeded once per run by :func:`seed_noise`, so runs are deterministic.
+"""
+
+from __future__ import annotations
+
+import math
+from enum import IntEnum
+
+import numpy as np
+from numba import njit
+
+from activecab.params.schema import ParameterSet
+
+__all__ = ["SensorKind", "Chan", "channel_bank", "seed_noise", "sensors_init",
+           "sensors_measure"]
+
+
+class SensorKind(IntEnum):
+    """What a channel measures."""
+
+    GYRO = 0          # angular rate (rad/s), ADIS16362 class (7.1)
+    ACCEL = 1         # acceleration (m/s^2), ADIS16362 class (7.1)
+    INCLINATION = 2   # angle (rad), IS2A 33P18 class (7.2)
+    POSITION = 3      # cylinder position (m), in-cylinder sensor (1.4.2)
+    PRESSURE = 4      # chamber pressure (Pa), 0-400 bar (7.3)
+
+
+class Chan(IntEnum):
+    """Columns of a channel bank."""
+
+    POLE = 0        # discrete pole exp(-2 pi f_c Ts) of the low-pass
+    NOISE = 1       # noise RMS
+    RESOLUTION = 2  # quantisation step (0: none)
+    LOW = 3         # range
+    HIGH = 4
+    SIZE = 5
+
+
+def channel_bank(params: ParameterSet, kinds, ts: float) -> np.ndarray:
+    """The (K, 5) parameter array of K channels sampled every ``ts`` seconds.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    kinds : sequence of SensorKind
+        What each channel measures.
+    ts : float
+        Sample time of the loop reading the channels (s).
+    """
+    s = params.sensors
+    table = {
+        SensorKind.GYRO: (s.gyro_bandwidth_hz, s.gyro_noise_rms, s.gyro_resolution,
+                          -s.gyro_range, s.gyro_range),
+        SensorKind.ACCEL: (s.accel_bandwidth_hz, s.accel_noise_rms, s.accel_resolution,
+                           -s.accel_range, s.accel_range),
+        SensorKind.INCLINATION: (s.incl_bandwidth_hz, s.incl_noise_rms, s.incl_resolution,
+                                 -s.incl_range, s.incl_range),
+        SensorKind.POSITION: (s.position_bandwidth_hz, s.position_noise_rms,
+                              s.position_resolution, 0.0, params.geometry.stroke),
+        SensorKind.PRESSURE: (s.pressure_bandwidth_hz, s.pressure_noise_rms,
+                              s.pressure_resolution, 0.0, s.pressure_range),
+    }
+    bank = np.empty((len(kinds), Chan.SIZE))
+    for k, kind in enumerate(kinds):
+        f_c, noise, res, lo, hi = table[SensorKind(kind)]
+        bank[k] = (math.exp(-2 * math.pi * f_c * ts), noise, res, lo, hi)
+    if not s.enabled:
+        bank[:, Chan.POLE] = 0.0
+        bank[:, Chan.NOISE] = 0.0
+        bank[:, Chan.RESOLUTION] = 0.0
+        bank[:, Chan.LOW] = -np.inf
+        bank[:, Chan.HIGH] = np.inf
+    return bank
+
+
+@njit(cache=True)
+def seed_noise(seed):
+    """Seed the noise generator of the compiled sensor models (numba's own state)."""
+    np.random.seed(seed)
+
+
+@njit(cache=True)
+def sensors_init(bank, truth, state):
+    """Start every channel's filter settled on the true value.
+
+    Parameters
+    ----------
+    bank : ndarray, shape (K, 5)
+        From :func:`channel_bank`.
+    truth : ndarray, shape (K,)
+        True values at the start.
+    state : ndarray, shape (K,)
+        Receives the filter states.
+    """
+    for k in range(bank.shape[0]):
+        state[k] = truth[k]
+
+
+@njit(cache=True)
+def sensors_measure(bank, truth, state, out):
+    """One sample of every channel: filter, noise, quantisation, clipping.
+
+    Parameters
+    ----------
+    bank : ndarray, shape (K, 5)
+        From :func:`channel_bank`.
+    truth : ndarray, shape (K,)
+        True values now.
+    state : ndarray, shape (K,)
+        Filter states, updated in place.
+    out : ndarray, shape (K,)
+        Receives the measurements.
+    """
+    for k in range(bank.shape[0]):
+        a = bank[k, Chan.POLE]
+        state[k] = a * state[k] + (1.0 - a) * truth[k]
+        y = state[k]
+        if bank[k, Chan.NOISE] > 0.0:
+            y += bank[k, Chan.NOISE] * np.random.standard_normal()
+        res = bank[k, Chan.RESOLUTION]
+        if res > 0.0:
+            y = res * math.floor(y / res + 0.5)
+        out[k] = min(max(y, bank[k, Chan.LOW]), bank[k, Chan.HIGH])
+    return out
