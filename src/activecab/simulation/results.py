@@ -1,0 +1,133 @@
+"""The result of a simulation: named time series with units, and its provenance.
+
+Written as NetCDF (classic format through SciPy, no further dependency), which keeps each
+variable's unit and description and the run's provenance as attributes and opens in xarray,
+netCDF4, MATLAB or ncdump. Files are written to a temporary name and renamed.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.io import netcdf_file
+
+from activecab.errors import InputError
+from activecab.report.files import atomic_path
+
+__all__ = ["Series", "TimeSeries", "read_netcdf"]
+
+
+@dataclass(frozen=True)
+class Series:
+    """One variable: values over time (first axis), its unit and what it is."""
+
+    values: np.ndarray
+    unit: str
+    description: str = ""
+
+
+@dataclass
+class TimeSeries:
+    """Named series sampled at the times ``t`` (s), with provenance ``attrs``.
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,)
+    series : dict of str to Series
+        Each with first dimension N; a second dimension (e.g. the four cylinders) is kept.
+    attrs : dict
+        Provenance: parameter set, excitation (kind, seed, file), model, controller,
+        package version. Nested values are stored as JSON.
+    """
+
+    t: np.ndarray
+    series: dict[str, Series] = field(default_factory=dict)
+    attrs: dict = field(default_factory=dict)
+
+    def add(self, name: str, values, unit: str, description: str = "") -> None:
+        """Add a series.
+
+        Parameters
+        ----------
+        name : str
+            Variable name (letters, digits, underscores).
+        values : array_like
+            Shape (N,) or (N, M), N the number of time samples.
+        unit : str
+        description : str
+        """
+        values = np.asarray(values, dtype=float)
+        if values.shape[0] != self.t.shape[0]:
+            raise ValueError(f"{name}: {values.shape[0]} samples, expected {self.t.shape[0]}")
+        self.series[name] = Series(values, unit, description)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.series[name].values
+
+    def write_netcdf(self, path: str | Path) -> Path:
+        """Write the dataset as NetCDF (classic, 64-bit offsets) atomically.
+
+        Parameters
+        ----------
+        path : str or Path
+        """
+        with atomic_path(path) as tmp:
+            f = netcdf_file(tmp, "w", version=2)
+            try:
+                for key, value in self.attrs.items():
+                    setattr(f, key, value if isinstance(value, str) else json.dumps(value))
+                f.createDimension("time", self.t.size)
+                t = f.createVariable("time", "f8", ("time",))
+                t[:] = self.t
+                t.units = "s"
+                for name, s in self.series.items():
+                    dims = ("time",)
+                    if s.values.ndim == 2:
+                        dim = f"{name}_index"
+                        f.createDimension(dim, s.values.shape[1])
+                        dims = ("time", dim)
+                    v = f.createVariable(name, "f8", dims)
+                    v[:] = s.values
+                    v.units = s.unit
+                    v.description = s.description
+            finally:
+                f.close()
+        return Path(path)
+
+
+def read_netcdf(path: str | Path) -> TimeSeries:
+    """Read a dataset written by :meth:`TimeSeries.write_netcdf`.
+
+    Parameters
+    ----------
+    path : str or Path
+    """
+    try:
+        f = netcdf_file(path, "r", mmap=False)
+    except (OSError, TypeError, ValueError) as err:
+        raise InputError(str(path), None, f"not a readable NetCDF result file ({err})") from None
+    try:
+        def text(v):
+            return v.decode() if isinstance(v, bytes) else str(v)
+
+        attrs = {}
+        for key, value in f._attributes.items():
+            value = text(value)
+            try:
+                attrs[key] = json.loads(value)
+            except ValueError:
+                attrs[key] = value
+        if "time" not in f.variables:
+            raise InputError(str(path), None, "has no 'time' variable")
+        ts = TimeSeries(np.array(f.variables["time"][:]), attrs=attrs)
+        for name, v in f.variables.items():
+            if name == "time":
+                continue
+            ts.series[name] = Series(np.array(v[:]), text(getattr(v, "units", "")),
+                                     text(getattr(v, "description", "")))
+        return ts
+    finally:
+        f.close()
