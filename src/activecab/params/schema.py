@@ -27,6 +27,7 @@ __all__ = [
     "Bushings",
     "Hydraulics",
     "Control",
+    "Passive",
     "Sensors",
     "Environment",
     "ParameterSet",
@@ -205,6 +206,19 @@ class Control(_Section):
     imc_lambda: float = quantity(0.012, "s", "given", "5.6: printed IMC time constant", gt=0)
 
 
+class Passive(_Section):
+    """The passive baseline: a spring and a damper at each cylinder position (issue 5).
+
+    Not in the thesis; sized from a heave natural frequency and damping ratio of the
+    suspended body, with the static load carried by a preload (a levelled suspension).
+    """
+
+    natural_freq_hz: float = quantity(1.5, "Hz", "estimate", "typical passive cab "
+                                      "suspension heave mode", gt=0)
+    damping_ratio: float = quantity(0.3, "1", "estimate", "typical passive cab suspension",
+                                    ge=0)
+
+
 class Sensors(_Section):
     """Sensor models for the simulated measurement chain (thesis chapter 7).
 
@@ -275,6 +289,7 @@ class ParameterSet(BaseModel):
     bushings: Bushings = Bushings()
     hydraulics: Hydraulics = Hydraulics()
     control: Control = Control()
+    passive: Passive = Passive()
     sensors: Sensors = Sensors()
     environment: Environment = Environment()
     # dotted key -> file, for every value a user file overrode (see params.provenance)
