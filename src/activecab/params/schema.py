@@ -28,6 +28,7 @@ __all__ = [
     "Hydraulics",
     "Control",
     "Environment",
+    "Comfort",
     "ParameterSet",
     "Tag",
 ]
@@ -210,6 +211,17 @@ class Environment(_Section):
     g: float = quantity(9.81, "m/s^2", "given", "standard gravity", ge=0)
 
 
+class Comfort(_Section):
+    """Ride-comfort evaluation settings (ISO 2631-1, Directive 2002/44/EC)."""
+
+    daily_exposure: float = quantity(8 * 3600.0, "s", "estimate", "operator's daily "
+                                     "exposure time T of A(8); a full 8 h shift in the "
+                                     "machine (the thesis states none)", gt=0)
+    psd_segment: float = quantity(10.0, "s", "estimate", "Welch segment length of the "
+                                  "PSDs, band r.m.s. and transmissibility (0.1 Hz "
+                                  "resolution)", gt=0)
+
+
 class ParameterSet(BaseModel):
     """A complete, validated parameter set.
 
@@ -230,6 +242,7 @@ class ParameterSet(BaseModel):
     hydraulics: Hydraulics = Hydraulics()
     control: Control = Control()
     environment: Environment = Environment()
+    comfort: Comfort = Comfort()
     # dotted key -> file, for every value a user file overrode (see params.provenance)
     _overrides: dict[str, str] = PrivateAttr(default_factory=dict)
 

@@ -1,0 +1,125 @@
+"""Daily whole-body vibration exposure after Directive 2002/44/EC.
+
+The directive (Article 3(2), Annex B) rates a worker's daily exposure by
+
+- A(8), the daily exposure expressed as the continuous equivalent over 8 h: the highest of
+  1.4 a_wx, 1.4 a_wy and a_wz, the ISO 2631-1 weighted r.m.s. accelerations (Wd, Wd, Wk)
+  on the seat, scaled by sqrt(T / 8 h) for a daily exposure time T (an a_w measured over
+  a representative period stands for the whole of T);
+- or, at the member state's choice, the vibration dose value: the highest of 1.4 VDV_x,
+  1.4 VDV_y and VDV_z over the day; a VDV measured over t_meas is scaled to the day by
+  (T / t_meas)^(1/4) (ISO 2631-1 6.3.2 / B.3.2: the fourth-power dose adds up in time).
+
+and compares it with the exposure action value, 0.5 m/s^2 (VDV 9.1 m/s^1.75), and the
+exposure limit value, 1.15 m/s^2 (VDV 21 m/s^1.75).
+
+Thesis slip: Table 2.1 prints the whole-body limit value as 1.1 m/s^2; Article 3(2)(a)
+of the directive says 1.15 m/s^2, which is used here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from activecab.comfort.iso2631 import K_HEALTH
+from activecab.errors import InputError
+
+__all__ = [
+    "REFERENCE_DURATION_S",
+    "ACTION_A8",
+    "LIMIT_A8",
+    "ACTION_VDV",
+    "LIMIT_VDV",
+    "Exposure",
+    "a8",
+    "daily_vdv",
+    "verdict",
+    "exposure",
+]
+
+REFERENCE_DURATION_S = 8 * 3600.0  # the 8-hour reference period T_0 of A(8)
+ACTION_A8 = 0.5      # m/s^2, Art. 3(2)(b)
+LIMIT_A8 = 1.15      # m/s^2, Art. 3(2)(a) (thesis Table 2.1 prints 1.1)
+ACTION_VDV = 9.1     # m/s^1.75, Art. 3(2)(b)
+LIMIT_VDV = 21.0     # m/s^1.75, Art. 3(2)(a)
+
+_AXES = ("x", "y", "z")
+
+
+def _check_time(name: str, value: float) -> float:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise InputError(name, value, "a duration > 0 (s)")
+    return float(value)
+
+
+def _highest(values: dict[str, float]) -> tuple[float, str]:
+    weighted = {ax: K_HEALTH[ax] * values[ax] for ax in _AXES}
+    axis = max(weighted, key=weighted.get)
+    return weighted[axis], axis
+
+
+def a8(aw: dict[str, float], exposure_s: float) -> tuple[float, str]:
+    """Daily exposure A(8) (m/s^2) and the axis that sets it.
+
+    Parameters
+    ----------
+    aw : dict
+        ``{"x": a_wx, "y": a_wy, "z": a_wz}``, weighted r.m.s. on the seat (m/s^2, k = 1).
+    exposure_s : float
+        Daily exposure time T (s).
+
+    Returns
+    -------
+    (float, str)
+        max(1.4 a_wx, 1.4 a_wy, a_wz) sqrt(T / 8 h), and ``"x"``, ``"y"`` or ``"z"``.
+    """
+    t = _check_time("exposure_s", exposure_s)
+    value, axis = _highest(aw)
+    return value * math.sqrt(t / REFERENCE_DURATION_S), axis
+
+
+def daily_vdv(vdv: dict[str, float], measured_s: float, exposure_s: float
+              ) -> tuple[float, str]:
+    """Daily vibration dose value (m/s^1.75) and the axis that sets it.
+
+    ``vdv`` holds VDV_x, VDV_y, VDV_z measured over ``measured_s``; the day's dose is
+    max(1.4 VDV_x, 1.4 VDV_y, VDV_z) (exposure_s / measured_s)^(1/4).
+    """
+    tm = _check_time("measured_s", measured_s)
+    t = _check_time("exposure_s", exposure_s)
+    value, axis = _highest(vdv)
+    return value * (t / tm) ** 0.25, axis
+
+
+def verdict(value: float, action: float, limit: float) -> str:
+    """``"below action value"``, ``"above action value"`` or ``"above limit value"``."""
+    if value > limit:
+        return "above limit value"
+    if value > action:
+        return "above action value"
+    return "below action value"
+
+
+@dataclass(frozen=True)
+class Exposure:
+    """A day's exposure against the directive."""
+
+    exposure_s: float
+    a8: float                 # m/s^2
+    a8_axis: str
+    a8_verdict: str
+    vdv_day: float            # m/s^1.75
+    vdv_axis: str
+    vdv_verdict: str
+
+
+def exposure(aw: dict[str, float], vdv: dict[str, float], measured_s: float,
+             exposure_s: float) -> Exposure:
+    """A(8) and daily VDV with their verdicts (see :func:`a8`, :func:`daily_vdv`)."""
+    value, axis = a8(aw, exposure_s)
+    dose, dose_axis = daily_vdv(vdv, measured_s, exposure_s)
+    return Exposure(exposure_s=float(exposure_s), a8=value, a8_axis=axis,
+                    a8_verdict=verdict(value, ACTION_A8, LIMIT_A8),
+                    vdv_day=dose, vdv_axis=dose_axis,
+                    vdv_verdict=verdict(dose, ACTION_VDV, LIMIT_VDV))

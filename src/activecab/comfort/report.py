@@ -1,0 +1,97 @@
+"""Comfort results as table rows: value, unit, and the comparison with the directive.
+
+The simulate command and the HTML report print these rows; every number in them is a
+field of :class:`~activecab.comfort.evaluate.ComfortResult`, formatted here only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from activecab.comfort import directive
+from activecab.comfort.evaluate import ComfortResult
+
+__all__ = ["ComfortRow", "COMFORT_REACTIONS", "comfort_reaction", "comfort_rows",
+           "comparison_rows"]
+
+# ISO 2631-1 Annex C.2.3: approximate reactions to the vibration total value (m/s^2); the
+# printed ranges overlap.
+COMFORT_REACTIONS: tuple[tuple[float, float, str], ...] = (
+    (0.0, 0.315, "not uncomfortable"),
+    (0.315, 0.63, "a little uncomfortable"),
+    (0.5, 1.0, "fairly uncomfortable"),
+    (0.8, 1.6, "uncomfortable"),
+    (1.25, 2.5, "very uncomfortable"),
+    (2.0, float("inf"), "extremely uncomfortable"),
+)
+
+
+@dataclass(frozen=True)
+class ComfortRow:
+    """One table row: quantity, value, unit, what it is compared with, and the verdict."""
+
+    quantity: str
+    value: float
+    unit: str
+    reference: str = ""
+    verdict: str = ""
+
+
+def comfort_reaction(vtv: float) -> str:
+    """The ISO 2631-1 Annex C reaction(s) whose range holds ``vtv`` (m/s^2), e.g.
+    ``"a little uncomfortable / fairly uncomfortable"`` where two ranges overlap."""
+    names = [name for lo, hi, name in COMFORT_REACTIONS if lo <= vtv < hi]
+    return " / ".join(names)
+
+
+def comfort_rows(r: ComfortResult) -> list[ComfortRow]:
+    """The comfort table of one run."""
+    hours = r.exposure_s / 3600.0
+    action_limit = f"action {directive.ACTION_A8:g}, limit {directive.LIMIT_A8:g}"
+    rows = [
+        ComfortRow("a_w x (Wd)", r.aw_x, "m/s^2", f"1.4 a_wx = {1.4 * r.aw_x:.3g}"),
+        ComfortRow("a_w y (Wd)", r.aw_y, "m/s^2", f"1.4 a_wy = {1.4 * r.aw_y:.3g}"),
+        ComfortRow("a_w z (Wk)", r.aw_z, "m/s^2"),
+        ComfortRow("a_w roll (We)", r.aw_roll, "rad/s^2", "k = 0.63 m/rad"),
+        ComfortRow("a_w pitch (We)", r.aw_pitch, "rad/s^2", "k = 0.4 m/rad"),
+        ComfortRow("vibration total value (comfort)", r.vtv, "m/s^2", "ISO 2631-1 C.2.3",
+                   comfort_reaction(r.vtv)),
+        ComfortRow("VDV z over the record", r.vdv_z, "m/s^1.75"),
+        ComfortRow("MTVV z", r.mtvv["z"], "m/s^2",
+                   f"MTVV / a_w = {r.mtvv['z'] / r.aw_z:.2f}" if r.aw_z > 0 else ""),
+        ComfortRow("crest factor z", r.crest["z"], "1", "<= 9 for the r.m.s. method",
+                   "ok" if r.basic_method_ok else "use VDV"),
+        ComfortRow(f"A(8), {hours:g} h a day (axis {r.a8_axis})", r.a8, "m/s^2",
+                   action_limit, r.a8_verdict),
+        ComfortRow(f"daily VDV, {hours:g} h a day (axis {r.vdv_axis})", r.vdv_day,
+                   "m/s^1.75", f"action {directive.ACTION_VDV:g}, limit "
+                   f"{directive.LIMIT_VDV:g}", r.vdv_verdict),
+    ]
+    for key, value in r.band_rms.items():
+        if key.startswith("z_"):
+            lo, hi = key[2:-2].split("_")
+            rows.append(ComfortRow(f"z r.m.s. {lo.replace('p', '.')}-"
+                                   f"{hi.replace('p', '.')} Hz (unweighted)", value,
+                                   "m/s^2"))
+    return rows
+
+
+def comparison_rows(results: dict[str, ComfortResult]
+                    ) -> tuple[list[str], list[list[str]]]:
+    """Side-by-side table of several runs (e.g. locked, passive, active).
+
+    Returns the header (``quantity``, ``unit``, one column per run, ``reference``) and the
+    rows as formatted strings, verdicts in brackets after the value.
+    """
+    names = list(results)
+    per_run = [comfort_rows(results[n]) for n in names]
+    header = ["quantity", "unit", *names, "reference"]
+    rows = []
+    for i, first in enumerate(per_run[0]):
+        cells = []
+        for run in per_run:
+            row = run[i]
+            cells.append(f"{row.value:.4g}" + (f" ({row.verdict})" if row.verdict else ""))
+        reference = first.reference if "1.4 a_w" not in first.reference else ""
+        rows.append([first.quantity, first.unit, *cells, reference])
+    return header, rows

@@ -1,0 +1,149 @@
+"""What an accelerometer and a gyroscope fixed to the cabin at the operator's seat measure.
+
+Input: the upper frame's heave z (m, earth frame, of O), roll phi and pitch theta (rad)
+with their first and second time derivatives, the columns of the (N, 3) arrays the
+simulation keeps (as :class:`~activecab.excitation.motion.LowerFrameMotion` does for the
+lower frame). The attitude is R = R_y(theta) R_x(phi) (z-y-x Euler angles, yaw held at
+zero by the rods: thesis 3.1, :mod:`activecab.mechanics.kinematics`), body axes x
+backward, y right, z up. A body point r = (seat_x, seat_y, seat_z) (schema
+``Cabin.seat_x/seat_y/seat_z``, from O) is then at p = z e_z + R r.
+
+Body angular velocity and acceleration (from R' = R [omega]x):
+
+    omega = (phi',  theta' cos(phi),  -theta' sin(phi))
+    alpha = (phi'', theta'' cos(phi) - theta' phi' sin(phi),
+             -theta'' sin(phi) - theta' phi' cos(phi))
+
+An accelerometer measures the specific force, the acceleration minus gravity
+(g_vec = -g e_z), along its own axes:
+
+    f = R^T (p'' + g e_z) = (z'' + g) u + alpha x r + omega x (omega x r),
+    u = R^T e_z = (-sin(theta), sin(phi) cos(theta), cos(phi) cos(theta))
+
+the heave's acceleration and gravity along the tilted axes, the tangential term alpha x r
+and the centripetal term omega x (omega x r). The reported translational accelerations
+are f - g e_z: the static 1 g on the z axis is removed, so a level cabin at rest reads
+zero; the **gravity component of the tilt stays in**, g sin(phi) cos(theta) on y and
+-g sin(theta) on x (and g (cos phi cos theta - 1) on z), as a real accelerometer on a
+tilting cabin sees it: the operator feels it as lateral and fore-aft acceleration at the
+frequencies of roll and pitch. The rotations are the body angular accelerations alpha.
+
+Seat axes (ISO 2631-1 Figure 1, seated: x back-to-chest = forward, y right-to-left =
+left, z up) from the body axes (x backward, y right, z up), a half-turn about z:
+
+    x_iso = -f_x,  y_iso = -f_y,  z_iso = f_z;  rx = -alpha_x,  ry = -alpha_y,  rz = alpha_z
+
+so positive rx (ISO roll about the forward axis) is our negative roll, positive ry our
+negative pitch. Signs do not change any r.m.s. or dose value, only time series.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from activecab.errors import InputError
+from activecab.params.schema import Environment
+
+__all__ = ["SeatMotion", "seat_point", "seat_motion"]
+
+
+@dataclass(frozen=True)
+class SeatMotion:
+    """Accelerations at the seat point, in the seat's ISO axes.
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,)
+        Time (s), uniformly sampled.
+    x, y, z : ndarray, shape (N,)
+        Translational accelerations (m/s^2) along ISO x (forward), y (left), z (up),
+        static 1 g removed, tilt gravity included.
+    rx, ry, rz : ndarray, shape (N,)
+        Angular accelerations (rad/s^2) about the ISO axes.
+    point : tuple of float
+        The seat point (m) in the body axes of the upper frame (x backward, y right, z up).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    rx: np.ndarray
+    ry: np.ndarray
+    rz: np.ndarray
+    point: tuple[float, float, float]
+
+    @property
+    def fs(self) -> float:
+        """Sample rate (Hz)."""
+        return 1.0 / float(self.t[1] - self.t[0])
+
+    @property
+    def duration(self) -> float:
+        """Record length N / fs (s)."""
+        return self.t.size / self.fs
+
+
+def seat_point(params) -> np.ndarray:
+    """The seat reference point (m, body axes) of a parameter set with a cabin."""
+    if params.cabin is None:
+        raise InputError("params.cabin", None, "a configuration with a cabin (the seat "
+                         "point is Cabin.seat_x/seat_y/seat_z), e.g. 'cabin'")
+    c = params.cabin
+    return np.array([c.seat_x, c.seat_y, c.seat_z])
+
+
+def _uniform_time(t: np.ndarray) -> None:
+    if t.ndim != 1 or t.size < 2:
+        raise InputError("t", t.shape, "a 1-D time vector with at least two samples")
+    dt = np.diff(t)
+    if not np.all(dt > 0) or np.max(np.abs(dt - dt.mean())) > 1e-6 * dt.mean():
+        raise InputError("t", None, "uniformly sampled, increasing time (s)")
+
+
+def seat_motion(t, position, velocity, acceleration, point, g: float = Environment().g
+                ) -> SeatMotion:
+    """Seat accelerations from the upper frame's heave, roll and pitch (see module doc).
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Time (s), uniformly sampled.
+    position, velocity, acceleration : array_like, shape (N, 3)
+        Heave (m) of O in the earth frame, roll and pitch (rad), and their first and second
+        time derivatives (columns heave, roll, pitch).
+    point : array_like, shape (3,)
+        Seat point from O in body axes (m): :func:`seat_point` of a parameter set.
+    g : float
+        Gravity (m/s^2), ``params.environment.g``.
+
+    Returns
+    -------
+    SeatMotion
+    """
+    t = np.asarray(t, dtype=float)
+    _uniform_time(t)
+    q, qd, qdd = (np.asarray(a, dtype=float) for a in (position, velocity, acceleration))
+    for name, a in (("position", q), ("velocity", qd), ("acceleration", qdd)):
+        if a.shape != (t.size, 3):
+            raise InputError(name, a.shape, f"shape ({t.size}, 3): heave, roll, pitch")
+        if not np.all(np.isfinite(a)):
+            raise InputError(name, None, "finite values")
+    r = np.asarray(point, dtype=float).reshape(3)
+    phi, th = q[:, 1], q[:, 2]
+    dphi, dth = qd[:, 1], qd[:, 2]
+    zdd, ddphi, ddth = qdd[:, 0], qdd[:, 1], qdd[:, 2]
+    sp, cp, st, ct = np.sin(phi), np.cos(phi), np.sin(th), np.cos(th)
+    omega = np.stack([dphi, dth * cp, -dth * sp], axis=1)
+    alpha = np.stack([ddphi, ddth * cp - dth * dphi * sp, -ddth * sp - dth * dphi * cp],
+                     axis=1)
+    u = np.stack([-st, sp * ct, cp * ct], axis=1)
+    rr = np.broadcast_to(r, omega.shape)
+    f = ((zdd + g)[:, None] * u + np.cross(alpha, rr)
+         + np.cross(omega, np.cross(omega, rr)))
+    f[:, 2] -= g
+    return SeatMotion(t=t, x=-f[:, 0], y=-f[:, 1], z=f[:, 2].copy(),
+                      rx=-alpha[:, 0], ry=-alpha[:, 1], rz=alpha[:, 2].copy(),
+                      point=(float(r[0]), float(r[1]), float(r[2])))

@@ -1,0 +1,113 @@
+"""Spectra of the ride: PSDs, band-limited r.m.s., transmissibility lower-to-upper frame.
+
+- :func:`psd`: one-sided power spectral density by Welch's method (``scipy.signal.welch``,
+  Hann window, 50 % overlap, segment mean removed), in unit^2/Hz.
+- :func:`band_rms`: r.m.s. in frequency bands (default 0-1, 1-3, 3-5 Hz, the bands of
+  issue 5) **from the Welch PSD**: the PSD integrated over the band, each bin taken as the
+  interval f_k +/- df/2 and counted with the fraction of it inside the band, so bands that
+  tile the axis add up (in power) to the signal's variance. Segments of
+  ``segment_s`` = 10 s give df = 0.1 Hz; the lowest band loses what is below ~df (each
+  segment's mean is removed). The default segment is ``Comfort.psd_segment``.
+- :func:`transmissibility`: the H1 estimator H = S_xy / S_xx (``scipy.signal.csd`` and
+  ``welch``; unbiased by noise on the output) with the ordinary coherence
+  |S_xy|^2 / (S_xx S_yy); :func:`frame_transmissibility` per axis (heave, roll, pitch)
+  from the lower frame's to the upper frame's motion.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+from activecab.errors import InputError
+from activecab.params.schema import Comfort
+
+_SEGMENT = Comfort().psd_segment
+
+__all__ = ["BANDS", "band_key", "psd", "band_rms", "Transmissibility", "transmissibility",
+           "frame_transmissibility"]
+
+BANDS: tuple[tuple[float, float], ...] = ((0.0, 1.0), (1.0, 3.0), (3.0, 5.0))
+
+
+def band_key(axis: str, band: tuple[float, float]) -> str:
+    """Key of a band value, e.g. ``band_key("z", (1, 3)) == "z_1_3hz"``."""
+    lo, hi = (f"{v:g}".replace(".", "p") for v in band)
+    return f"{axis}_{lo}_{hi}hz"
+
+
+def _nperseg(n: int, fs: float, segment_s: float) -> int:
+    if not segment_s > 0:
+        raise InputError("segment_s", segment_s, "a segment length > 0 (s)")
+    return int(min(n, max(8, round(segment_s * fs))))
+
+
+def psd(x, fs: float, segment_s: float = _SEGMENT) -> tuple[np.ndarray, np.ndarray]:
+    """Welch PSD of ``x`` (unit^2/Hz) and its frequencies (Hz)."""
+    x = np.asarray(x, dtype=float)
+    if x.size < 8:
+        raise InputError("signal", x.size, "at least 8 samples")
+    return signal.welch(x, fs=fs, window="hann", nperseg=_nperseg(x.size, fs, segment_s),
+                        detrend="constant", scaling="density")
+
+
+def band_rms(x, fs: float, bands=BANDS, segment_s: float = _SEGMENT) -> list[float]:
+    """R.m.s. of ``x`` in each frequency band (Hz), from its Welch PSD (see module doc)."""
+    f, p = psd(x, fs, segment_s)
+    df = f[1] - f[0]
+    lo_edge = np.maximum(f - df / 2.0, 0.0)
+    hi_edge = f + df / 2.0
+    out = []
+    for lo, hi in bands:
+        if not (0.0 <= lo < hi):
+            raise InputError("band", (lo, hi), "0 <= low < high (Hz)")
+        overlap = np.clip(np.minimum(hi_edge, hi) - np.maximum(lo_edge, lo), 0.0, None)
+        out.append(math.sqrt(float(np.sum(p * overlap))))
+    return out
+
+
+@dataclass(frozen=True)
+class Transmissibility:
+    """H1 transmissibility estimate from input x to output y."""
+
+    f: np.ndarray          # Hz
+    h: np.ndarray          # complex, output unit per input unit
+    coherence: np.ndarray  # 0..1
+
+    @property
+    def magnitude(self) -> np.ndarray:
+        return np.abs(self.h)
+
+
+def transmissibility(x, y, fs: float, segment_s: float = _SEGMENT) -> Transmissibility:
+    """H1 estimate S_xy / S_xx and coherence from input ``x`` to output ``y``."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.shape != y.shape or x.ndim != 1:
+        raise InputError("signals", (x.shape, y.shape), "two 1-D signals of equal length")
+    nper = _nperseg(x.size, fs, segment_s)
+    kw = dict(fs=fs, window="hann", nperseg=nper, detrend="constant")
+    f, sxx = signal.welch(x, **kw)
+    _, syy = signal.welch(y, **kw)
+    _, sxy = signal.csd(x, y, **kw)  # conj(X) Y
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = np.where(sxx > 0, sxy / sxx, 0.0)
+        coh = np.where(sxx * syy > 0, np.abs(sxy)**2 / (sxx * syy), 0.0)
+    return Transmissibility(f=f, h=h, coherence=np.clip(coh.real, 0.0, 1.0))
+
+
+def frame_transmissibility(lower, upper, fs: float, segment_s: float = _SEGMENT,
+                           axes=("heave", "roll", "pitch")) -> dict[str, Transmissibility]:
+    """Per-axis transmissibility from the lower to the upper frame.
+
+    ``lower`` and ``upper`` are (N, 3) arrays of the same quantity (e.g. heave acceleration,
+    roll and pitch angular acceleration, or positions), columns in the order of ``axes``.
+    """
+    lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    if lower.shape != upper.shape or lower.ndim != 2 or lower.shape[1] != len(axes):
+        raise InputError("lower, upper", (lower.shape, upper.shape),
+                         f"two (N, {len(axes)}) arrays, columns {', '.join(axes)}")
+    return {ax: transmissibility(lower[:, i], upper[:, i], fs, segment_s)
+            for i, ax in enumerate(axes)}
