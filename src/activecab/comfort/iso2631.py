@@ -34,20 +34,25 @@ complex response. :func:`weighting_sos` turns each section into one digital biqu
 scipy ``sos`` array, by one of two methods:
 
 ``"matched"`` (default)
-    matched z-transform of the poles and the finite zeros (z = exp(s T), exact pole and
-    zero positions), the zeros the section has at s = infinity replaced by a first- or
-    second-order numerator whose squared magnitude is fitted (linear least squares, in
-    relative error, on a logarithmic grid from f_n/100 to 0.95 f_s/2) to the analog
-    section's, after M. Vicanek, "Matched Second Order Digital Filters" (2016). Unlike
-    the bilinear transform it is not pinned to the Nyquist frequency, so the 100 Hz
-    band-limiting low-pass stays right at f_s = 200 Hz, where its corner *is* the Nyquist
-    frequency. Deviation from the analog weighting in 0.5-80 Hz (tested): below 1.5 % at
-    f_s = 200 Hz, below 0.1 % from 500 Hz up.
+    matched z-transform of the poles and the finite zeros (z = exp(s T): exact pole and
+    zero positions; the high-pass's zeros at s = 0 land exactly on z = 1, so a constant
+    gives zero); the zeros a section has at s = infinity (two for the low-pass, one for
+    the a-v transition) are replaced by a numerator whose squared magnitude is fitted to
+    the analog section's: pinned to the exact DC gain, the rest by linear least squares in
+    relative error on a logarithmic grid from f_1/10 to min(2 f_2, 0.95 f_s/2), after
+    M. Vicanek, "Matched Second Order Digital Filters" (2016). Unlike the bilinear
+    transform it is not pinned to the Nyquist frequency, so the 100 Hz band-limiting
+    low-pass is still right at f_s = 200 Hz, where its corner *is* the Nyquist
+    frequency. Largest deviation from the analog weighting in 0.5-80 Hz (Wk, Wd, Wc, We;
+    tested): 3.8 % at f_s = 200-250 Hz (at 60-80 Hz, where the weighting is < 0.2),
+    1.3 % at 400 Hz, 0.7 % at 500 Hz, 0.05 % from 1000 Hz up; Wf below 0.1 % in
+    0.02-4 Hz at every rate. All inside the ISO 8041-1 tolerances (+12 %/-11 % in
+    0.63-63 Hz).
 ``"bilinear"``
     the bilinear transform with each section pre-warped at its own natural frequency
     (exact there); needs every natural frequency below f_s/2, so f_s > 200 Hz for the
-    100 Hz low-pass, and loses accuracy near the Nyquist frequency (tested: 3 % in
-    0.5-80 Hz at 500 Hz, 0.6 % at 1000 Hz).
+    100 Hz low-pass, and is less accurate near the Nyquist frequency (tested: 5.7 % in
+    0.5-80 Hz at 500 Hz, 1.4 % at 1000 Hz, 0.4 % at 2000 Hz).
 
 The filter runs causally (the standard's weighting has phase, which VDV, MTVV and crest
 factor feel) from the steady state of the first sample (:func:`weight`), so a constant
