@@ -5,8 +5,10 @@ Wd, Wf) and Table 4 (additional weightings Wc, We), factor x 1000 at the *nomina
 one-third-octave frequencies, three significant figures as printed. The standard itself is
 not in our library; these are the values as reproduced in public sources (an ISO 2631-1
 analysis script on GitHub, "ISO2631Analyzer", tables "from ISO 2631-1 Tables 3 and 4";
-the Wk and Wd rows agree with a second, independent transcription in another public
-vibration script), 0.1-80 Hz (Wf 0.02-4 Hz).
+the Wk and Wd rows from 1 to 80 Hz agree digit for digit with a second, independent
+transcription in another public VDV script, including Wd = 212 at 10 Hz), 0.1-80 Hz (Wf
+0.02-4 Hz). Wd at 10 Hz is a misprint of the standard: its own Annex A formula, and
+ISO 8041-1 Table B.3, give 0.2017.
 
 ``ISO8041_ANNEX_B``: ISO 8041-1:2017 Annex B, Tables B.2 (Wc), B.3 (Wd), B.4 (We), B.5
 (Wf), B.8 (Wk): the design-goal factor at the exact band centre 10^(n/10) Hz, four
