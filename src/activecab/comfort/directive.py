@@ -48,9 +48,13 @@ _AXES = ("x", "y", "z")
 
 
 def _check_time(name: str, value: float) -> float:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+    try:
+        t = float(value)
+    except (TypeError, ValueError):
+        raise InputError(name, value, "a duration > 0 (s)") from None
+    if not (math.isfinite(t) and t > 0):
         raise InputError(name, value, "a duration > 0 (s)")
-    return float(value)
+    return t
 
 
 def _highest(values: dict[str, float]) -> tuple[float, str]:

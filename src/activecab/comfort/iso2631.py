@@ -273,7 +273,11 @@ def weighting_sos(name: str, fs: float, method: str = "matched") -> np.ndarray:
     -------
     ndarray, shape (n_sections, 6)
     """
-    if not (isinstance(fs, (int, float)) and math.isfinite(fs) and fs > 0):
+    try:
+        fs = float(fs)
+    except (TypeError, ValueError):
+        raise InputError("fs", fs, "a sample rate > 0 (Hz)") from None
+    if not (math.isfinite(fs) and fs > 0):
         raise InputError("fs", fs, "a sample rate > 0 (Hz)")
     if method not in DIGITAL_METHODS:
         raise InputError("method", method, f"one of {', '.join(DIGITAL_METHODS)}")
@@ -282,7 +286,7 @@ def weighting_sos(name: str, fs: float, method: str = "matched") -> np.ndarray:
     f_fit = (spec.f1 / 10.0, 2.0 * spec.f2)
     rows = []
     for b, a in analog_sections(name):
-        bz, az = design(np.asarray(b, float), np.asarray(a, float), float(fs), f_fit)
+        bz, az = design(np.asarray(b, float), np.asarray(a, float), fs, f_fit)
         rows.append(np.concatenate([bz, az]))
     return np.array(rows)
 
