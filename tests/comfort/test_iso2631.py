@@ -17,7 +17,7 @@ from comfort_reference_tables import (
 )
 from hypothesis import given
 from hypothesis import strategies as st
-from scipy import integrate, signal
+from scipy import integrate
 
 from activecab.comfort import iso2631 as w
 from activecab.errors import InputError
