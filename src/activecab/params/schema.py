@@ -30,6 +30,7 @@ __all__ = [
     "Passive",
     "Sensors",
     "Environment",
+    "Comfort",
     "ParameterSet",
     "Tag",
 ]
@@ -270,6 +271,17 @@ class Environment(_Section):
     g: float = quantity(9.81, "m/s^2", "given", "standard gravity", ge=0)
 
 
+class Comfort(_Section):
+    """Ride-comfort evaluation settings (ISO 2631-1, Directive 2002/44/EC)."""
+
+    daily_exposure: float = quantity(8 * 3600.0, "s", "estimate", "operator's daily "
+                                     "exposure time T of A(8); a full 8 h shift in the "
+                                     "machine (the thesis states none)", gt=0)
+    psd_segment: float = quantity(10.0, "s", "estimate", "Welch segment length of the "
+                                  "PSDs, band r.m.s. and transmissibility (0.1 Hz "
+                                  "resolution)", gt=0)
+
+
 class ParameterSet(BaseModel):
     """A complete, validated parameter set.
 
@@ -292,6 +304,7 @@ class ParameterSet(BaseModel):
     passive: Passive = Passive()
     sensors: Sensors = Sensors()
     environment: Environment = Environment()
+    comfort: Comfort = Comfort()
     # dotted key -> file, for every value a user file overrode (see params.provenance)
     _overrides: dict[str, str] = PrivateAttr(default_factory=dict)
 
