@@ -89,6 +89,15 @@ def daily_vdv(vdv: dict[str, float], measured_s: float, exposure_s: float
 
     ``vdv`` holds VDV_x, VDV_y, VDV_z measured over ``measured_s``; the day's dose is
     max(1.4 VDV_x, 1.4 VDV_y, VDV_z) (exposure_s / measured_s)^(1/4).
+
+    Parameters
+    ----------
+    vdv : dict of str to float
+        VDV_x, VDV_y, VDV_z (m/s^1.75).
+    measured_s : float
+        Duration of the measurement (s).
+    exposure_s : float
+        Daily exposure time (s).
     """
     tm = _check_time("measured_s", measured_s)
     t = _check_time("exposure_s", exposure_s)
@@ -97,7 +106,15 @@ def daily_vdv(vdv: dict[str, float], measured_s: float, exposure_s: float
 
 
 def verdict(value: float, action: float, limit: float) -> str:
-    """``"below action value"``, ``"above action value"`` or ``"above limit value"``."""
+    """``"below action value"``, ``"above action value"`` or ``"above limit value"``.
+
+    Parameters
+    ----------
+    value : float
+        A(8) (m/s^2) or daily VDV (m/s^1.75).
+    action, limit : float
+        The directive's action and limit values in the same unit.
+    """
     if value > limit:
         return "above limit value"
     if value > action:
@@ -120,7 +137,19 @@ class Exposure:
 
 def exposure(aw: dict[str, float], vdv: dict[str, float], measured_s: float,
              exposure_s: float) -> Exposure:
-    """A(8) and daily VDV with their verdicts (see :func:`a8`, :func:`daily_vdv`)."""
+    """A(8) and daily VDV with their verdicts (see :func:`a8`, :func:`daily_vdv`).
+
+    Parameters
+    ----------
+    aw : dict of str to float
+        Weighted r.m.s. a_wx, a_wy, a_wz (m/s^2).
+    vdv : dict of str to float
+        VDV_x, VDV_y, VDV_z (m/s^1.75).
+    measured_s : float
+        Duration of the measurement (s).
+    exposure_s : float
+        Daily exposure time (s).
+    """
     value, axis = a8(aw, exposure_s)
     dose, dose_axis = daily_vdv(vdv, measured_s, exposure_s)
     return Exposure(exposure_s=float(exposure_s), a8=value, a8_axis=axis,

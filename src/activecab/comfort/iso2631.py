@@ -182,7 +182,14 @@ def analog_sections(name: str) -> list[tuple[np.ndarray, np.ndarray]]:
 
 
 def analog_response(name: str, f) -> np.ndarray:
-    """Complex response W(j 2 pi f) of the analog weighting at frequencies ``f`` (Hz)."""
+    """Complex response W(j 2 pi f) of the analog weighting at frequencies ``f`` (Hz).
+
+    Parameters
+    ----------
+    name : {"Wk", "Wd", "Wc", "We", "Wf"}
+    f : array_like
+        Frequencies (Hz).
+    """
     s = 2j * math.pi * np.asarray(f, dtype=float)
     h = np.ones_like(s)
     for b, a in analog_sections(name):
@@ -292,7 +299,17 @@ def weighting_sos(name: str, fs: float, method: str = "matched") -> np.ndarray:
 
 
 def digital_response(sos: np.ndarray, f, fs: float) -> np.ndarray:
-    """Complex response of a digital ``sos`` filter at frequencies ``f`` (Hz)."""
+    """Complex response of a digital ``sos`` filter at frequencies ``f`` (Hz).
+
+    Parameters
+    ----------
+    sos : ndarray
+        Second-order sections (scipy layout).
+    f : array_like
+        Frequencies (Hz).
+    fs : float
+        Sample rate (Hz).
+    """
     _, h = signal.sosfreqz(sos, worN=np.asarray(f, dtype=float), fs=fs)
     return h
 
@@ -339,6 +356,16 @@ def running_rms(a, fs: float, tau: float = 1.0, kind: str = "linear") -> np.ndar
     ``linear`` integrates over the last tau seconds (over what exists of them in the first
     tau seconds, divided by tau all the same, i.e. the signal taken as zero before its
     start); ``exponential`` is the first-order average with time constant tau.
+
+    Parameters
+    ----------
+    a : array_like
+        Weighted acceleration (m/s^2 or rad/s^2), uniformly sampled.
+    fs : float
+        Sample rate (Hz).
+    tau : float
+        Integration time (s).
+    kind : {"linear", "exponential"}
     """
     a = np.asarray(a, dtype=float)
     if not tau > 0:
@@ -359,7 +386,19 @@ def running_rms(a, fs: float, tau: float = 1.0, kind: str = "linear") -> np.ndar
 
 
 def mtvv(a, fs: float, tau: float = 1.0, kind: str = "linear") -> float:
-    """Maximum transient vibration value: the maximum of :func:`running_rms` (eq. 4)."""
+    """Maximum transient vibration value: the maximum of :func:`running_rms` (eq. 4).
+
+    Parameters
+    ----------
+    a : array_like
+        Weighted acceleration (m/s^2 or rad/s^2), uniformly sampled.
+    fs : float
+        Sample rate (Hz).
+    tau : float
+        Integration time (s); 1 s in ISO 2631-1.
+    kind : {"linear", "exponential"}
+        Running average of eq. 2 or eq. 3.
+    """
     return float(np.max(running_rms(a, fs, tau, kind)))
 
 
@@ -371,7 +410,15 @@ def crest_factor(a) -> float:
 
 
 def vdv(a, fs: float) -> float:
-    """Vibration dose value (ISO 2631-1 eq. 5): (integral of a^4 dt)^(1/4), m/s^1.75."""
+    """Vibration dose value (ISO 2631-1 eq. 5): (integral of a^4 dt)^(1/4), m/s^1.75.
+
+    Parameters
+    ----------
+    a : array_like
+        Weighted acceleration (m/s^2 or rad/s^2), uniformly sampled.
+    fs : float
+        Sample rate (Hz).
+    """
     a = np.asarray(a, dtype=float)
     return float((np.sum(a**4) / fs) ** 0.25)
 
@@ -380,6 +427,13 @@ def vibration_total_value(values: dict[str, float], k: dict[str, float]) -> floa
     """Vibration total value sqrt(sum (k_i a_wi)^2) over the axes in ``values`` (eq. 9).
 
     ``k`` must have a factor for every axis in ``values`` (e.g. :data:`K_COMFORT`).
+
+    Parameters
+    ----------
+    values : dict of str to float
+        Weighted r.m.s. per axis.
+    k : dict of str to float
+        Multiplying factor per axis.
     """
     missing = set(values) - set(k)
     if missing:

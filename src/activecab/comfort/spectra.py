@@ -34,7 +34,14 @@ BANDS: tuple[tuple[float, float], ...] = ((0.0, 1.0), (1.0, 3.0), (3.0, 5.0))
 
 
 def band_key(axis: str, band: tuple[float, float]) -> str:
-    """Key of a band value, e.g. ``band_key("z", (1, 3)) == "z_1_3hz"``."""
+    """Key of a band value, e.g. ``band_key("z", (1, 3)) == "z_1_3hz"``.
+
+    Parameters
+    ----------
+    axis : str
+    band : tuple of float
+        Lower and upper edge (Hz).
+    """
     lo, hi = (f"{v:g}".replace(".", "p") for v in band)
     return f"{axis}_{lo}_{hi}hz"
 
@@ -46,7 +53,17 @@ def _nperseg(n: int, fs: float, segment_s: float) -> int:
 
 
 def psd(x, fs: float, segment_s: float = _SEGMENT) -> tuple[np.ndarray, np.ndarray]:
-    """Welch PSD of ``x`` (unit^2/Hz) and its frequencies (Hz)."""
+    """Welch PSD of ``x`` (unit^2/Hz) and its frequencies (Hz).
+
+    Parameters
+    ----------
+    x : array_like
+        Uniformly sampled signal.
+    fs : float
+        Sample rate (Hz).
+    segment_s : float
+        Welch segment length (s).
+    """
     x = np.asarray(x, dtype=float)
     if x.size < 8:
         raise InputError("signal", x.size, "at least 8 samples")
@@ -55,7 +72,19 @@ def psd(x, fs: float, segment_s: float = _SEGMENT) -> tuple[np.ndarray, np.ndarr
 
 
 def band_rms(x, fs: float, bands=BANDS, segment_s: float = _SEGMENT) -> list[float]:
-    """R.m.s. of ``x`` in each frequency band (Hz), from its Welch PSD (see module doc)."""
+    """R.m.s. of ``x`` in each frequency band (Hz), from its Welch PSD (see module doc).
+
+    Parameters
+    ----------
+    x : array_like
+        Uniformly sampled signal.
+    fs : float
+        Sample rate (Hz).
+    segment_s : float
+        Welch segment length (s).
+    bands : sequence of (float, float)
+        Band edges (Hz).
+    """
     f, p = psd(x, fs, segment_s)
     df = f[1] - f[0]
     lo_edge = np.maximum(f - df / 2.0, 0.0)
@@ -83,7 +112,17 @@ class Transmissibility:
 
 
 def transmissibility(x, y, fs: float, segment_s: float = _SEGMENT) -> Transmissibility:
-    """H1 estimate S_xy / S_xx and coherence from input ``x`` to output ``y``."""
+    """H1 estimate S_xy / S_xx and coherence from input ``x`` to output ``y``.
+
+    Parameters
+    ----------
+    x, y : array_like
+        Input and output, uniformly sampled.
+    fs : float
+        Sample rate (Hz).
+    segment_s : float
+        Welch segment length (s).
+    """
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.shape != y.shape or x.ndim != 1:
         raise InputError("signals", (x.shape, y.shape), "two 1-D signals of equal length")
@@ -104,6 +143,17 @@ def frame_transmissibility(lower, upper, fs: float, segment_s: float = _SEGMENT,
 
     ``lower`` and ``upper`` are (N, 3) arrays of the same quantity (e.g. heave acceleration,
     roll and pitch angular acceleration, or positions), columns in the order of ``axes``.
+
+    Parameters
+    ----------
+    lower, upper : ndarray, shape (N, 3)
+        The same quantity of the lower and upper frame.
+    fs : float
+        Sample rate (Hz).
+    segment_s : float
+        Welch segment length (s).
+    axes : sequence of str
+        Column names.
     """
     lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     if lower.shape != upper.shape or lower.ndim != 2 or lower.shape[1] != len(axes):
