@@ -28,6 +28,8 @@ __all__ = [
     "Hydraulics",
     "Control",
     "Environment",
+    "Forwarder",
+    "Terrain",
     "ParameterSet",
     "Tag",
 ]
@@ -210,6 +212,109 @@ class Environment(_Section):
     g: float = quantity(9.81, "m/s^2", "given", "standard gravity", ge=0)
 
 
+class Forwarder(_Section):
+    """The carrier machine: a loaded mid-size forwarder on two tandem bogies (8 wheels).
+
+    Used only to make synthetic lower-frame motion (:mod:`activecab.excitation.machine`).
+    The thesis gives none of these (its excitation was measured by Skogforsk); all are
+    estimates for a ~20 t loaded eight-wheel forwarder. x is backward from the machine's
+    centre of gravity, y to the right; the chassis is one rigid body (the articulation
+    joint is ignored) resting on four balanced bogie beams through the tyres.
+    """
+
+    mass: float = quantity(20000.0, "kg", "estimate", "typical mid-size forwarder, loaded "
+                           "(~13 t machine + ~7 t logs); bogies included", gt=0)
+    I_xx: float = quantity(25000.0, "kg m^2", "estimate", "roll about the CG: box 2.7 m "
+                           "wide, 2.5 m tall, 20 t, load stacked high", gt=0)
+    I_yy: float = quantity(140000.0, "kg m^2", "estimate", "pitch about the CG: box 9 m "
+                           "long, 2.5 m tall, 20 t", gt=0)
+    front_bogie_x: float = quantity(-2.9, "m", "estimate", "front bogie pivot, x from the "
+                                    "CG (forward is negative); 4.8 m between bogies, 60 % "
+                                    "of the loaded weight on the rear bogie", lt=0)
+    rear_bogie_x: float = quantity(1.9, "m", "estimate", "rear bogie pivot, x from the CG",
+                                   gt=0)
+    track_width: float = quantity(2.3, "m", "estimate", "between the left and right wheel "
+                                  "centre planes; 2.9 m machine width on 710 mm tyres",
+                                  gt=0)
+    bogie_half_length: float = quantity(0.75, "m", "estimate", "pivot to each wheel axle "
+                                        "(1.5 m wheel spacing in a bogie)", gt=0)
+    bogie_inertia: float = quantity(600.0, "kg m^2", "estimate", "one bogie beam with its "
+                                    "two wheels about its pivot (2 x 400 kg at 0.75 m "
+                                    "plus the beam)", gt=0)
+    tyre_stiffness: float = quantity(1.0e6, "N/m", "estimate", "radial, 710/45-26.5 "
+                                     "forestry tyre at working pressure; static deflection "
+                                     "~25 mm", gt=0)
+    tyre_damping: float = quantity(6.0e3, "N s/m", "estimate", "radial, gives ~6 % "
+                                   "damping of the chassis heave mode", ge=0)
+    contact_length: float = quantity(0.45, "m", "estimate", "tyre footprint length: the "
+                                     "window of the enveloping filter, ~2 sqrt(2 R delta) "
+                                     "with R = 0.66 m", gt=0)
+    cabin_x: float = quantity(-2.4, "m", "estimate", "the cabin suspension's lower frame "
+                              "on the front frame, behind the front bogie pivot")
+    cabin_y: float = quantity(0.0, "m", "estimate", "lower frame on the centre line")
+    speed: float = quantity(1.0, "m/s", "estimate", "typical terrain driving speed of a "
+                            "loaded forwarder", gt=0, le=10.0)
+
+
+class Terrain(_Section):
+    """Synthetic terrain: two parallel wheel tracks with random roughness and obstacles.
+
+    Roughness follows the ISO 8608 displacement PSD Gd(n) = Gd(n0) (n / n0)^-w, n0 = 0.1
+    cycles/m, between ``n_min`` and ``n_max``. ``roughness_class`` names an ISO class "A" to
+    "H" (its geometric-mean Gd(n0)) or ``"forest"`` (``forest_gd_n0``); ``gd_n0 > 0``
+    overrides either. See :mod:`activecab.excitation.terrain`.
+    """
+
+    roughness_class: Literal["A", "B", "C", "D", "E", "F", "G", "H", "forest"] = quantity(
+        "forest", "1", "estimate", "forwarders drive off-road: forest track")
+    gd_n0: float = quantity(0.0, "m^3", "estimate", "explicit Gd(n0); 0 means: from "
+                            "roughness_class", ge=0)
+    forest_gd_n0: float = quantity(16384.0e-6, "m^3", "estimate", "forest track: ISO 8608 "
+                                   "class F (geometric mean); forest terrain is rougher "
+                                   "than class E roads, its discrete stones and stumps "
+                                   "come on top", gt=0)
+    waviness: float = quantity(2.0, "1", "given", "ISO 8608 simplified spectrum, w = 2",
+                               gt=0, le=5.0)
+    n_min: float = quantity(0.01, "cycles/m", "estimate", "longest wavelength 100 m", gt=0)
+    n_max: float = quantity(10.0, "cycles/m", "estimate", "shortest wavelength 0.1 m, far "
+                            "below the tyre footprint", gt=0)
+    coherence_decay: float = quantity(1.0, "1", "estimate", "rho of the left-right "
+                                      "coherence gamma(n) = exp(-rho n B), B the track "
+                                      "width", ge=0)
+    stone_density: float = quantity(0.08, "1/m", "estimate", "stones per metre of each "
+                                    "wheel track, rocky forest floor", ge=0)
+    stone_height_min: float = quantity(0.03, "m", "estimate", "stone height, uniform "
+                                       "between min and max", ge=0)
+    stone_height_max: float = quantity(0.12, "m", "estimate", "stone height", ge=0)
+    stone_length_min: float = quantity(0.2, "m", "estimate", "stone base length along "
+                                       "the track, uniform between min and max", gt=0)
+    stone_length_max: float = quantity(0.6, "m", "estimate", "stone base length", gt=0)
+    stump_density: float = quantity(0.02, "1/m", "estimate", "stumps per metre of each "
+                                    "wheel track (drivers avoid most)", ge=0)
+    stump_height_min: float = quantity(0.05, "m", "estimate", "stump height above the "
+                                       "ground, uniform between min and max", ge=0)
+    stump_height_max: float = quantity(0.20, "m", "estimate", "stump height", ge=0)
+    stump_length_min: float = quantity(0.3, "m", "estimate", "stump diameter along the "
+                                       "track, uniform between min and max", gt=0)
+    stump_length_max: float = quantity(0.6, "m", "estimate", "stump diameter", gt=0)
+
+    @model_validator(mode="after")
+    def _ranges(self) -> Terrain:
+        from activecab.errors import InputError
+
+        if self.n_max <= self.n_min:
+            raise InputError("terrain.n_max", self.n_max, "must exceed terrain.n_min = "
+                             f"{self.n_min:g} cycles/m")
+        for kind in ("stone", "stump"):
+            for what, unit in (("height", "m"), ("length", "m")):
+                lo = getattr(self, f"{kind}_{what}_min")
+                hi = getattr(self, f"{kind}_{what}_max")
+                if hi < lo:
+                    raise InputError(f"terrain.{kind}_{what}_max", hi, "must be >= "
+                                     f"terrain.{kind}_{what}_min = {lo:g} {unit}")
+        return self
+
+
 class ParameterSet(BaseModel):
     """A complete, validated parameter set.
 
@@ -230,6 +335,8 @@ class ParameterSet(BaseModel):
     hydraulics: Hydraulics = Hydraulics()
     control: Control = Control()
     environment: Environment = Environment()
+    forwarder: Forwarder = Forwarder()
+    terrain: Terrain = Terrain()
     # dotted key -> file, for every value a user file overrode (see params.provenance)
     _overrides: dict[str, str] = PrivateAttr(default_factory=dict)
 
