@@ -13,7 +13,7 @@ import numpy as np
 
 from activecab.params.schema import ParameterSet
 
-__all__ = ["Mech", "mechanics_array", "Cyl", "cylinder_array"]
+__all__ = ["Mech", "mechanics_array", "Cyl", "cylinder_array", "Fwd", "forwarder_array"]
 
 
 class Mech(IntEnum):
@@ -77,4 +77,51 @@ def cylinder_array(params: ParameterSet) -> np.ndarray:
     p[Cyl.STROKE] = params.geometry.stroke
     p[Cyl.DEAD_A], p[Cyl.DEAD_B] = h.dead_length_A, h.dead_length_B
     p[Cyl.FRICTION], p[Cyl.P_FLOOR] = h.viscous_friction, h.p_floor
+    return p
+
+
+class Fwd(IntEnum):
+    """Indices of the forwarder chassis model's parameters (synthetic excitation).
+
+    Wheels 0-7: bogies front-left, front-right, rear-left, rear-right (bogie = wheel // 2),
+    each bogie's front wheel first (even index), its rear wheel second.
+    """
+
+    MASS = 0            # machine mass, bogies included (kg)
+    I_XX = 1            # roll inertia about the CG (kg m^2)
+    I_YY = 2            # pitch inertia about the CG (kg m^2)
+    J_BOGIE = 3         # bogie beam inertia about its pivot (kg m^2)
+    K_TYRE = 4          # radial tyre stiffness (N/m)
+    C_TYRE = 5          # radial tyre damping (N s/m)
+    HALF = 6            # bogie half length, pivot to axle (m)
+    G = 7               # gravity (m/s^2)
+    PIVOT_X = 8         # x of each wheel's bogie pivot from the CG (m): PIVOT_X + wheel
+    WHEEL_Y = 16        # y of each wheel (m): WHEEL_Y + wheel
+    DEFLECT0 = 24       # static tyre deflection of each wheel (m): DEFLECT0 + wheel
+    SIZE = 32
+
+
+def forwarder_array(params: ParameterSet) -> np.ndarray:
+    """Flat float64 array of the forwarder model's parameters, indexed by :class:`Fwd`.
+
+    The static tyre deflections follow from the statics of the rigid chassis on two
+    balanced bogie axles: the front bogies carry m g x_r / (x_r - x_f), the rear ones
+    m g (-x_f) / (x_r - x_f), shared equally by the left and right bogie and its two wheels.
+    """
+    f = params.forwarder
+    g = params.environment.g
+    p = np.zeros(Fwd.SIZE)
+    p[Fwd.MASS], p[Fwd.I_XX], p[Fwd.I_YY] = f.mass, f.I_xx, f.I_yy
+    p[Fwd.J_BOGIE], p[Fwd.K_TYRE], p[Fwd.C_TYRE] = f.bogie_inertia, f.tyre_stiffness, \
+        f.tyre_damping
+    p[Fwd.HALF], p[Fwd.G] = f.bogie_half_length, g
+    span = f.rear_bogie_x - f.front_bogie_x
+    load = (f.mass * g * f.rear_bogie_x / span / 4.0,
+            f.mass * g * -f.front_bogie_x / span / 4.0)
+    for w in range(8):
+        bogie = w // 2
+        rear = bogie >= 2
+        p[Fwd.PIVOT_X + w] = f.rear_bogie_x if rear else f.front_bogie_x
+        p[Fwd.WHEEL_Y + w] = (0.5 if bogie % 2 else -0.5) * f.track_width
+        p[Fwd.DEFLECT0 + w] = load[rear] / f.tyre_stiffness
     return p
