@@ -1,0 +1,149 @@
+"""The forwarder chassis model: statics, rigid following, natural frequency, scenario."""
+
+import numpy as np
+import pytest
+
+from activecab.errors import InputError
+from activecab.excitation import build
+from activecab.excitation.machine import (Chassis, footprint_filter, respond, wheel_forces,
+                                          wheel_x)
+from activecab.params import default, from_mapping
+from activecab.params.flat import Fwd, forwarder_array
+
+P = default("cabin")
+F = P.forwarder
+G = P.environment.g
+
+
+def _sine_inputs(amplitude, freq, duration, dt, wheels):
+    """Ground A (1 - cos 2 pi f t) / 2 under the given wheels: starts at rest, no transient."""
+    t = np.arange(2 * int(round(duration / dt)) + 1) * dt / 2
+    u = np.zeros((8, t.size))
+    ud = np.zeros((8, t.size))
+    w = 2 * np.pi * freq
+    for i in wheels:
+        u[i] = amplitude * (1 - np.cos(w * t)) / 2
+        ud[i] = amplitude * w * np.sin(w * t) / 2
+    return u, ud
+
+
+def _amplitude(t, x, freq):
+    """Least-squares amplitude of the -cos(2 pi f t) / 2 component of x, scaled by 2."""
+    basis = np.column_stack([np.ones_like(t), np.sin(2 * np.pi * freq * t),
+                             np.cos(2 * np.pi * freq * t)])
+    return -2 * np.linalg.lstsq(basis, x, rcond=None)[0][2]
+
+
+def test_static_equilibrium_on_level_ground():
+    """At rest on level ground nothing moves; wheel loads follow the lever rule."""
+    p = forwarder_array(P)
+    f = np.empty(8)
+    assert wheel_forces(np.zeros(14), np.zeros(8), np.zeros(8), p, f) == 8
+    span = F.rear_bogie_x - F.front_bogie_x
+    front = F.mass * G * F.rear_bogie_x / span / 4
+    rear = F.mass * G * -F.front_bogie_x / span / 4
+    np.testing.assert_allclose(f, [front] * 4 + [rear] * 4, rtol=1e-12)
+    assert f.sum() == pytest.approx(F.mass * G, rel=1e-12)
+    u = np.zeros((8, 2001))
+    r = respond(P, u, u, 0.001)
+    assert np.max(np.abs(r.states)) < 1e-12
+    assert r.liftoff_fraction == 0.0
+
+
+def test_uniform_slow_heave_is_followed_rigidly():
+    """All wheels on the same 0.05 Hz sine: the chassis heaves with it, does not tilt."""
+    freq, amp = 0.05, 0.01
+    u, ud = _sine_inputs(amp, freq, 40.0, 0.002, range(8))
+    r = respond(P, u, ud, 0.002)
+    assert _amplitude(r.t, r.states[:, Chassis.Z], freq) == pytest.approx(amp, rel=2e-3)
+    assert np.max(np.abs(r.states[:, Chassis.PHI])) < 1e-12
+    # pitch only from the inertia of the heave, the stiffness centre being off the CG
+    assert np.max(np.abs(r.states[:, Chassis.THETA])) < 1e-5
+
+
+def test_single_wheel_slow_sine_matches_quasi_static_solution():
+    """One wheel (front-left bogie, front wheel) on a slow sine: rigid following.
+
+    Quasi-statically the balanced bogie puts half the wheel's rise on its pivot and turns
+    by A / (2 b); the chassis takes the least-squares plane through the four pivot rises
+    (equal pivot stiffnesses 2 k_t), z + y phi - x theta.
+    """
+    freq, amp = 0.05, 0.01
+    u, ud = _sine_inputs(amp, freq, 40.0, 0.002, [0])
+    r = respond(P, u, ud, 0.002)
+    x = np.array([F.front_bogie_x] * 2 + [F.rear_bogie_x] * 2)
+    y = np.array([-1, 1, -1, 1]) * F.track_width / 2
+    design = np.column_stack([np.ones(4), y, -x])
+    expected = np.linalg.lstsq(design, [amp / 2, 0, 0, 0], rcond=None)[0]
+    got = [_amplitude(r.t, r.states[:, j], freq) for j in (Chassis.Z, Chassis.PHI,
+                                                            Chassis.THETA)]
+    np.testing.assert_allclose(got, expected, rtol=5e-3)
+    assert _amplitude(r.t, r.states[:, Chassis.BETA1], freq) == pytest.approx(
+        amp / (2 * F.bogie_half_length), rel=5e-3)
+    assert expected[1] < 0  # the left side rises: negative roll
+
+
+def test_heave_natural_frequency():
+    """Free heave after a small step of all wheels rings at sqrt(8 k / m) (damped).
+
+    With the bogies symmetric about the CG heave decouples from pitch.
+    """
+    sym = from_mapping({"forwarder": {"front_bogie_x": -2.4, "rear_bogie_x": 2.4}})
+    dt = 0.001
+    n = 4000
+    u = np.full((8, 2 * n + 1), 0.005)
+    r = respond(sym, u, np.zeros_like(u), dt)
+    assert np.max(np.abs(r.states[:, Chassis.THETA])) < 1e-12
+    z = r.states[:, Chassis.Z] - 0.005
+    crossings = np.flatnonzero(np.diff(np.sign(z)) > 0)
+    period = np.mean(np.diff(r.t[crossings]))
+    wn = np.sqrt(8 * F.tyre_stiffness / F.mass)
+    zeta = 8 * F.tyre_damping / (2 * np.sqrt(8 * F.tyre_stiffness * F.mass))
+    assert 2 * np.pi / period == pytest.approx(wn * np.sqrt(1 - zeta**2), rel=5e-3)
+
+
+def test_footprint_filter_is_a_moving_average():
+    ds, length = 0.01, 0.45
+    s = np.arange(0, 50, ds)
+    wavelength = 2.0
+    h = np.sin(2 * np.pi * s / wavelength)
+    out = footprint_filter(h, ds, length)
+    m = int(round(length / ds))
+    gain = np.sinc(m * ds / wavelength) / np.sinc(ds / wavelength)  # discrete average
+    inner = slice(100, -100)
+    assert np.max(np.abs(out[inner] - gain * h[inner])) < 5e-3
+    # a wavelength equal to the footprint is removed
+    h2 = np.sin(2 * np.pi * s / length)
+    assert np.max(np.abs(footprint_filter(h2, ds, length)[inner])) < 5e-3
+
+
+def test_default_scenario_magnitudes_seeds_and_labels():
+    """The default forest drive: realistic magnitudes, labelled, deterministic per seed."""
+    a = build(seed=4, duration=60.0)
+    b = build(seed=4, duration=60.0)
+    c = build(seed=5, duration=60.0)
+    assert np.array_equal(a.position, b.position)
+    assert np.array_equal(a.acceleration, b.acceleration)
+    assert not np.allclose(a.position, c.position)
+    assert a.label == "synthetic forwarder 20 t forest track 1 m/s seed 4"
+    for key, value in (("kind", "synthetic"), ("seed", 4), ("speed_m_s", 1.0),
+                       ("duration_s", 60.0), ("terrain_class", "forest")):
+        assert a.meta[key] == value
+    rms_acc = np.std(a.acceleration[:, 0])
+    assert 0.5 < rms_acc < 3.0
+    peak_deg = np.degrees(np.max(np.abs(a.position[:, 1:]), axis=0))
+    assert np.all((peak_deg > 0.5) & (peak_deg < 10.0))
+    # the motion's derivatives are consistent
+    np.testing.assert_allclose(np.gradient(a.position[:, 1], a.dt)[1:-1],
+                               a.velocity[1:-1, 1], atol=2e-3 * np.max(np.abs(a.velocity[:, 1])))
+    assert a.t[1] - a.t[0] == pytest.approx(0.001)
+
+
+def test_wheel_geometry_and_bad_inputs():
+    xw = wheel_x(P)
+    assert xw[0] == pytest.approx(F.front_bogie_x - F.bogie_half_length)
+    assert xw[7] == pytest.approx(F.rear_bogie_x + F.bogie_half_length)
+    with pytest.raises(InputError, match="u_half"):
+        respond(P, np.zeros((4, 11)), np.zeros((4, 11)), 0.001)
+    with pytest.raises(InputError, match="speed"):
+        build(speed=-1.0)
