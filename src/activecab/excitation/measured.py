@@ -38,7 +38,7 @@ the column and line, the value and what is allowed):
 
 Intervals that vary by more than :data:`UNIFORM_TOL` (relative) of the median, but make no
 gap, are taken as jitter: the file is first put on a uniform grid at its median rate by
-linear interpolation (``meta["uniformised"]``).
+linear interpolation at its mean rate (``meta["uniformised"]``).
 
 Integration and drift removal
 -----------------------------
@@ -201,7 +201,8 @@ def _derivatives(x: np.ndarray, dt: float, gain: np.ndarray) -> np.ndarray:
 
     Before the even extension a quadratic r(t) with the end slopes of x is taken out, so
     the extension is continuously differentiable and the spectral derivatives show no
-    Gibbs ripple at the ends; r, r', r'' are added back.
+    Gibbs ripple at the ends; r, r', r'' are added back unfiltered, so ``gain`` must pass
+    the low frequencies (a low-pass, or ones), not a high-pass.
     """
     n = x.size
     t = np.arange(n) * dt
@@ -256,15 +257,15 @@ def integrate_spectral(x: np.ndarray, fs: float, order_in: int, highpass_hz: flo
         high[1:] = 1.0 / (1.0 + (highpass_hz / f[1:]) ** 4)
     gain = low * high
     if order_in == 0:
-        return _derivatives(x, dt, gain)
+        return _derivatives(x, dt, low)
     t = np.arange(n) * dt
     x0 = x - np.mean(x)
     first = cumulative_trapezoid(x0, dx=dt, initial=0.0)
     if order_in == 1:
         c = np.polyfit(t, first, 1)
         pos = first - np.polyval(c, t)
-        rate = x0 - c[0]
-        out = _derivatives(rate, dt, gain)
+        rate = _filtered(x0 - c[0], gain)
+        out = _derivatives(rate, dt, np.ones_like(f))
         return np.vstack([_filtered(pos, gain), out[0], out[1]])
     if order_in != 2:
         raise ValueError(f"order_in must be 0, 1 or 2, not {order_in!r}")
@@ -325,7 +326,7 @@ def load_csv(path: str | Path, rate_hz: float | None = None,
     if bad.size:
         i = bad[0] + 1
         raise InputError(f"{path}: column {tcol!r} line {lines[i]}", float(t[i]),
-                         f"time must increase strictly (previous line: {t[i - 1]!r})")
+                         f"time must increase strictly (previous line: {float(t[i - 1])!r})")
     dt = float(np.median(dts))
     fs_file = 1.0 / dt
     if not MIN_RATE_HZ <= fs_file <= MAX_RATE_HZ:
@@ -336,7 +337,7 @@ def load_csv(path: str | Path, rate_hz: float | None = None,
     if gaps.size:
         i = gaps[0] + 1
         raise InputError(f"{path}: column {tcol!r} line {lines[i]}", float(t[i]),
-                         f"a gap of {dts[i - 1]:.6g} s after {t[i - 1]!r} s; intervals "
+                         f"a gap of {dts[i - 1]:.6g} s after {float(t[i - 1])!r} s; intervals "
                          f"must not exceed {GAP_FACTOR:g} x the median {dt:.6g} s "
                          f"(missing samples are not invented)")
     duration = float(t[-1] - t[0])
@@ -355,6 +356,9 @@ def load_csv(path: str | Path, rate_hz: float | None = None,
                              float(values[i]), f"|value| <= {limit:g} {unit}; larger is a "
                              f"unit mistake or a sensor fault")
     uniformised = bool(np.any(np.abs(dts - dt) > UNIFORM_TOL * dt))
+    if uniformised:  # the mean interval: the grid spans the file exactly
+        dt = duration / (t.size - 1)
+        fs_file = 1.0 / dt
     n_uniform = int(round(duration / dt)) + 1
     grid = t[0] + np.arange(n_uniform) * dt
     grid = grid[grid <= t[-1] + 1e-9 * dt]
