@@ -65,8 +65,9 @@ def test_single_wheel_slow_sine_matches_quasi_static_solution():
     """One wheel (front-left bogie, front wheel) on a slow sine: rigid following.
 
     Quasi-statically the balanced bogie puts half the wheel's rise on its pivot and turns
-    by A / (2 b); the chassis takes the least-squares plane through the four pivot rises
-    (equal pivot stiffnesses 2 k_t), z + y phi - x theta.
+    by A / (2 b); the chassis (z, phi, theta) solves the stiffness equations of the four
+    pivots (each 2 k_t, rise z + y phi - x theta), gravity's tipping stiffness m g h
+    taken off roll and pitch: (2 k A^T A - m g h diag(0, 1, 1)) q = 2 k A^T d.
     """
     freq, amp = 0.05, 0.01
     u, ud = _sine_inputs(amp, freq, 40.0, 0.002, [0])
@@ -74,7 +75,9 @@ def test_single_wheel_slow_sine_matches_quasi_static_solution():
     x = np.array([F.front_bogie_x] * 2 + [F.rear_bogie_x] * 2)
     y = np.array([-1, 1, -1, 1]) * F.track_width / 2
     design = np.column_stack([np.ones(4), y, -x])
-    expected = np.linalg.lstsq(design, [amp / 2, 0, 0, 0], rcond=None)[0]
+    k2 = 2 * F.tyre_stiffness
+    stiffness = k2 * design.T @ design - F.mass * G * F.cg_height * np.diag([0, 1, 1])
+    expected = np.linalg.solve(stiffness, k2 * design.T @ [amp / 2, 0, 0, 0])
     got = [_amplitude(r.t, r.states[:, j], freq) for j in (Chassis.Z, Chassis.PHI,
                                                             Chassis.THETA)]
     np.testing.assert_allclose(got, expected, rtol=5e-3)
@@ -147,3 +150,30 @@ def test_wheel_geometry_and_bad_inputs():
         respond(P, np.zeros((4, 11)), np.zeros((4, 11)), 0.001)
     with pytest.raises(InputError, match="speed"):
         build(speed=-1.0)
+
+
+def test_roll_natural_frequency_about_the_ground_axis():
+    """Free roll after the left wheels rise and the right ones sink by d.
+
+    Rolling about the ground axis, omega^2 = (8 k (B/2)^2 - m g h) / (I_xx + m h^2), the
+    gravity term tipping; damped by zeta = 8 c (B/2)^2 / (2 sqrt(K I)).
+    """
+    sym = from_mapping({"forwarder": {"front_bogie_x": -2.4, "rear_bogie_x": 2.4}})
+    f = sym.forwarder
+    dt, n, d = 0.001, 5000, 0.004
+    u = np.zeros((8, 2 * n + 1))
+    u[[0, 1, 4, 5]] = d    # left wheels (bogies 0 and 2)
+    u[[2, 3, 6, 7]] = -d
+    r = respond(sym, u, np.zeros_like(u), dt)
+    assert np.max(np.abs(r.states[:, Chassis.Z])) < 1e-12
+    k_roll = 8 * f.tyre_stiffness * (f.track_width / 2) ** 2 - f.mass * G * f.cg_height
+    inertia = f.I_xx + f.mass * f.cg_height**2
+    zeta = 8 * f.tyre_damping * (f.track_width / 2) ** 2 / (2 * np.sqrt(k_roll * inertia))
+    phi = r.states[:, Chassis.PHI]
+    static = -8 * f.tyre_stiffness * (f.track_width / 2) * d / k_roll
+    crossings = np.flatnonzero(np.diff(np.sign(phi - static)) > 0)
+    period = np.mean(np.diff(r.t[crossings]))
+    expected = np.sqrt(k_roll / inertia) * np.sqrt(1 - zeta**2)
+    assert 2 * np.pi / period == pytest.approx(expected, rel=5e-3)
+    settled = phi[crossings[-4]:crossings[-1]].mean()  # three whole periods
+    assert settled == pytest.approx(static, rel=0.01)

@@ -8,8 +8,12 @@ at constant speed over :class:`~activecab.excitation.terrain.TrackProfiles`.
 Model (seven degrees of freedom, small angles):
 
 - The chassis is one rigid body, bogies' mass included, with heave z of its centre of
-  gravity, roll phi (lifts the right side) and pitch theta (lifts the front), inertias
-  I_xx, I_yy about the CG. The articulation joint of a real forwarder (and its frame
+  gravity, roll phi (lifts the right side) and pitch theta (lifts the front). The tyres
+  are taken as rigid sideways and fore-aft, so roll and pitch turn about axes in the ground
+  plane under the CG, h = ``cg_height`` below it: the inertias are I_xx + m h^2 and
+  I_yy + m h^2 and gravity adds the tipping moments m g h phi and m g h theta (h = 0: free
+  rotation about the CG). This puts the roll and pitch modes near 2 and 2.6 Hz, where the
+  thesis aims its attenuation (1-3 Hz), instead of 3.3 and 3 Hz about the CG. The articulation joint of a real forwarder (and its frame
   steering) is ignored: front and rear frames are taken as one rigid body driving straight.
   Surge, sway and yaw are not modelled (the lower-frame motion carries heave, roll and
   pitch only).
@@ -27,8 +31,8 @@ Model (seven degrees of freedom, small angles):
 - Equations of motion (Lagrange with the small-angle kinematics above):
 
       m z''          = sum F_w - m g
-      I_xx phi''     = sum y_w F_w
-      I_yy theta''   = sum -x_i F_w
+      (I_xx + m h^2) phi''     = sum y_w F_w + m g h phi
+      (I_yy + m h^2) theta''   = sum -x_i F_w + m g h theta
       J_b beta_i''   = b (F_front(i) - F_rear(i))
 
 - Wheel enveloping: u_w is the ground under the tyre averaged over its contact length (a
@@ -141,8 +145,8 @@ def chassis_rhs(y, u, ud, p, f, dy):
     for j in range(7):
         dy[j] = y[7 + j]
     dy[Chassis.Z_DOT] = fz / p[Fwd.MASS] - p[Fwd.G]
-    dy[Chassis.PHI_DOT] = mx / p[Fwd.I_XX]
-    dy[Chassis.THETA_DOT] = my / p[Fwd.I_YY]
+    dy[Chassis.PHI_DOT] = (mx + p[Fwd.TIP] * y[Chassis.PHI]) / p[Fwd.I_XX]
+    dy[Chassis.THETA_DOT] = (my + p[Fwd.TIP] * y[Chassis.THETA]) / p[Fwd.I_YY]
     for i in range(4):
         dy[Chassis.BETA1_DOT + i] = half * (f[2 * i] - f[2 * i + 1]) / p[Fwd.J_BOGIE]
     return contact

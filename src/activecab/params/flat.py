@@ -88,8 +88,8 @@ class Fwd(IntEnum):
     """
 
     MASS = 0            # machine mass, bogies included (kg)
-    I_XX = 1            # roll inertia about the CG (kg m^2)
-    I_YY = 2            # pitch inertia about the CG (kg m^2)
+    I_XX = 1            # roll inertia about the ground-level axis, I_xx + m h^2 (kg m^2)
+    I_YY = 2            # pitch inertia about the ground-level axis, I_yy + m h^2 (kg m^2)
     J_BOGIE = 3         # bogie beam inertia about its pivot (kg m^2)
     K_TYRE = 4          # radial tyre stiffness (N/m)
     C_TYRE = 5          # radial tyre damping (N s/m)
@@ -98,20 +98,28 @@ class Fwd(IntEnum):
     PIVOT_X = 8         # x of each wheel's bogie pivot from the CG (m): PIVOT_X + wheel
     WHEEL_Y = 16        # y of each wheel (m): WHEEL_Y + wheel
     DEFLECT0 = 24       # static tyre deflection of each wheel (m): DEFLECT0 + wheel
-    SIZE = 32
+    TIP = 32            # gravity's tipping stiffness m g h about the ground axes (N m/rad)
+    SIZE = 33
 
 
 def forwarder_array(params: ParameterSet) -> np.ndarray:
     """Flat float64 array of the forwarder model's parameters, indexed by :class:`Fwd`.
 
-    The static tyre deflections follow from the statics of the rigid chassis on two
+    Roll and pitch turn about axes in the ground plane under the CG (the tyres do not
+    slip sideways or fore-aft), so the inertias gain m h^2 (parallel axes) and gravity a
+    tipping stiffness m g h; with ``cg_height = 0`` they turn about the CG. The static
+    tyre deflections follow from the statics of the rigid chassis on two
     balanced bogie axles: the front bogies carry m g x_r / (x_r - x_f), the rear ones
     m g (-x_f) / (x_r - x_f), shared equally by the left and right bogie and its two wheels.
     """
     f = params.forwarder
     g = params.environment.g
     p = np.zeros(Fwd.SIZE)
-    p[Fwd.MASS], p[Fwd.I_XX], p[Fwd.I_YY] = f.mass, f.I_xx, f.I_yy
+    h = f.cg_height
+    p[Fwd.MASS] = f.mass
+    p[Fwd.I_XX] = f.I_xx + f.mass * h**2
+    p[Fwd.I_YY] = f.I_yy + f.mass * h**2
+    p[Fwd.TIP] = f.mass * g * h
     p[Fwd.J_BOGIE], p[Fwd.K_TYRE], p[Fwd.C_TYRE] = f.bogie_inertia, f.tyre_stiffness, \
         f.tyre_damping
     p[Fwd.HALF], p[Fwd.G] = f.bogie_half_length, g

@@ -228,6 +228,9 @@ class Forwarder(_Section):
                            "wide, 2.5 m tall, 20 t, load stacked high", gt=0)
     I_yy: float = quantity(140000.0, "kg m^2", "estimate", "pitch about the CG: box 9 m "
                            "long, 2.5 m tall, 20 t", gt=0)
+    cg_height: float = quantity(1.5, "m", "estimate", "CG above the ground, loaded: roll "
+                                "and pitch turn about the ground plane (tyres taken rigid "
+                                "sideways and fore-aft); 0 turns them about the CG", ge=0)
     front_bogie_x: float = quantity(-2.9, "m", "estimate", "front bogie pivot, x from the "
                                     "CG (forward is negative); 4.8 m between bogies, 60 % "
                                     "of the loaded weight on the rear bogie", lt=0)
