@@ -177,3 +177,18 @@ def test_roll_natural_frequency_about_the_ground_axis():
     assert 2 * np.pi / period == pytest.approx(expected, rel=5e-3)
     settled = phi[crossings[-4]:crossings[-1]].mean()  # three whole periods
     assert settled == pytest.approx(static, rel=0.01)
+
+
+def test_parameters_overridable_from_toml(tmp_path):
+    """[forwarder] and [terrain] tables override the estimates; the run says so."""
+    from activecab.params import load, provenance
+
+    f = tmp_path / "machine.toml"
+    f.write_text('[forwarder]\nmass = 16000.0\nspeed = 1.5\n\n[terrain]\n'
+                 'roughness_class = "E"\nstump_density = 0.0\n')
+    p = load(f)
+    assert provenance(p)["forwarder.mass"] == str(f)
+    m = build(p, seed=1, duration=5.0, settle=2.0)
+    assert m.label == "synthetic forwarder 16 t class E track 1.5 m/s seed 1"
+    assert m.meta["speed_m_s"] == 1.5 and m.meta["stumps"] == 0
+    assert m.meta["params"] == "machine"

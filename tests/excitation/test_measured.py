@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from activecab.errors import InputError
 from activecab.excitation import build
@@ -187,3 +189,18 @@ def test_refuses_too_slow_sampling(tmp_path):
     _, rows = _good_rows(t)
     with pytest.raises(InputError, match="= '10 Hz': a sampling rate between 20"):
         load_csv(_write(tmp_path / "slow.csv", DEFAULT_HEADER, rows))
+
+
+@settings(max_examples=12)
+@given(f=st.floats(0.5, 8.0), phase=st.floats(0.0, 6.283), rate=st.sampled_from([50.0,
+                                                                                  100.0]))
+def test_round_trip_property(tmp_path_factory, f, phase, rate):
+    """Any roll sine in the comfort band comes back within 1 % after integration."""
+    t = np.arange(0, 30, 1 / rate)
+    spec = (0.01, f, phase)
+    rows = np.column_stack([t, _sine(HEAVE, t, 2), _sine(spec, t, 1), _sine(PITCH, t, 1)])
+    path = tmp_path_factory.mktemp("prop") / "p.csv"
+    m = load_csv(_write(path, DEFAULT_HEADER, rows))
+    inner = (m.t > 8) & (m.t < m.t[-1] - 8)
+    ref = _sine(spec, m.t)
+    assert np.max(np.abs(m.position[inner, 1] - ref[inner])) < 0.01 * spec[0]

@@ -383,7 +383,7 @@ def forwarder_motion(params: ParameterSet, profiles: TrackProfiles, speed: float
                  "liftoff_fraction": r.liftoff_fraction,
                  "model": "rigid chassis on 4 balanced tandem bogies, 8 tyres with "
                           "footprint enveloping, RK4; articulation ignored"})
-    name = meta.get("terrain_class", "terrain")
+    name = meta.get("terrain_name", "terrain")
     return LowerFrameMotion(t, pos, vel, acc,
                             label=f"synthetic forwarder {f.mass / 1000:g} t {name} track "
                                   f"{speed:g} m/s seed {seed}", meta=meta)

@@ -45,7 +45,7 @@ Integration and drift removal
 Integrating measured acceleration and rates drifts: the unknown initial velocity and a
 sensor bias integrate to a ramp (angle) or a parabola (heave), sensor noise to a random
 walk. As the thesis integrates them (6.2; the method is not printed), we remove the mean,
-integrate by the trapezoidal rule, subtract the least-squares polynomial the unknown
+integrate exactly on the cubic spline through the samples, subtract the least-squares polynomial the unknown
 initial values and the bias leave (linear after one integration, quadratic after two; the
 same polynomial's derivatives from the velocity and acceleration, so the three stay
 consistent), and apply to every output the zero-phase high-pass
@@ -76,7 +76,6 @@ import io
 from pathlib import Path
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline
 
 from activecab.errors import InputError
@@ -241,7 +240,9 @@ def integrate_spectral(x: np.ndarray, fs: float, order_in: int, highpass_hz: flo
 
     Notes
     -----
-    Integration is by the trapezoidal rule from zero, after removing the mean; then the
+    Integration is exact on the cubic spline through the samples (not-a-knot ends; error
+    O((2 pi f dt)^4): 3e-4 of the amplitude at a tenth of the sampling rate, where the
+    trapezoidal rule is 3 % low), from zero, after removing the mean; then the
     least-squares polynomial the unknown initial values and a sensor bias leave (linear
     for one integration, quadratic for two) is subtracted from every output consistently,
     and H is applied to each output on its even extension. Derivatives of a position (or
@@ -260,7 +261,8 @@ def integrate_spectral(x: np.ndarray, fs: float, order_in: int, highpass_hz: flo
         return _derivatives(x, dt, low)
     t = np.arange(n) * dt
     x0 = x - np.mean(x)
-    first = cumulative_trapezoid(x0, dx=dt, initial=0.0)
+    spline = CubicSpline(t, x0)
+    first = spline.antiderivative(1)(t)
     if order_in == 1:
         c = np.polyfit(t, first, 1)
         pos = first - np.polyval(c, t)
@@ -269,7 +271,7 @@ def integrate_spectral(x: np.ndarray, fs: float, order_in: int, highpass_hz: flo
         return np.vstack([_filtered(pos, gain), out[0], out[1]])
     if order_in != 2:
         raise ValueError(f"order_in must be 0, 1 or 2, not {order_in!r}")
-    second = cumulative_trapezoid(first, dx=dt, initial=0.0)
+    second = spline.antiderivative(2)(t)
     c = np.polyfit(t, second, 2)
     pos = second - np.polyval(c, t)
     vel = first - np.polyval(np.polyder(c), t)
