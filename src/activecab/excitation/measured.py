@@ -37,8 +37,9 @@ the column and line, the value and what is allowed):
 - long enough: at least :data:`MIN_SAMPLES` samples and ``max(10 s, 2 / highpass_hz)``.
 
 Intervals that vary by more than :data:`UNIFORM_TOL` (relative) of the median, but make no
-gap, are taken as jitter: the file is first put on a uniform grid at its median rate by
-linear interpolation at its mean rate (``meta["uniformised"]``).
+gap, are taken as jitter: the file is first put on a uniform grid at its mean rate by
+linear interpolation (``meta["uniformised"]``). Within the tolerance the samples are taken
+as uniform at the mean rate.
 
 Integration and drift removal
 -----------------------------
@@ -358,18 +359,15 @@ def load_csv(path: str | Path, rate_hz: float | None = None,
                              float(values[i]), f"|value| <= {limit:g} {unit}; larger is a "
                              f"unit mistake or a sensor fault")
     uniformised = bool(np.any(np.abs(dts - dt) > UNIFORM_TOL * dt))
-    if uniformised:  # the mean interval: the grid spans the file exactly
-        dt = duration / (t.size - 1)
-        fs_file = 1.0 / dt
-    n_uniform = int(round(duration / dt)) + 1
-    grid = t[0] + np.arange(n_uniform) * dt
-    grid = grid[grid <= t[-1] + 1e-9 * dt]
+    dt = duration / (t.size - 1)  # the mean interval: the uniform grid spans the file
+    fs_file = 1.0 / dt
+    grid = t[0] + np.arange(t.size) * dt
     rate_out = fs_file if rate_hz is None else float(rate_hz)
-    resample = uniformised or abs(rate_out - fs_file) > 1e-9 * fs_file
-    lowpass = 0.45 * min(rate_out, fs_file) if abs(rate_out - fs_file) > 1e-9 * fs_file \
-        else None
-    out_t = (np.arange(int(np.floor(duration * rate_out + 1e-9)) + 1) / rate_out
-             if resample else t - t[0])
+    new_rate = abs(rate_out - fs_file) > 1e-6 * fs_file
+    resample = uniformised or new_rate
+    lowpass = 0.45 * min(rate_out, fs_file) if new_rate else None
+    out_t = (np.arange(int(np.floor(duration * rate_out + 1e-6)) + 1) / rate_out
+             if resample else grid - t[0])
     pos, vel, acc = (np.empty((out_t.size, 3)) for _ in range(3))
     used = {}
     for j, axis in enumerate(AXES):
