@@ -28,6 +28,7 @@ __all__ = [
     "Hydraulics",
     "Control",
     "Environment",
+    "Sizing",
     "ParameterSet",
     "Tag",
 ]
@@ -210,6 +211,75 @@ class Environment(_Section):
     g: float = quantity(9.81, "m/s^2", "given", "standard gravity", ge=0)
 
 
+class Sizing(_Section):
+    """Hardware sizing rules: accumulator, valve and sensors (thesis 5.5.3, 7, 8).
+
+    Pressures named here are gauge (as the thesis and data sheets state them); the gas
+    laws add ``p_atm``.
+    """
+
+    precharge_ratio: float = quantity(0.9, "1", "given", "8.3 step 1: precharge 0.9 of "
+                                      "the minimum working pressure", gt=0, lt=1)
+    polytropic_exponent: float = quantity(1.4, "1", "given", "8.3: adiabatic (fast work "
+                                          "cycles); 1.4 for an ideal diatomic gas, 1.0 "
+                                          "isothermal", ge=1.0, le=5.0 / 3.0)
+    efficiency: float = quantity(1.0, "1", "estimate", "fraction of the gas law's oil "
+                                 "volume the accumulator delivers; 8.3 names a factor E, "
+                                 "prints no value (1 = the gas law alone)", gt=0, le=1)
+    design_margin: float = quantity(0.20, "1", "given", "8.3: design rule, 20 % above "
+                                    "the computed volume", ge=0)
+    bladder_max_ratio: float = quantity(4.0, "1", "estimate", "bladder accumulators: "
+                                        "p_max <= 4 p_0 (manufacturers' rule, e.g. "
+                                        "HYDAC)", gt=1)
+    precharge_ratio_max: float = quantity(0.9, "1", "estimate", "bladder: p_0 <= 0.9 "
+                                          "p_min so the bladder never seats on the poppet "
+                                          "(8.3; manufacturers' p_1 >= 1.1 p_0)", gt=0,
+                                          le=1)
+    gas_temperature: float = quantity(293.15, "K", "estimate", "nitrogen at precharge, "
+                                      "20 degC", gt=63.2, lt=2000.0)
+    p_atm: float = quantity(101325.0, "Pa", "given", "standard atmosphere, gauge to "
+                            "absolute", ge=0)
+    thesis_accumulator_flow: float = quantity(400.0 / 60000.0, "m^3/s", "given", "8.3 "
+                                              "step 2: 400 l/min ('actual value being 380 "
+                                              "l/min')", gt=0)
+    thesis_event_duration: float = quantity(0.2, "s", "given", "8.3: time to accelerate "
+                                            "over the stroke", gt=0)
+    thesis_peak_flow_cylinder: float = quantity(150.0 / 60000.0, "m^3/s", "given",
+                                                "5.5.3, fig. 5.21: peak extension flow "
+                                                "per cylinder at 7500 N", gt=0)
+    peak_force_dynamic: float = quantity(7500.0, "N", "given", "5.5.3: worst-case force "
+                                         "amplitude per cylinder", ge=0)
+    valve_bandwidth_multiple: float = quantity(5.0, "1", "given", "5.6, 8.2.1: the valve "
+                                               "5 times faster than the force loop",
+                                               gt=0)
+    valve_spool_fraction_max: float = quantity(0.8, "1", "given", "8.2.1: use 20-80 % of "
+                                               "the spool stroke", gt=0, le=1)
+    sensor_bandwidth_multiple: float = quantity(10.0, "1", "estimate", "sensor bandwidth "
+                                                ">= 10x the loop's: a first-order sensor "
+                                                "then lags <= 5.7 deg at the loop's "
+                                                "bandwidth", gt=0)
+    vibration_band_low: float = quantity(1.0, "Hz", "given", "1.2, 4.2.1: band to "
+                                         "attenuate, 1-5 Hz", gt=0)
+    vibration_band_high: float = quantity(5.0, "Hz", "given", "1.2: requirement 1-5 Hz",
+                                          gt=0)
+    follow_ground_freq: float = quantity(0.5, "Hz", "given", "4.2.1, 6.2: follow the "
+                                         "lower frame below 0.5 Hz", gt=0)
+    min_vibration_angle: float = quantity(math.radians(0.2), "rad", "estimate",
+                                          "smallest roll/pitch vibration amplitude in the "
+                                          "band worth attenuating", gt=0)
+    min_vibration_accel: float = quantity(0.1, "m/s^2", "estimate", "smallest heave "
+                                          "vibration amplitude in the band worth "
+                                          "attenuating", gt=0)
+    levelling_tolerance: float = quantity(math.radians(1.0), "rad", "estimate",
+                                          "allowed static tilt error of the levelled "
+                                          "cabin", gt=0)
+    force_resolution: float = quantity(75.0, "N", "estimate", "force loop resolves 1 % "
+                                       "of the 7500 N amplitude of 5.5.3", gt=0)
+    resolution_fraction: float = quantity(0.1, "1", "estimate", "a sensor resolves a "
+                                          "tenth of the smallest signal it must see",
+                                          gt=0, le=1)
+
+
 class ParameterSet(BaseModel):
     """A complete, validated parameter set.
 
@@ -230,6 +300,7 @@ class ParameterSet(BaseModel):
     hydraulics: Hydraulics = Hydraulics()
     control: Control = Control()
     environment: Environment = Environment()
+    sizing: Sizing = Sizing()
     # dotted key -> file, for every value a user file overrode (see params.provenance)
     _overrides: dict[str, str] = PrivateAttr(default_factory=dict)
 
@@ -292,6 +363,11 @@ class ParameterSet(BaseModel):
                           ("geometry.l_l1 + geometry.l_l2", g.l_length))
             raise InputError(key, value, "must be > 0 m: the joints must span a width "
                              "and a length, else A_eq (eq. 4.3) is singular")
+        z = self.sizing
+        if z.vibration_band_high <= z.vibration_band_low:
+            raise InputError("sizing.vibration_band_high", z.vibration_band_high,
+                             f"must exceed sizing.vibration_band_low = "
+                             f"{z.vibration_band_low:g} Hz")
         f = self.frame
         if f.I_xx * f.I_yy <= f.I_xy**2:
             raise InputError("frame.I_xy", f.I_xy, "the inertia matrix must be positive "
