@@ -39,7 +39,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Literal
 
-from scipy.optimize import brentq
+from scipy.optimize import brentq, minimize_scalar
 
 from activecab.errors import InputError
 from activecab.params.schema import ParameterSet
@@ -73,11 +73,17 @@ class AccumulatorSpec:
     precharge_ratio_max: float = 0.9
 
     def __post_init__(self):
+        for name, value in (("delta_volume", self.delta_volume), ("p_min", self.p_min),
+                            ("p_max", self.p_max)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise InputError(f"accumulator {name}", value, "a finite number")
+        bar = 1e5
         checks = (
-            ("delta volume", self.delta_volume, self.delta_volume > 0, "a volume > 0"),
-            ("p_min", self.p_min, self.p_min > 0, "a gauge pressure > 0"),
-            ("p_max", self.p_max, self.p_max > self.p_min, f"a pressure > p_min = "
-             f"{self.p_min / 1e5:g} bar"),
+            ("delta volume (l)", self.delta_volume * 1e3, self.delta_volume > 0,
+             "a volume > 0"),
+            ("p_min (bar, gauge)", self.p_min / bar, self.p_min > 0, "a pressure > 0"),
+            ("p_max (bar, gauge)", self.p_max / bar, self.p_max > self.p_min,
+             f"a pressure > p_min = {self.p_min / bar:g} bar"),
             ("precharge ratio", self.precharge_ratio, 0 < self.precharge_ratio < 1,
              "a fraction of p_min in (0, 1)"),
             ("polytropic exponent", self.polytropic_exponent,
@@ -85,12 +91,13 @@ class AccumulatorSpec:
              "1.4 ideal adiabatic)"),
             ("efficiency", self.efficiency, 0 < self.efficiency <= 1, "a number in (0, 1]"),
             ("margin", self.margin, self.margin >= 0, "a fraction >= 0 (0.2 = 20 %)"),
-            ("p_atm", self.p_atm, self.p_atm >= 0, "a pressure >= 0"),
-            ("gas temperature", self.gas_temperature, 63.2 < self.gas_temperature < 2000,
-             "a temperature in K within nitrogen's equation of state (63.2-2000 K)"),
+            ("p_atm (Pa)", self.p_atm, self.p_atm >= 0, "a pressure >= 0"),
+            ("gas temperature (K)", self.gas_temperature,
+             63.2 < self.gas_temperature < 2000,
+             "a temperature within nitrogen's equation of state (63.2-2000 K)"),
         )
         for name, value, ok, allowed in checks:
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and ok):
+            if not (math.isfinite(value) and ok):
                 raise InputError(f"accumulator {name}", value, allowed)
 
     @classmethod
@@ -229,8 +236,12 @@ def real_gas_volume(spec: AccumulatorSpec, process: Process = "adiabatic") -> Re
     def gap(n: float) -> float:
         return ideal_volume(spec.delta_volume, p0, p1, p2, n, spec.efficiency, proc) - v0
 
-    n_lo, n_hi = 0.5, 6.0
-    n_eff = brentq(gap, n_lo, n_hi) if gap(n_lo) < 0 < gap(n_hi) else math.nan
+    # V_0(n) of the ideal formula is not monotonic for wide pressure ratios (both
+    # terms vanish as n -> 0): take the root above the volume's minimum, the branch a
+    # stiffer-than-ideal gas lies on
+    n_hi = 8.0
+    n_min = minimize_scalar(gap, bounds=(0.3, n_hi), method="bounded").x
+    n_eff = brentq(gap, n_min, n_hi) if gap(n_min) < 0 < gap(n_hi) else math.nan
     kappa = isentropic_exponent(0.5 * (p1 + p2), T0)
     return RealGasResult(process, float(v0), float(v0 * (1.0 + spec.margin)), float(n_eff),
                          (float(d0), float(d1), float(d2)), (float(t0), float(t1),
