@@ -1,6 +1,5 @@
 """Flow, power and pump-deficit analysis of flow records; the flows-directory format."""
 
-import json
 import math
 
 import numpy as np
@@ -16,26 +15,7 @@ from activecab.sizing.flow import (FlowSeries, flow_stats, power_stats, pump_def
 LPM = 60000.0
 
 
-def write_dir(path, series, summary=None):
-    cols = ["time_s", "q1_m3_s", "q2_m3_s", "q3_m3_s", "q4_m3_s"]
-    data = np.column_stack([series.t, series.q])
-    if series.force is not None:
-        cols += ["f1_n", "f2_n", "f3_n", "f4_n"]
-        data = np.column_stack([data, series.force])
-    lines = [",".join(cols)] + [",".join(repr(float(v)) for v in row) for row in data]
-    (path / "flows.csv").write_text("\n".join(lines) + "\n")
-    if summary is not None:
-        (path / "summary.json").write_text(json.dumps(summary))
-    return path
-
-
-def sine_series(amp=2e-3, freq=2.0, periods=3, n=6001, phase=(0, 1, 2, 3)):
-    t = np.linspace(0, periods / freq, n)
-    q = np.column_stack([amp * np.sin(2 * np.pi * freq * t + k * np.pi / 4) for k in phase])
-    return FlowSeries(t, q, label="sine")
-
-
-def test_sine_flows_mean_and_peak():
+def test_sine_flows_mean_and_peak(sine_series):
     s = sine_series()
     f = flow_stats(s)
     # |sin| averages 2/pi; a half sine averages 2/pi of its peak while positive
@@ -49,7 +29,7 @@ def test_sine_flows_mean_and_peak():
     assert f.supply_mean == pytest.approx(f.extension_total_mean + f.retraction_total_mean)
 
 
-def test_power_supply_and_delivered():
+def test_power_supply_and_delivered(sine_series):
     p = default()
     h = p.hydraulics
     s = sine_series()
@@ -124,7 +104,7 @@ def test_deficit_bounds(values, qp):
     assert 0 <= d.time_fraction <= 1
 
 
-def test_read_flow_dir_matches_own_flows(tmp_path):
+def test_read_flow_dir_matches_own_flows(tmp_path, sine_series, write_dir):
     s = sine_series(periods=2, n=401)
     force = np.full_like(s.q, 500.0)
     write_dir(tmp_path, FlowSeries(s.t, s.q, force),
@@ -154,7 +134,7 @@ def test_bad_flows_refused_with_one_line(tmp_path, text, expect):
     assert expect in str(err.value) and "\n" not in str(err.value)
 
 
-def test_bad_directory_and_summary(tmp_path):
+def test_bad_directory_and_summary(tmp_path, sine_series, write_dir):
     with pytest.raises(InputError, match="not a directory"):
         read_flow_dir(tmp_path / "nope")
     with pytest.raises(InputError, match="cannot read"):
