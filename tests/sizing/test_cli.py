@@ -85,3 +85,14 @@ def test_sizing_bad_inputs_one_line(capsys, tmp_path):
     cat.write_text('[[valve]]\nname = "v"\nrated_flow_l_min = "lots"\n')
     code, _, err = run(capsys, "sizing", "--catalogue", str(cat))
     assert code == 2 and err.count("\n") == 1 and "rated_flow_l_min" in err
+
+
+def test_sizing_pump_sufficient_needs_no_accumulator(capsys, tmp_path, sine_series,
+                                                     write_dir):
+    write_dir(tmp_path, sine_series(amp=2e-4, n=201))     # 4 x 12 l/min at most
+    code, out, _ = run(capsys, "sizing", "--from", str(tmp_path), "--json")
+    data = json.loads(out)
+    assert data["pump"]["min"]["suffices"] and data["pump"]["min"]["events"] == 0
+    assert data["accumulator"]["result"] is None
+    code, out, _ = run(capsys, "sizing", "--from", str(tmp_path))
+    assert "none needed" in out

@@ -31,7 +31,8 @@ __all__ = ["THESIS_8_3", "ThesisStep", "SizingStudy", "sizing_study",
 #: the numbers section 8.3 prints, for comparison only (never used as inputs)
 THESIS_8_3 = {"precharge_bar": 117.0, "delta_volume_l": 1.33, "delta_volume_gal": 0.352,
               "f": 0.2629, "volume_gal": 1.663, "volume_l": 6.3,
-              "volume_with_margin_l": 7.5, "shortage_l_min": 320.0}
+              "volume_with_margin_l": 7.5, "shortage_l_min": 320.0,
+              "accumulator_flow_actual_l_min": 380.0}
 
 _LPM = 60000.0
 
@@ -80,35 +81,42 @@ def thesis_accumulator_steps(params: ParameterSet) -> tuple[ThesisStep, ...]:
     kin = pump_deficit(thesis_demand(params, "kinematic"), h.pump_flow_min)
     rect = pump_deficit(thesis_demand(params, "rectangular"), h.pump_flow_min)
     v_kin = ideal_volume(kin.storage_m3, *spec.absolute(), n_ideal)
-    stroke_vol = 4 * h.A_A * params.geometry.stroke
+    cyl_vol = h.A_A * params.geometry.stroke
+    q_acc, t_ev = z.thesis_accumulator_flow * _LPM, z.thesis_event_duration
+    q_cyl = z.thesis_peak_flow_cylinder * _LPM
+    q_cyl_vol = z.thesis_peak_flow_cylinder * t_ev
+    q_tot, q_pmin, q_pmax = 4 * q_cyl, h.pump_flow_min * _LPM, h.pump_flow_max * _LPM
     return (
-        ThesisStep("precharge", "p_0 = 0.9 p_min", T["precharge_bar"], p0 / 1e5, "bar",
+        ThesisStep("precharge", f"p_0 = {z.precharge_ratio:g} p_min", T["precharge_bar"], p0 / 1e5, "bar",
                    "8.3 then also prints 'precharge ... 0.9 * 150 = 135 bar', a leftover "
                    "with p_min = 150 bar; 130 bar is used throughout"),
-        ThesisStep("delta_volume", "dV = Q t = 400 l/min x 0.2 s", T["delta_volume_l"],
-                   dv * 1e3, "l", f"= {dv / GAL_US:.4g} US gal (thesis 0.352); 'volume "
-                   "per second' in 8.3 is the volume in the 0.2 s event"),
-        ThesisStep("delta_volume_flow_used", "pump deficit 600 - 220 l/min", 380.0,
-                   (4 * z.thesis_peak_flow_cylinder - h.pump_flow_min) * _LPM, "l/min",
-                   f"8.3 rounds 380 up to 400 l/min; with 380 l/min dV = "
+        ThesisStep("delta_volume", f"dV = Q t = {q_acc:g} l/min x {t_ev:g} s",
+                   T["delta_volume_l"], dv * 1e3, "l",
+                   f"= {dv / GAL_US:.4g} US gal (thesis 0.352); 'volume per second' in 8.3 "
+                   f"is the volume in the {t_ev:g} s event"),
+        ThesisStep("delta_volume_flow_used", f"pump deficit {q_tot:g} - {q_pmin:g} l/min",
+                   T["accumulator_flow_actual_l_min"], q_tot - q_pmin, "l/min",
+                   f"8.3 rounds 380 up to 400 l/min; with {q_tot - q_pmin:g} l/min dV = "
                    f"{rect.storage_m3 * 1e3:.4g} l. 8.3's 'shortage of 320 l/min' is "
-                   "against the pump's 280 l/min, the 400 l/min against its 220"),
+                   f"against the pump's {q_pmax:g} l/min, the 400 l/min against its "
+                   f"{q_pmin:g}"),
         ThesisStep("delta_volume_kinematic", "dV of the stated motion (uniform "
-                   "acceleration over the stroke in 0.2 s)", None, kin.storage_m3 * 1e3,
-                   "l", f"the motion 8.3 states has mean flow half its peak: each "
-                   f"cylinder takes A_A x stroke, 4 x {h.A_A * params.geometry.stroke * 1e3:.3g} "
-                   f"= {stroke_vol * 1e3:.3g} l in total, of which {kin.storage_m3 * 1e3:.3g} "
-                   f"l exceeds the 220 l/min pump; Q t = 150 l/min x 0.2 s = "
-                   f"{z.thesis_peak_flow_cylinder * z.thesis_event_duration * 1e3:.3g} l "
-                   f"per cylinder would need {z.thesis_peak_flow_cylinder * z.thesis_event_duration / (h.A_A * params.geometry.stroke):.2g}"
-                   f" strokes; ideal n = {n_ideal:g} accumulator for it {v_kin * 1e3:.3g} l"),
+                   f"acceleration over the stroke in {t_ev:g} s)", None,
+                   kin.storage_m3 * 1e3, "l",
+                   f"the motion 8.3 states has mean flow half its peak: each cylinder "
+                   f"takes A_A x stroke = {cyl_vol * 1e3:.3g} l, {4 * cyl_vol * 1e3:.3g} l "
+                   f"in total, of which {kin.storage_m3 * 1e3:.3g} l exceeds the "
+                   f"{q_pmin:g} l/min pump; Q t = {q_cyl:g} l/min x {t_ev:g} s = "
+                   f"{q_cyl_vol * 1e3:.3g} l per cylinder would need "
+                   f"{q_cyl_vol / cyl_vol:.2g} strokes; the ideal n = {n_ideal:g} "
+                   f"accumulator for it is V_0 = {v_kin * 1e3:.3g} l"),
         ThesisStep("pressure_ratio", "a = p_max / p_min", None, a, "1",
                    "gauge pressures, as 8.3; absolute "
                    f"{(p2 + atm) / (p1 + atm):.4g}"),
         ThesisStep("f_ideal_adiabatic", f"f = 1 - (1/a)^(1/n), n = {n_ideal:g}", T["f"],
                    f_ideal, "1", "the ideal-gas adiabatic f is not the thesis' f"),
         ThesisStep("n_implied", "n = ln a / -ln(1 - f)", None, n_gauge, "1",
-                   f"the thesis' f = 0.2629 needs n = {n_gauge:.3g} (gauge a) or "
+                   f"the thesis' f = {T['f']:g} needs n = {n_gauge:.3g} (gauge a) or "
                    f"{n_abs:.3g} (absolute a): 8.3's 'n from graph based on average "
                    f"pressure' is a real-gas exponent; nitrogen's isentropic exponent at "
                    f"the mean {0.5 * (p1 + p2) / 1e5:g} bar and "
@@ -120,10 +128,11 @@ def thesis_accumulator_steps(params: ParameterSet) -> tuple[ThesisStep, ...]:
                    f"thesis 6.3 l (1.663 gal) implies E = {e_implied:.4g}, not "
                    f"{e_phys:.4g}: an unstated extra factor {e_implied / e_phys:.3g} "
                    f"(an efficiency {eta_implied:.3g} in V_0 = dV E / (eta f))"),
-        ThesisStep("volume_with_margin", "1.2 V_0", T["volume_with_margin_l"],
-                   v_phys * (1 + z.design_margin) * 1e3, "l",
-                   f"the thesis' 1.2 x 6.3 = {1.2 * T['volume_l']:.3g} l is printed as "
-                   "7.5 l"),
+        ThesisStep("volume_with_margin", f"{1 + z.design_margin:g} V_0",
+                   T["volume_with_margin_l"], v_phys * (1 + z.design_margin) * 1e3, "l",
+                   f"the thesis' {1 + z.design_margin:g} x {T['volume_l']:g} = "
+                   f"{(1 + z.design_margin) * T['volume_l']:.3g} l is printed as "
+                   f"{T['volume_with_margin_l']:g} l"),
         ThesisStep("ideal_gas_volume", f"ideal gas, n = {n_ideal:g}, absolute pressures",
                    None, acc.volume_m3 * 1e3, "l",
                    f"with margin {acc.volume_with_margin_m3 * 1e3:.3g} l"),
