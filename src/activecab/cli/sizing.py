@@ -123,7 +123,6 @@ def study_json(st) -> dict:
             "storage_volume_l": d.storage_m3 * _L,
             "suffices": d.peak_deficit_m3_s == 0.0,
         }
-    req = st.valve_requirement
     return {
         "provenance": st.provenance,
         "inputs": st.inputs,
@@ -161,24 +160,9 @@ def study_json(st) -> dict:
             {"step": s.step, "formula": s.formula, "thesis": s.thesis,
              "computed": s.computed, "unit": s.unit, "note": s.note}
             for s in st.thesis_steps],
-        "valve": {
-            "requirement": {
-                "loop_bandwidth_hz": req.loop_bandwidth_hz,
-                "bandwidth_multiple": req.bandwidth_multiple,
-                "frequency_hz": req.frequency_hz,
-                "supply_pressure_bar": req.supply_pressure_pa * _BAR,
-                "spool_fraction_max": req.spool_fraction_max,
-                "demands": [{"direction": d.direction, "flow_l_min": d.flow_m3_s * _LPM,
-                             "force_n": d.force_n, "drop_bar_per_landing": d.drop_pa
-                             * _BAR} for d in req.demands]},
-            "verdicts": [{"name": v.name, "source": v.source, "passes": v.passes,
-                          "failures": list(v.failures),
-                          "checks": [{"name": c.name, "required": c.required,
-                                      "available": c.available, "unit": c.unit,
-                                      "ok": c.ok, "margin": c.margin,
-                                      "reason": c.reason} for c in v.checks]}
-                         for v in st.valves],
-        },
+        "valve": _valve_json(st.valve_requirement, st.valves),
+        "valve_at_max_supply": _valve_json(st.valve_requirement_max_supply,
+                                           st.valves_max_supply),
         "sensors": {
             "requirements": {k: {"loop": r.loop, "unit": r.unit,
                                  "bandwidth_hz": r.bandwidth_hz,
@@ -194,6 +178,30 @@ def study_json(st) -> dict:
                                       "ok": c.ok, "reason": c.reason} for c in v.checks],
                           "notes": list(v.notes)} for v in st.sensors],
         },
+    }
+
+
+def _valve_json(req, verdicts) -> dict:
+    return {
+        "requirement": {
+            "loop_bandwidth_hz": req.loop_bandwidth_hz,
+            "bandwidth_multiple": req.bandwidth_multiple,
+            "frequency_hz": req.frequency_hz,
+            "supply_pressure_bar": req.supply_pressure_pa * _BAR,
+            "spool_fraction_max": req.spool_fraction_max,
+            "static_force_n": req.static_force_n,
+            "static_load_pressure_bar": req.static_load_pressure_pa * _BAR,
+            "demands": [{"direction": d.direction, "flow_l_min": d.flow_m3_s * _LPM,
+                         "force_n": d.force_n, "drop_bar_per_landing": d.drop_pa * _BAR}
+                        for d in req.demands]},
+        "passing": [v.name for v in verdicts if v.passes],
+        "verdicts": [{"name": v.name, "source": v.source, "passes": v.passes,
+                      "failures": list(v.failures),
+                      "checks": [{"name": c.name, "required": c.required,
+                                  "available": c.available, "unit": c.unit, "ok": c.ok,
+                                  "margin": c.margin, "reason": c.reason}
+                                 for c in v.checks]}
+                     for v in verdicts],
     }
 
 
@@ -254,13 +262,20 @@ def study_text(st) -> str:
     req = st.valve_requirement
     out += ["", f"valve: >= {req.frequency_hz:g} Hz at -3 dB and 90 deg "
             f"({req.bandwidth_multiple:g} x {req.loop_bandwidth_hz:g} Hz force loop); "
-            f"supply {req.supply_pressure_pa * _BAR:g} bar"]
+            f"supply {req.supply_pressure_pa * _BAR:g} bar; static load "
+            f"{req.static_force_n:.0f} N = {req.static_load_pressure_pa * _BAR:.1f} bar "
+            "on A_A"]
     for d in req.demands:
         out.append(f"  {d.direction}: {d.flow_m3_s * _LPM:.1f} l/min at "
                    f"{d.drop_pa * _BAR:.1f} bar per landing (force {d.force_n:.0f} N)")
     for v in st.valves:
         out.append(f"  {'PASS' if v.passes else 'FAIL'}  {v.name}")
         out += [f"        {c.reason}" for c in v.checks]
+    r2 = st.valve_requirement_max_supply
+    passing = [v.name for v in st.valves_max_supply if v.passes]
+    out.append(f"  at the full supply {r2.supply_pressure_pa * _BAR:g} bar "
+               f"({r2.demands[0].drop_pa * _BAR:.1f} / {r2.demands[1].drop_pa * _BAR:.1f} "
+               f"bar per landing): passing {', '.join(passing) if passing else 'none'}")
     out += ["", "sensors"]
     for v in st.sensors:
         out.append(f"  {v.verdict.upper():<7} {v.name} ({v.kind})")

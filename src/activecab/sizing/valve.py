@@ -75,6 +75,8 @@ class ValveRequirement:
     spool_fraction_max: float
     demands: tuple[LandingDemand, ...]
     max_pressure_pa: float
+    static_force_n: float
+    static_load_pressure_pa: float
 
 
 def valve_requirement(params: ParameterSet, peak_extension_flow: float | None = None,
@@ -109,7 +111,8 @@ def valve_requirement(params: ParameterSet, peak_extension_flow: float | None = 
     loop = params.control.inner_bandwidth_hz
     return ValveRequirement(loop, z.valve_bandwidth_multiple,
                             z.valve_bandwidth_multiple * loop, p_s,
-                            z.valve_spool_fraction_max, demands, h.P_s)
+                            z.valve_spool_fraction_max, demands, h.P_s, static,
+                            static / h.A_A)
 
 
 @dataclass(frozen=True)

@@ -163,6 +163,8 @@ class SizingStudy:
     thesis_steps: tuple[ThesisStep, ...]
     valve_requirement: ValveRequirement
     valves: tuple[ValveVerdict, ...]
+    valve_requirement_max_supply: ValveRequirement
+    valves_max_supply: tuple[ValveVerdict, ...]
     sensor_requirements: dict[str, SensorRequirement]
     sensors: tuple[SensorVerdict, ...]
 
@@ -180,6 +182,9 @@ def sizing_study(params: ParameterSet, flows: FlowSeries | None = None,
         step, 400 l/min for 0.2 s.
     catalogue : Catalogue, optional
         Valves and sensors to check; default the shipped examples.
+
+    The valves are checked at the minimum working pressure (the design case, the
+    accumulator at the end of its delivery) and, for comparison, at the supply P_s.
     """
     h, z = params.hydraulics, params.sizing
     catalogue = catalogue or load_catalogue()
@@ -203,8 +208,11 @@ def sizing_study(params: ParameterSet, flows: FlowSeries | None = None,
         q_ext = float(stats.peak_extension.max())
         q_ret = float(stats.peak_retraction.max())
     req = valve_requirement(params, q_ext, q_ret)
-    valves = tuple(check_valve(v, req, catalogue.valves_source) for v in catalogue.valves)
-    valves += (check_valve(model_valve(params), req, "schema hydraulics"),)
+    req_ps = valve_requirement(params, q_ext, q_ret, supply_pressure=h.P_s)
+    candidates = [(v, catalogue.valves_source) for v in catalogue.valves]
+    candidates.append((model_valve(params), "schema hydraulics"))
+    valves = tuple(check_valve(v, req, src) for v, src in candidates)
+    valves_ps = tuple(check_valve(v, req_ps, src) for v, src in candidates)
     s_req = sensor_requirements(params)
     sensors = tuple(check_sensor(s, s_req[s.kind]) for s in catalogue.sensors)
     provenance = {"params": params.name, "base": params.base,
@@ -219,5 +227,6 @@ def sizing_study(params: ParameterSet, flows: FlowSeries | None = None,
         pump_power_w={"min": h.P_s * h.pump_flow_min, "max": h.P_s * h.pump_flow_max},
         accumulator_delta_volume_m3=dv, accumulator_basis=basis, accumulator=acc,
         thesis_steps=thesis_accumulator_steps(params), valve_requirement=req,
-        valves=valves, sensor_requirements=s_req, sensors=sensors)
+        valves=valves, valve_requirement_max_supply=req_ps, valves_max_supply=valves_ps,
+        sensor_requirements=s_req, sensors=sensors)
 
