@@ -96,3 +96,16 @@ def test_sizing_pump_sufficient_needs_no_accumulator(capsys, tmp_path, sine_seri
     assert data["accumulator"]["result"] is None
     code, out, _ = run(capsys, "sizing", "--from", str(tmp_path))
     assert "none needed" in out
+
+
+def test_options_before_and_after_the_subcommand(capsys, tmp_path):
+    f = tmp_path / "p.toml"
+    f.write_text("[sizing]\nprecharge_ratio = 0.8\ndesign_margin = 0.5\n")
+    for argv in (["sizing", "--params", str(f), "--json", "accumulator",
+                  "--delta-volume-l", "1"],
+                 ["sizing", "accumulator", "--params", str(f), "--delta-volume-l", "1",
+                  "--json"]):
+        code, out, _ = run(capsys, *argv)
+        data = json.loads(out)
+        assert code == 0 and data["precharge_ratio"] == 0.8 and data["margin"] == 0.5
+        assert data["provenance"]["params"] == "p"

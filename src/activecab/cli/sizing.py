@@ -14,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.params import CONFIGURATIONS, resolve
 from activecab.report.files import write_text
 
 _LPM, _BAR, _L = 60000.0, 1e-5, 1e3
@@ -40,7 +41,11 @@ def register(sub) -> None:
                                   metavar="{accumulator}")
     acc = verbs.add_parser("accumulator", help="size one bladder accumulator "
                            "(ideal and real gas)")
-    add_params_options(acc)
+    # own destinations, so that options given before 'accumulator' are not reset
+    acc.add_argument("--config", dest="acc_config", choices=CONFIGURATIONS, default=None,
+                     help="named default configuration (default: cabin)")
+    acc.add_argument("--params", dest="acc_params", metavar="FILE", default=None,
+                     help="TOML file overriding the defaults")
     acc.add_argument("--delta-volume-l", type=float, required=True, metavar="V",
                      help="oil volume to deliver (l)")
     acc.add_argument("--p-min-bar", type=float, default=None, metavar="P1",
@@ -55,7 +60,7 @@ def register(sub) -> None:
                      help="polytropic exponent (default sizing.polytropic_exponent)")
     acc.add_argument("--efficiency", type=float, default=None, metavar="E",
                      help="efficiency factor in (0, 1] (default sizing.efficiency)")
-    acc.add_argument("--json", action="store_true", help="print JSON")
+    acc.add_argument("--json", dest="acc_json", action="store_true", help="print JSON")
     acc.set_defaults(run=_run_accumulator)
 
 
@@ -311,7 +316,7 @@ def _run_accumulator(args) -> int:
 
     from activecab.errors import InputError
 
-    params = params_from(args)
+    params = resolve(args.acc_config or args.config, args.acc_params or args.params)
     for flag, value in (("--delta-volume-l", args.delta_volume_l),
                         ("--p-min-bar", args.p_min_bar), ("--p-max-bar", args.p_max_bar)):
         if value is not None and not (math.isfinite(value) and value > 0):
@@ -323,7 +328,7 @@ def _run_accumulator(args) -> int:
         p_max=scale(args.p_max_bar, 1e5), precharge_ratio=args.precharge_ratio,
         margin=args.margin, polytropic_exponent=args.exponent, efficiency=args.efficiency)
     res = size_accumulator(spec)
-    if args.json:
+    if args.json or args.acc_json:
         out = accumulator_json(res)
         out["provenance"] = {"params": params.name, "base": params.base}
         print(dumps(out))
