@@ -101,6 +101,10 @@ def test_deficit_bounds(values, qp):
     total = sum(e.volume_m3 for e in d.events)
     worst = d.worst_event.volume_m3 if d.events else 0.0
     assert worst - 1e-15 <= d.storage_m3 <= total + 1e-15
+    # the events hold exactly the volume above the pump
+    from activecab.sizing.flow import _positive_integral
+    assert total == pytest.approx(_positive_integral(s.t, supply_flow(q) - qp),
+                                  rel=1e-9, abs=1e-18)
     assert 0 <= d.time_fraction <= 1
 
 

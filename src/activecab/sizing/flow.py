@@ -30,8 +30,10 @@ including the instants where a flow crosses the pump's.
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -385,6 +387,30 @@ def thesis_demand(params: ParameterSet, profile: str = "rectangular",
                       {"kind": "thesis", "profile": profile, "params": params.name})
 
 
+def _parse_rows(path, rows, header, cols, index):
+    """Parse the CSV rows one by one, refusing the first bad value with its line."""
+    data = np.empty((len(rows) - 1, len(cols)))
+    n = 0
+    for line, row in enumerate(rows[1:], start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        if len(row) < len(header):
+            raise InputError(f"{path}: line {line}", ",".join(row), f"{len(header)} "
+                             "comma-separated values, one per header column")
+        for j, (name, i) in enumerate(zip(cols, index)):
+            try:
+                value = float(row[i])
+            except ValueError:
+                raise InputError(f"{path}: line {line}, {name}", row[i].strip(),
+                                 "a number") from None
+            if not math.isfinite(value):
+                raise InputError(f"{path}: line {line}, {name}", row[i].strip(),
+                                 "a finite number")
+            data[n, j] = value
+        n += 1
+    return data[:n], n
+
+
 def read_flow_dir(directory: str | Path) -> FlowSeries:
     """Read ``DIR/flows.csv`` (and the optional ``DIR/summary.json``); see the module doc.
 
@@ -416,26 +442,16 @@ def read_flow_dir(directory: str | Path) -> FlowSeries:
     has_force = all(c in header for c in FORCE_COLUMNS)
     cols = ("time_s",) + FLOW_COLUMNS + (FORCE_COLUMNS if has_force else ())
     index = [header.index(c) for c in cols]
-    data = np.empty((len(rows) - 1, len(cols)))
-    n = 0
-    for line, row in enumerate(rows[1:], start=2):
-        if not row or all(not c.strip() for c in row):
-            continue
-        if len(row) < len(header):
-            raise InputError(f"{path}: line {line}", ",".join(row), f"{len(header)} "
-                             "comma-separated values, one per header column")
-        for j, (name, i) in enumerate(zip(cols, index)):
-            try:
-                value = float(row[i])
-            except ValueError:
-                raise InputError(f"{path}: line {line}, {name}", row[i].strip(),
-                                 "a number") from None
-            if not math.isfinite(value):
-                raise InputError(f"{path}: line {line}, {name}", row[i].strip(),
-                                 "a finite number")
-            data[n, j] = value
-        n += 1
-    data = data[:n]
+    try:  # fast path; on any problem the line-by-line pass below names the line
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")   # an empty body is reported below
+            data = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1,
+                              usecols=index, ndmin=2)
+        n = data.shape[0] if np.all(np.isfinite(data)) else -1
+    except ValueError:
+        n = -1
+    if n < 0:
+        data, n = _parse_rows(path, rows, header, cols, index)
     if n < 2:
         raise InputError(str(path), None, f"{n} data row(s); at least 2 needed")
     meta: dict = {"file": str(path)}
