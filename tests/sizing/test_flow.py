@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 from activecab.errors import InputError
 from activecab.params import default
 from activecab.sizing.flow import (FlowSeries, flow_stats, power_stats, pump_deficit,
-                                   read_flow_dir, supply_flow, thesis_demand)
+                                   read_flow_dir, supply_flow, thesis_demand,
+                                   write_flow_dir)
 
 LPM = 60000.0
 
@@ -120,6 +121,17 @@ def test_read_flow_dir_matches_own_flows(tmp_path, sine_series, write_dir):
     a, b = flow_stats(r), flow_stats(s)
     assert a.supply_peak == b.supply_peak
     np.testing.assert_array_equal(a.peak_extension, s.q.max(axis=0))
+
+
+def test_write_flow_dir_round_trip(tmp_path, sine_series):
+    s = sine_series(n=101)
+    s = FlowSeries(s.t, s.q, -2.0 * s.q * 1e6)
+    write_flow_dir(tmp_path, s, {"label": "written", "model": "test"})
+    r = read_flow_dir(tmp_path)
+    np.testing.assert_array_equal(r.t, s.t)
+    np.testing.assert_array_equal(r.q, s.q)
+    np.testing.assert_array_equal(r.force, s.force)
+    assert r.label == "written" and r.meta["model"] == "test"
 
 
 @pytest.mark.parametrize("text, expect", [

@@ -45,7 +45,8 @@ from activecab.params.schema import ParameterSet
 
 __all__ = ["FlowSeries", "FlowStats", "PowerStats", "DeficitEvent", "PumpDeficit",
            "supply_flow", "cylinder_velocity", "flow_stats", "power_stats",
-           "pump_deficit", "thesis_demand", "read_flow_dir", "FLOW_COLUMNS",
+           "pump_deficit", "thesis_demand", "read_flow_dir", "write_flow_dir",
+           "FLOW_COLUMNS",
            "FORCE_COLUMNS"]
 
 FLOW_COLUMNS = ("q1_m3_s", "q2_m3_s", "q3_m3_s", "q4_m3_s")
@@ -470,3 +471,26 @@ def read_flow_dir(directory: str | Path) -> FlowSeries:
         label = str(info.get("label", label))
     return FlowSeries(data[:, 0], data[:, 1:5], data[:, 5:9] if has_force else None,
                       label, meta)
+
+
+def write_flow_dir(directory: str | Path, series: FlowSeries,
+                   summary: dict | None = None) -> Path:
+    """Write ``series`` as ``DIR/flows.csv`` (and ``summary`` as ``DIR/summary.json``).
+
+    The format :func:`read_flow_dir` reads, written atomically; for a simulation to hand
+    its flows to ``activecab sizing --from DIR``. Values are written with 17 significant
+    digits, so a round trip is exact.
+    """
+    from activecab.report.files import write_text
+
+    directory = Path(directory)
+    cols = ["time_s", *FLOW_COLUMNS]
+    data = np.column_stack([series.t, series.q])
+    if series.force is not None:
+        cols += FORCE_COLUMNS
+        data = np.column_stack([data, series.force])
+    body = "\n".join(",".join(f"{v:.17g}" for v in row) for row in data)
+    write_text(directory / "flows.csv", ",".join(cols) + "\n" + body + "\n")
+    if summary is not None:
+        write_text(directory / "summary.json", json.dumps(summary, indent=2) + "\n")
+    return directory
