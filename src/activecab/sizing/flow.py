@@ -46,8 +46,7 @@ from activecab.params.schema import ParameterSet
 __all__ = ["FlowSeries", "FlowStats", "PowerStats", "DeficitEvent", "PumpDeficit",
            "supply_flow", "cylinder_velocity", "flow_stats", "power_stats",
            "pump_deficit", "thesis_demand", "read_flow_dir", "write_flow_dir",
-           "FLOW_COLUMNS",
-           "FORCE_COLUMNS"]
+           "FLOW_COLUMNS", "FORCE_COLUMNS"]
 
 FLOW_COLUMNS = ("q1_m3_s", "q2_m3_s", "q3_m3_s", "q4_m3_s")
 FORCE_COLUMNS = ("f1_n", "f2_n", "f3_n", "f4_n")

@@ -75,7 +75,7 @@ def thesis_accumulator_steps(params: ParameterSet) -> tuple[ThesisStep, ...]:
     v_phys = dv * e_phys / T["f"]
     e_implied = T["volume_l"] * 1e-3 * T["f"] / dv
     eta_implied = e_phys / e_implied
-    spec = AccumulatorSpec.from_params(params, dv, efficiency=1.0)
+    spec = AccumulatorSpec.from_params(params, dv)
     acc = size_accumulator(spec)
     rg_ad, rg_sc = acc.real_gas["adiabatic"], acc.real_gas["slow_charge"]
     kin = pump_deficit(thesis_demand(params, "kinematic"), h.pump_flow_min)
@@ -87,9 +87,9 @@ def thesis_accumulator_steps(params: ParameterSet) -> tuple[ThesisStep, ...]:
     q_cyl_vol = z.thesis_peak_flow_cylinder * t_ev
     q_tot, q_pmin, q_pmax = 4 * q_cyl, h.pump_flow_min * _LPM, h.pump_flow_max * _LPM
     return (
-        ThesisStep("precharge", f"p_0 = {z.precharge_ratio:g} p_min", T["precharge_bar"], p0 / 1e5, "bar",
-                   "8.3 then also prints 'precharge ... 0.9 * 150 = 135 bar', a leftover "
-                   "with p_min = 150 bar; 130 bar is used throughout"),
+        ThesisStep("precharge", f"p_0 = {z.precharge_ratio:g} p_min", T["precharge_bar"],
+                   p0 / 1e5, "bar", "8.3 then also prints 'precharge ... 0.9 * 150 = 135 "
+                   "bar', a leftover with p_min = 150 bar; 130 bar is used throughout"),
         ThesisStep("delta_volume", f"dV = Q t = {q_acc:g} l/min x {t_ev:g} s",
                    T["delta_volume_l"], dv * 1e3, "l",
                    f"= {dv / GAL_US:.4g} US gal (thesis 0.352); 'volume per second' in 8.3 "
