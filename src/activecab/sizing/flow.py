@@ -23,8 +23,10 @@ read from a directory (:func:`read_flow_dir`) in this documented format:
     A JSON object; its keys ``label``, ``params``, ``excitation``, ``model`` are kept as
     provenance.
 
-Integrals treat the samples as piecewise linear and are exact for that interpolation,
-including the instants where a flow crosses the pump's.
+Integrals treat each sampled flow as piecewise linear and are exact for that
+interpolation, including the instants where a cylinder's flow changes sign; the deficit
+against the pump interpolates the sampled supply flow linearly, exact at the instants
+where it crosses the pump's.
 """
 
 from __future__ import annotations
@@ -199,24 +201,23 @@ class FlowStats:
 def flow_stats(series: FlowSeries) -> FlowStats:
     """Per-cylinder and total flows: peak and mean, extension and retraction."""
     t, q = series.t, series.q
-    w = _weights(t)
     T = series.duration
     qp, qn = np.maximum(q, 0.0), np.maximum(-q, 0.0)
-    ext_tot, ret_tot, sup = qp.sum(axis=1), qn.sum(axis=1), supply_flow(q)
+    ext = np.array([_positive_integral(t, q[:, i]) for i in range(4)]) / T
+    ret = np.array([_positive_integral(t, -q[:, i]) for i in range(4)]) / T
     return FlowStats(
         duration_s=T,
         peak_extension=qp.max(axis=0),
         peak_retraction=qn.max(axis=0),
         mean_extension_while=np.array([_mean_positive(t, q[:, i]) for i in range(4)]),
         mean_retraction_while=np.array([_mean_positive(t, -q[:, i]) for i in range(4)]),
-        mean_abs=np.array([(_positive_integral(t, q[:, i])
-                            + _positive_integral(t, -q[:, i])) / T for i in range(4)]),
-        supply_mean=float(np.sum(w * sup) / T),
-        supply_peak=float(sup.max()),
-        extension_total_mean=float(np.sum(w * ext_tot) / T),
-        extension_total_peak=float(ext_tot.max()),
-        retraction_total_mean=float(np.sum(w * ret_tot) / T),
-        retraction_total_peak=float(ret_tot.max()),
+        mean_abs=ext + ret,
+        supply_mean=float((ext + ret).sum()),
+        supply_peak=float(supply_flow(q).max()),
+        extension_total_mean=float(ext.sum()),
+        extension_total_peak=float(qp.sum(axis=1).max()),
+        retraction_total_mean=float(ret.sum()),
+        retraction_total_peak=float(qn.sum(axis=1).max()),
     )
 
 
@@ -244,7 +245,7 @@ def power_stats(series: FlowSeries, supply_pressure: float, A_A: float,
     T = series.duration
     w = _weights(series.t)
     p_sup = supply_pressure * supply_flow(series.q)
-    s_mean = float(np.sum(w * p_sup) / T)
+    s_mean = supply_pressure * flow_stats(series).supply_mean
     if series.force is None:
         return PowerStats(supply_pressure, s_mean, float(p_sup.max()), None, None, None)
     v = cylinder_velocity(series.q, A_A, A_B)
