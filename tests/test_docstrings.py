@@ -38,7 +38,9 @@ def test_documented(qualname, obj):
     assert doc, f"{qualname} has no docstring"
     if inspect.isclass(obj):
         return
-    params = [p for p in inspect.signature(obj).parameters if p not in ("self", "cls")]
+    # ``params`` is always the ParameterSet; it need not be described again
+    params = [p for p in inspect.signature(obj).parameters
+              if p not in ("self", "cls", "params")]
     if len(params) <= 1:
         return  # the summary line can say what a single argument is
     assert not missing_parameters(doc, params), (

@@ -5,7 +5,7 @@ import math
 import control
 import numpy as np
 import pytest
-from comfort_reference_tables import (
+from comfort.comfort_reference_tables import (
     ISO2631_TABLE3,
     ISO2631_TABLE3_WF,
     ISO2631_TABLE4,
