@@ -202,6 +202,43 @@ class Control(_Section):
     inner_bandwidth_hz: float = quantity(15.0, "Hz", "given", "4.2.2, 5.6", gt=0)
     imc_order: int = quantity(3, "1", "given", "5.6: IMC filter order", ge=1, le=6)
     imc_lambda: float = quantity(0.012, "s", "given", "5.6: printed IMC time constant", gt=0)
+    # ---- control allocation (4.1 and beyond) -------------------------------------------
+    alloc_force_margin: float = quantity(0.0, "1", "estimate", "fraction of each cylinder's "
+                                         "force range (P_s A_A - P_t A_B down to P_t A_A - "
+                                         "P_s A_B) held back from the allocation for the "
+                                         "force loop; 0 uses the full range", ge=0, lt=0.5)
+    alloc_force_rate_max: float = quantity(7500.0 * 2 * math.pi * 15.0, "N/s", "estimate",
+                                           "rate of the 7500 N force sine of 5.5.3 at the "
+                                           "15 Hz force-loop bandwidth (4.2.2)", gt=0)
+    # ---- outer-loop design procedure (4.2, 4.3; used by activecab.control.design) -------
+    pid_damping: float = quantity(0.9, "1", "estimate", "damping ratio of the complex "
+                                  "closed-loop pole pair of the PID pole placement; chosen "
+                                  "for step overshoot < 5 % (4.2.2)", gt=0, le=2)
+    pid_filter_ratio: float = quantity(4.0, "1", "estimate", "derivative-filter pole at this "
+                                       "multiple of the closed-loop pole radius", gt=1)
+    pid_setpoint_weight: float = quantity(0.0, "1", "estimate", "proportional set-point "
+                                          "weight b of the sPID (derivative on the "
+                                          "measurement); 0 gives an I-PD", ge=0, le=1)
+    reference_follow_hz: float = quantity(1.0, "Hz", "given", "4.2.3: small phase lag of "
+                                          "the reference between 0.1 Hz and 1 Hz", gt=0)
+    reference_lag_max_deg: float = quantity(35.0, "deg", "estimate", "phase lag of the "
+                                            "first-order reference low-pass at "
+                                            "reference_follow_hz; sets its corner", gt=0,
+                                            lt=90)
+    stroke_fb_hz: float = quantity(0.6, "Hz", "estimate", "4.2.2: the stroke-feedback PD "
+                                   "'bandwidth larger than 0.5 Hz': natural frequency of "
+                                   "the frame (or cabin, as angular-difference feedback, "
+                                   "4.2.3) on the digital spring", gt=0)
+    stroke_fb_zeta: float = quantity(0.7, "1", "estimate", "damping ratio of the digital "
+                                     "spring and damper", ge=0)
+    stroke_fb_d_filter_hz: float = quantity(5.0, "Hz", "estimate", "4.2.2: low-pass on the "
+                                            "D part of the stroke feedback", gt=0)
+    heave_hp_hz: float = quantity(0.3, "Hz", "estimate", "4.3: band-pass of the "
+                                  "accelerometer-based heave reference, high-pass corner "
+                                  "(removes integration drift; two first-order sections)",
+                                  gt=0)
+    heave_lp_hz: float = quantity(8.0, "Hz", "estimate", "4.3: band-pass low-pass corner "
+                                  "(above what the outer loop can act on)", gt=0)
 
 
 class Environment(_Section):

@@ -1,0 +1,3 @@
+"""Controllers of the cascade (thesis chapters 4-5): allocation (4.1), discrete filters and
+PID (backward Euler, 4.2.2), the outer loops for roll, pitch and heave (4.2-4.3) and their
+design on python-control."""
