@@ -211,14 +211,19 @@ class Control(_Section):
                                            "rate of the 7500 N force sine of 5.5.3 at the "
                                            "15 Hz force-loop bandwidth (4.2.2)", gt=0)
     # ---- outer-loop design procedure (4.2, 4.3; used by activecab.control.design) -------
-    pid_damping: float = quantity(0.9, "1", "estimate", "damping ratio of the complex "
-                                  "closed-loop pole pair of the PID pole placement; chosen "
-                                  "for step overshoot < 5 % (4.2.2)", gt=0, le=2)
-    pid_filter_ratio: float = quantity(4.0, "1", "estimate", "derivative-filter pole at this "
+    pid_damping: float = quantity(0.8, "1", "estimate", "damping ratio of the complex "
+                                  "closed-loop pole pair of the PID pole placement "
+                                  "(activecab.control.design); with the three values below "
+                                  "the largest phase margin with step overshoot < 5 % "
+                                  "(4.2.2) found by a grid search at 15 rad/s", gt=0, le=2)
+    pid_integral_ratio: float = quantity(0.35, "1", "estimate", "real closed-loop pole at "
+                                         "this multiple of the pole radius (integral "
+                                         "action)", gt=0)
+    pid_filter_ratio: float = quantity(3.0, "1", "estimate", "derivative-filter pole at this "
                                        "multiple of the closed-loop pole radius", gt=1)
-    pid_setpoint_weight: float = quantity(0.0, "1", "estimate", "proportional set-point "
+    pid_setpoint_weight: float = quantity(0.7, "1", "estimate", "proportional set-point "
                                           "weight b of the sPID (derivative on the "
-                                          "measurement); 0 gives an I-PD", ge=0, le=1)
+                                          "measurement)", ge=0, le=1)
     reference_follow_hz: float = quantity(1.0, "Hz", "given", "4.2.3: small phase lag of "
                                           "the reference between 0.1 Hz and 1 Hz", gt=0)
     reference_lag_max_deg: float = quantity(35.0, "deg", "estimate", "phase lag of the "

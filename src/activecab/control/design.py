@@ -1,0 +1,315 @@
+"""Design of the outer loops on python-control (thesis 4.2.2, 4.2.3, 4.3, Tables 4.1-4.3).
+
+Procedure (the thesis prints the requirements, not the gains; its tables were lost):
+
+1. Plant per axis: the design plant of eqs. 4.14-4.15, k / s^2 with k = I_2 (roll, pitch)
+   or 1/m (heave) (:func:`activecab.mechanics.linear.axis_plant`, kind ``"design"``: with
+   the cabin, gravity's tipping torque is cancelled by feedback linearisation, 3.9).
+2. Controller: the sPID of :mod:`activecab.control.discrete` (filtered derivative on the
+   measurement, set-point weight ``pid_setpoint_weight`` on P), gains by pole placement of
+   the continuous loop k/s^2 * C(s), whose characteristic polynomial
+   T_f s^4 + s^3 + k(K_p T_f + K_d) s^2 + k(K_p + K_i T_f) s + k K_i is matched to
+   (s + a w)(s^2 + 2 zeta w s + w^2)(s + N w) (``pid_integral_ratio`` a, ``pid_damping``
+   zeta, ``pid_filter_ratio`` N).
+3. Discretisation: plant by zero-order hold, controller by backward Euler, T_s =
+   ``outer_ts`` (0.02 s).
+4. The pole radius w is solved (Brent) so that the *discrete* closed loop from reference
+   to output has the -3 dB bandwidth ``outer_bandwidth`` (15 rad/s). Overshoot (< 5 %)
+   is then checked, not tuned.
+
+The indices (:func:`indices`) are computed by python-control on the discrete loop: step
+indices of the reference-to-output loop (``step_info``, 2 % settling, 10-90 % rise), its
+bandwidth, and the gain and phase margins of the loop L = G C_y; the sensitivity S = 1 /
+(1 + L) and complementary sensitivity T = L / (1 + L) (2.5, fig. 4.4), and the frequency
+up to which |S| < 1 (the thesis: about 1.5 Hz).
+
+Also here: the corner of the reference low-pass (4.2.2-4.2.3, :func:`reference_lowpass_hz`)
+and the stroke-feedback / angular-difference gains (:func:`stroke_feedback_gains`,
+:func:`angle_feedback_gains`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import control
+import numpy as np
+from scipy.optimize import brentq
+
+from activecab.control.discrete import Pid, pid_coefficients, pid_tf
+from activecab.mechanics.linear import AXES, axis_plant
+from activecab.params.schema import ParameterSet
+
+__all__ = [
+    "AxisDesign",
+    "pid_gains",
+    "design_axis",
+    "design_all",
+    "indices",
+    "frequency_grid",
+    "sensitivity_response",
+    "attenuation_up_to",
+    "reference_lowpass_hz",
+    "stroke_feedback_gains",
+    "angle_feedback_gains",
+    "axis_inertia",
+    "bandwidth",
+]
+
+
+@dataclass(frozen=True)
+class AxisDesign:
+    """A designed outer loop for one axis.
+
+    Attributes
+    ----------
+    axis : str
+    plant : control.TransferFunction
+        Continuous design plant k / s^2.
+    plant_d : control.TransferFunction
+        Its zero-order-hold discretisation.
+    pid : ndarray
+        PID coefficients (:class:`activecab.control.discrete.Pid`).
+    omega : float
+        Pole radius of the placement (rad/s).
+    C_y, C_r : control.TransferFunction
+        Discrete feedback and reference parts of the sPID.
+    L, S, T, T_ry : control.TransferFunction
+        Loop G C_y, sensitivity, complementary sensitivity, reference-to-output loop.
+    """
+
+    axis: str
+    plant: control.TransferFunction
+    plant_d: control.TransferFunction
+    pid: np.ndarray
+    omega: float
+    C_y: control.TransferFunction
+    C_r: control.TransferFunction
+    L: control.TransferFunction
+    S: control.TransferFunction
+    T: control.TransferFunction
+    T_ry: control.TransferFunction
+
+
+def pid_gains(k: float, omega: float, zeta: float, ratio: float,
+              integral_ratio: float = 1.0) -> tuple[float, ...]:
+    """(K_p, K_i, K_d, T_f) placing the poles of k/s^2 * PID at the pattern of step 2."""
+    a = np.polymul(np.polymul([1.0, integral_ratio * omega],
+                              [1.0, 2 * zeta * omega, omega**2]), [1.0, ratio * omega])
+    a3, a2, a1, a0 = a[1:]
+    tf = 1.0 / a3
+    ki = a0 * tf / k
+    kp = a1 * tf / k - ki * tf
+    kd = a2 * tf / k - kp * tf
+    return kp, ki, kd, tf
+
+
+def _poly(sys, which):
+    return np.trim_zeros(np.asarray((sys.num if which == "num" else sys.den)[0][0], float),
+                         "f")
+
+
+def _loops(plant, plant_d, coef):
+    """C_y, C_r, L, S, T, T_ry by exact polynomial products (no pole-zero round-off).
+
+    With G_d = N_g / D_g, C_y = N_y / D_c and C_r = N_r / D_c (one denominator), the
+    closed-loop characteristic polynomial is D_g D_c + N_g N_y.
+    """
+    ts = plant_d.dt
+    C_y = pid_tf(coef, "feedback")
+    C_r = pid_tf(coef, "reference")
+    ng, dg = _poly(plant_d, "num"), _poly(plant_d, "den")
+    ny, dc = _poly(C_y, "num"), _poly(C_y, "den")
+    nr = _poly(C_r, "num") * (dc[0] / _poly(C_r, "den")[0])
+    ol_n, ol_d = np.polymul(ng, ny), np.polymul(dg, dc)
+    char = np.polyadd(ol_d, ol_n)
+    L = control.tf(ol_n, ol_d, ts)
+    S = control.tf(ol_d, char, ts)
+    T = control.tf(ol_n, char, ts)
+    T_ry = control.tf(np.polymul(ng, nr), char, ts)
+    return C_y, C_r, L, S, T, T_ry
+
+
+def _plant_gain(plant) -> float:
+    num = np.asarray(plant.num[0][0], float)
+    den = np.asarray(plant.den[0][0], float)
+    if den.size != 3 or abs(den[1]) > 0 or abs(den[2]) > 0:
+        raise ValueError("the design plant must be k / s^2")
+    return float(num[-1] / den[0])
+
+
+def design_axis(params: ParameterSet, axis: str, plant=None) -> AxisDesign:
+    """Design the sPID of one axis by steps 1-4 of the module docstring."""
+    ctl = params.control
+    ts = ctl.outer_ts
+    G = axis_plant(params, axis, "design") if plant is None else plant
+    k = _plant_gain(G)
+    Gd = control.c2d(G, ts, "zoh")
+
+    def build(omega):
+        kp, ki, kd, tf = pid_gains(k, omega, ctl.pid_damping, ctl.pid_filter_ratio,
+                                   ctl.pid_integral_ratio)
+        coef = pid_coefficients(kp, ki, kd, tf, ts, b=ctl.pid_setpoint_weight, c=0.0)
+        return coef, _loops(G, Gd, coef)
+
+    def gap(omega):
+        T_ry = build(omega)[1][5]
+        return bandwidth(T_ry) - ctl.outer_bandwidth
+
+    lo, hi = 0.2 * ctl.outer_bandwidth, 0.2 * ctl.outer_bandwidth
+    while gap(hi) < 0:  # widen until the bandwidth is passed, the loop still stable
+        hi *= 1.1
+        if not np.all(np.abs(build(hi)[1][5].poles()) < 1):
+            raise ValueError(f"{axis}: no stable design reaches {ctl.outer_bandwidth} rad/s "
+                             f"with T_s = {ts} s and this pole pattern")
+    omega = brentq(gap, lo, hi, xtol=1e-10)
+    coef, (C_y, C_r, L, S, T, T_ry) = build(omega)
+    return AxisDesign(axis, G, Gd, coef, float(omega), C_y, C_r, L, S, T, T_ry)
+
+
+def design_all(params: ParameterSet) -> dict[str, AxisDesign]:
+    """:func:`design_axis` for heave, roll and pitch."""
+    return {axis: design_axis(params, axis) for axis in AXES}
+
+
+def frequency_grid(ts: float, n: int = 2000, w_min: float = 0.01) -> np.ndarray:
+    """Log-spaced frequencies (rad/s) from ``w_min`` up to just below Nyquist."""
+    return np.logspace(math.log10(w_min), math.log10(0.999 * math.pi / ts), n)
+
+
+def _response(sys, w):
+    """Frequency response at w (rad/s, scalar or array): z = exp(j w T_s) if discrete."""
+    x = np.exp(1j * np.asarray(w, float) * sys.dt) if sys.dt else 1j * np.asarray(w, float)
+    num = np.asarray(sys.num[0][0], float)
+    den = np.asarray(sys.den[0][0], float)
+    return np.polyval(num, x) / np.polyval(den, x)
+
+
+def bandwidth(sys, dbdrop: float = -3.0) -> float:
+    """First frequency (rad/s) where |sys| drops ``dbdrop`` dB below its DC gain.
+
+    Works for discrete systems up to Nyquist (python-control 0.10's ``bandwidth`` needs a
+    bracketing it does not always find for sampled loops); ``inf`` if it never drops.
+    """
+    dc = abs(complex(_response(sys, 0.0)))
+    level = dc * 10 ** (dbdrop / 20)
+    w = frequency_grid(sys.dt) if sys.dt else np.logspace(-3, 4, 3000)
+
+    def f(x):
+        return abs(_response(sys, x)) - level
+
+    vals = np.abs(_response(sys, w)) - level
+    below = np.flatnonzero(vals < 0)
+    if below.size == 0:
+        return float("inf")
+    i = below[0]
+    if i == 0:
+        return float(w[0])
+    return float(brentq(f, w[i - 1], w[i], xtol=1e-12))
+
+
+def sensitivity_response(design: AxisDesign, w=None):
+    """(w, |S|, |T|) of a design on a grid (rad/s)."""
+    w = frequency_grid(design.plant_d.dt) if w is None else np.asarray(w, float)
+    S = _response(design.S, w)
+    T = _response(design.T, w)
+    return w, np.abs(S), np.abs(T)
+
+
+def attenuation_up_to(design: AxisDesign) -> float:
+    """Highest frequency (Hz) up to which |S| < 1 holds from low frequency on."""
+    ts = design.S.dt
+
+    def f(x):
+        return abs(_response(design.S, x)) - 1.0
+
+    w = frequency_grid(ts)
+    vals = np.abs(_response(design.S, w)) - 1.0
+    above = np.flatnonzero(vals >= 0)
+    if above.size == 0:
+        return math.pi / ts / (2 * math.pi)
+    i = above[0]
+    if i == 0:
+        return 0.0
+    return brentq(f, w[i - 1], w[i], xtol=1e-10) / (2 * math.pi)
+
+
+def indices(design: AxisDesign) -> dict[str, float]:
+    """The index table of Tables 4.1-4.3 for one axis (python-control on the discrete loop).
+
+    Keys (units in the names): ``rise_time_s``, ``overshoot_pct``, ``settling_time_s``,
+    ``bandwidth_rad_s``, ``gain_margin_db``, ``phase_margin_deg``, plus
+    ``crossover_rad_s``, ``phase_crossover_rad_s``, ``attenuation_up_to_hz``,
+    ``peak_sensitivity_db`` and the gains.
+    """
+    T_ry = design.T_ry
+    info = control.step_info(T_ry, SettlingTimeThreshold=0.02, RiseTimeLimits=(0.1, 0.9))
+    gm, pm, wpc, wgc = control.margin(design.L)
+    w, s_mag, _ = sensitivity_response(design)
+    c = design.pid
+    return {
+        "rise_time_s": float(info["RiseTime"]),
+        "overshoot_pct": float(info["Overshoot"]),
+        "settling_time_s": float(info["SettlingTime"]),
+        "bandwidth_rad_s": bandwidth(T_ry),
+        "gain_margin_db": float(20 * math.log10(gm)) if np.isfinite(gm) else float("inf"),
+        "phase_margin_deg": float(pm),
+        "crossover_rad_s": float(wgc),
+        "phase_crossover_rad_s": float(wpc),
+        "attenuation_up_to_hz": float(attenuation_up_to(design)),
+        "peak_sensitivity_db": float(20 * math.log10(s_mag.max())),
+        "kp": float(c[Pid.KP]), "ki": float(c[Pid.KI]), "kd": float(c[Pid.KD]),
+        "tf_s": float(c[Pid.TF]), "setpoint_weight": float(c[Pid.B]),
+        "pole_radius_rad_s": design.omega,
+    }
+
+
+def reference_lowpass_hz(params: ParameterSet) -> float:
+    """Corner (Hz) of the first-order reference low-pass (4.2.2-4.2.3).
+
+    Tuned so that its phase lag at ``reference_follow_hz`` (1 Hz, the top of the 0.1-1 Hz
+    band the thesis wants followed with small lag) equals ``reference_lag_max_deg``:
+    f_c = f_follow / tan(lag).
+    """
+    c = params.control
+    return c.reference_follow_hz / math.tan(math.radians(c.reference_lag_max_deg))
+
+
+def axis_inertia(params: ParameterSet, axis: str) -> float:
+    """Mass (kg) or inertia about O (kg m^2) of the suspended body for one axis."""
+    if axis == "heave":
+        return params.mass
+    return float(params.inertia[0, 0] if axis == "roll" else params.inertia[1, 1])
+
+
+def stroke_feedback_gains(params: ParameterSet) -> tuple[float, float, float]:
+    """Per-cylinder digital spring and damper (K (N/m), D (N s/m), T_f (s)), fig. 4.3.
+
+    One PD on each cylinder's stroke. Its net roll stiffness K sum(y_i^2) puts the frame's
+    roll on the digital spring at ``stroke_fb_hz`` with damping ``stroke_fb_zeta``:
+    K = I_xx w^2 / sum(y_i^2), D = 2 zeta w I_xx / sum(y_i^2); the same gains act on pitch
+    (K sum(x_i^2)) and heave (4 K). The D part is low-passed at ``stroke_fb_d_filter_hz``.
+    The thesis chose P and D "manually by experience"; this rule is our choice.
+    """
+    c = params.control
+    x, y = params.geometry.joints()
+    w = 2 * math.pi * c.stroke_fb_hz
+    ixx = axis_inertia(params, "roll")
+    sy = float(np.sum(y**2))
+    return (ixx * w**2 / sy, 2 * c.stroke_fb_zeta * w * ixx / sy,
+            1.0 / (2 * math.pi * c.stroke_fb_d_filter_hz))
+
+
+def angle_feedback_gains(params: ParameterSet, axis: str) -> tuple[float, float, float]:
+    """Angular-difference feedback (K (N m/rad), D (N m s/rad), T_f (s)), fig. 4.8.
+
+    The cabin's counterpart of the stroke feedback, routed through the allocation: the
+    suspended body (with the cabin's inertia) on a torsional digital spring at
+    ``stroke_fb_hz`` with damping ``stroke_fb_zeta``: K = I w^2, D = 2 zeta w I.
+    """
+    c = params.control
+    w = 2 * math.pi * c.stroke_fb_hz
+    inertia = axis_inertia(params, axis)
+    return (inertia * w**2, 2 * c.stroke_fb_zeta * w * inertia,
+            1.0 / (2 * math.pi * c.stroke_fb_d_filter_hz))
