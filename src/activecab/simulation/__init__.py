@@ -1,0 +1,1 @@
+"""Time integration of the plant and the closed loop (thesis chapters 3-6)."""
