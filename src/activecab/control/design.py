@@ -55,6 +55,8 @@ __all__ = [
     "angle_feedback_gains",
     "axis_inertia",
     "bandwidth",
+    "centring_feedback",
+    "robustness",
 ]
 
 
@@ -313,3 +315,67 @@ def angle_feedback_gains(params: ParameterSet, axis: str) -> tuple[float, float,
     inertia = axis_inertia(params, axis)
     return (inertia * w**2, 2 * c.stroke_fb_zeta * w * inertia,
             1.0 / (2 * math.pi * c.stroke_fb_d_filter_hz))
+
+
+def centring_feedback(params: ParameterSet, axis: str, mode: str | None = None):
+    """(K, D, T_f) of the centring feedback per axis in net units (N/m or N m/rad).
+
+    ``mode="frame"``: the four stroke PDs summed (4 K heave, K sum(y^2) roll, K sum(x^2)
+    pitch); ``"cabin"``: the angular-difference PD (none on heave, whose loop controls the
+    relative heave itself).
+    """
+    mode = params.base if mode is None else mode
+    if mode == "frame":
+        k, d, tf = stroke_feedback_gains(params)
+        x, y = params.geometry.joints()
+        arm = {"heave": 4.0, "roll": float(np.sum(y**2)), "pitch": float(np.sum(x**2))}[axis]
+        return k * arm, d * arm, tf
+    if axis == "heave":
+        return 0.0, 0.0, angle_feedback_gains(params, "roll")[2]
+    return angle_feedback_gains(params, axis)
+
+
+def robustness(params: ParameterSet, design: AxisDesign, kind: str = "open_loop",
+               mode: str | None = None) -> dict[str, float]:
+    """Stability of the discrete loop on another plant, with the centring feedback.
+
+    The plant is :func:`activecab.mechanics.linear.axis_plant` of ``kind`` (``"open_loop"``:
+    bushings and, with the cabin, gravity's destabilising tipping stiffness, i.e. the loop
+    with feedback linearisation switched off), the controller the sPID's feedback part
+    plus the centring PD of :func:`centring_feedback`, both by backward Euler.
+
+    Returns
+    -------
+    dict
+        ``max_pole_abs`` (< 1: stable), ``gain_margin_db``, ``gain_reduction_margin_db``
+        (the lower margin of a conditionally stable loop, or ``-inf``),
+        ``phase_margin_deg``, ``open_loop_unstable_poles``.
+    """
+    from activecab.control.discrete import backward_euler
+
+    ts = params.control.outer_ts
+    G = axis_plant(params, design.axis, kind)
+    Gd = control.c2d(G, ts, "zoh")
+    k, d, tf = centring_feedback(params, design.axis, mode)
+    K = backward_euler(np.polyadd(k * np.array([tf, 1.0]), [d, 0.0]), [tf, 1.0], ts)
+    ng, dg = _poly(Gd, "num"), _poly(Gd, "den")
+    ny, dc = _poly(design.C_y, "num"), _poly(design.C_y, "den")
+    nk, dk = _poly(K, "num"), _poly(K, "den")
+    n_tot = np.polyadd(np.polymul(ny, dk), np.polymul(nk, dc))
+    d_tot = np.polymul(dc, dk)
+    ol_n, ol_d = np.polymul(ng, n_tot), np.polymul(dg, d_tot)
+    char = np.polyadd(ol_d, ol_n)
+    gms, pms, _, _, _, _ = control.stability_margins(control.tf(ol_n, ol_d, ts),
+                                                     returnall=True)
+    gms = np.asarray(gms, float)
+    up = gms[gms > 1]
+    lo = gms[gms < 1]
+    pms = np.asarray(pms, float)
+    return {
+        "max_pole_abs": float(np.abs(np.roots(char)).max()),
+        "gain_margin_db": float(20 * np.log10(up.min())) if up.size else float("inf"),
+        "gain_reduction_margin_db": float(20 * np.log10(lo.max())) if lo.size
+        else float("-inf"),
+        "phase_margin_deg": float(np.abs(pms).min()) if pms.size else float("inf"),
+        "open_loop_unstable_poles": int(np.sum(np.real(G.poles()) > 1e-9)),
+    }

@@ -1,0 +1,164 @@
+"""``activecab design``: the outer-loop design of thesis chapter 4 (Tables 4.1-4.3)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.report.files import atomic_path, write_text
+from activecab.studies.design import DesignStudy, run_design
+
+# the thesis' requirements (4.2.1-4.2.3, 4.3), printed next to the computed tables
+REQUIREMENTS = {
+    "bandwidth_rad_s": "about 15",
+    "overshoot_pct": "< 5",
+    "attenuation_up_to_hz": "about 1.5",
+    "amplitude_ratio": "~1 at 0.5 Hz, clearly < 1 near 2 Hz, ~1 at 3 Hz and up",
+}
+KEYS = ("rise_time_s", "overshoot_pct", "settling_time_s", "bandwidth_rad_s",
+        "gain_margin_db", "phase_margin_deg", "attenuation_up_to_hz")
+
+
+def register(sub) -> None:
+    parser = sub.add_parser("design", help="design the roll, pitch and heave loops "
+                            "(chapter 4): index tables, sensitivity, sine responses")
+    add_params_options(parser)
+    parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.add_argument("--out", metavar="DIR", default=None,
+                        help="write Bode, sensitivity and response figures (PNG) and "
+                             "design.json here")
+    parser.add_argument("--no-feedback-linearisation", action="store_true",
+                        help="switch off the compensation of 3.6 and 3.9")
+    parser.set_defaults(run=_run)
+
+
+def study_json(study: DesignStudy) -> dict:
+    """The JSON document of a study (units in the keys)."""
+    out: dict = {"provenance": study.provenance, "params": study.params_name,
+                 "base": study.base, "requirements": REQUIREMENTS,
+                 "reference_lowpass_hz": study.reference_lowpass_hz,
+                 "feedback_linearisation": study.feedback_linearisation}
+    for axis, a in study.axes.items():
+        entry = {k: a.indices[k] for k in KEYS}
+        entry["amplitude_ratio"] = a.amplitude_ratio
+        entry["stroke_used_m"] = a.stroke_used_m
+        entry["force_peak_n"] = {f"{r.freq_hz:g}": r.force_peak_n for r in a.responses}
+        entry["phase_deg"] = {f"{r.freq_hz:g}": r.phase_deg for r in a.responses}
+        entry["design"] = {k: v for k, v in a.indices.items() if k not in KEYS}
+        entry["robustness"] = a.robustness
+        entry["centring"] = a.centring
+        out[axis] = entry
+    return out
+
+
+def _fmt(v: float) -> str:
+    return f"{v:.4g}" if math.isfinite(v) else str(v)
+
+
+def print_tables(study: DesignStudy) -> None:
+    print(f"outer-loop design, parameter set {study.params_name!r} (base {study.base}); "
+          f"{study.provenance['controller']}")
+    print(f"model: {study.provenance['model']}")
+    print(f"excitation: {study.provenance['excitation']}")
+    print(f"reference low-pass corner: {study.reference_lowpass_hz:.3g} Hz\n")
+    labels = {"rise_time_s": "rise time (s)", "overshoot_pct": "overshoot (%)",
+              "settling_time_s": "settling time 2 % (s)", "bandwidth_rad_s":
+              "bandwidth (rad/s)", "gain_margin_db": "gain margin (dB)",
+              "phase_margin_deg": "phase margin (deg)", "attenuation_up_to_hz":
+              "|S| < 1 up to (Hz)"}
+    axes = list(study.axes)
+    print(f"{'index (Tables 4.1-4.3)':<26}" + "".join(f"{a:>12}" for a in axes)
+          + "   thesis")
+    for k in KEYS:
+        print(f"{labels[k]:<26}" + "".join(f"{_fmt(study.axes[a].indices[k]):>12}"
+                                           for a in axes)
+              + f"   {REQUIREMENTS.get(k, '')}")
+    print(f"\n{'closed loop (3-DOF)':<26}{'f (Hz)':>8}{'ratio':>9}{'phase':>9}"
+          f"{'stroke (mm)':>13}{'force (kN)':>12}")
+    for a in axes:
+        for r in study.axes[a].responses:
+            print(f"{a:<26}{r.freq_hz:>8g}{r.amplitude_ratio:>9.3f}{r.phase_deg:>9.1f}"
+                  f"{1000 * r.stroke_used_m:>13.1f}{r.force_peak_n / 1000:>12.2f}")
+    print(f"  thesis: {REQUIREMENTS['amplitude_ratio']}")
+    print(f"\n{'robustness (open-loop plant)':<30}{'max |pole|':>11}{'GM (dB)':>9}"
+          f"{'GM- (dB)':>10}{'PM (deg)':>10}")
+    for a in axes:
+        rb = study.axes[a].robustness["open_loop"]
+        print(f"{a:<30}{rb['max_pole_abs']:>11.4f}{_fmt(rb['gain_margin_db']):>9}"
+              f"{_fmt(rb['gain_reduction_margin_db']):>10}{rb['phase_margin_deg']:>10.1f}")
+
+
+def write_figures(study: DesignStudy, out: Path) -> list[Path]:
+    """Bode, sensitivity and response figures (PNG), written atomically."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    title = f"{study.params_name} ({study.base}); {study.provenance['controller']}"
+    paths = []
+    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
+    for axis, a in study.axes.items():
+        f = a.w / (2 * np.pi)
+        ax1.semilogx(f, 20 * np.log10(np.abs(a.L_resp)), label=axis)
+        ax2.semilogx(f, np.degrees(np.unwrap(np.angle(a.L_resp))), label=axis)
+    ax1.set_ylabel("|L| (dB)")
+    ax2.set_ylabel("phase L (deg)")
+    ax2.set_xlabel("frequency (Hz)")
+    ax1.legend()
+    ax1.set_title(f"loop G C_y (discrete)\n{title}", fontsize=8)
+    paths.append(_save(fig, out / "bode.png"))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for axis, a in study.axes.items():
+        f = a.w / (2 * np.pi)
+        ax.semilogx(f, 20 * np.log10(a.S_mag), label=f"S {axis}")
+        ax.semilogx(f, 20 * np.log10(a.T_mag), "--", label=f"T {axis}")
+    ax.axhline(0.0, color="k", lw=0.5)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("magnitude (dB)")
+    ax.legend(fontsize=7)
+    ax.set_title(f"sensitivity and complementary sensitivity (fig. 4.4)\n{title}", fontsize=8)
+    paths.append(_save(fig, out / "sensitivity.png"))
+    for axis, a in study.axes.items():
+        fig, axs = plt.subplots(len(a.responses), 1, figsize=(7, 2.2 * len(a.responses)))
+        unit, scale = ("mm", 1000.0) if axis == "heave" else ("deg", 180 / np.pi)
+        for axr, r in zip(np.atleast_1d(axs), a.responses):
+            axr.plot(r.t, scale * r.lower, label="lower frame")
+            axr.plot(r.t, scale * r.upper, label="upper frame")
+            axr.set_ylabel(f"{axis} ({unit})")
+            axr.set_title(f"{r.freq_hz:g} Hz: ratio {r.amplitude_ratio:.2f}", fontsize=8)
+        np.atleast_1d(axs)[0].legend(fontsize=7)
+        np.atleast_1d(axs)[-1].set_xlabel("time (s)")
+        fig.suptitle(f"{axis} response, 3-DOF model, ideal force actuators\n{title}",
+                     fontsize=8)
+        paths.append(_save(fig, out / f"response_{axis}.png"))
+    return paths
+
+
+def _save(fig, path: Path) -> Path:
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _run(args) -> int:
+    params = params_from(args)
+    study = run_design(params, feedback_linearisation=not args.no_feedback_linearisation)
+    doc = study_json(study)
+    if args.out:
+        out = Path(args.out)
+        doc["figures"] = [str(p) for p in write_figures(study, out)]
+        write_text(out / "design.json", dumps(doc) + "\n")
+    if args.json:
+        print(dumps(doc))
+    else:
+        print_tables(study)
+        if args.out:
+            print(f"\nwrote {', '.join(doc['figures'])} and {Path(args.out) / 'design.json'}")
+    return 0
