@@ -240,10 +240,16 @@ def pinv(v, phi_delta: float = 0.0, theta_delta: float = 0.0,
 
 
 def _solve_qp(P, q, A=None, b=None, lb=None, ub=None, G=None, h=None,
-              solver: str = "quadprog") -> np.ndarray:
+              solver: str = "quadprog", fallback=None) -> np.ndarray:
+    """qpsolvers' solve_qp; ``fallback`` (a feasible point) if the solver gives up."""
     from qpsolvers import solve_qp
 
-    x = solve_qp(P, q, G=G, h=h, A=A, b=b, lb=lb, ub=ub, solver=solver)
+    try:
+        x = solve_qp(P, q, G=G, h=h, A=A, b=b, lb=lb, ub=ub, solver=solver)
+    except ValueError:  # quadprog: "constraints are inconsistent" at round-off level
+        x = None
+    if x is None and fallback is not None:
+        return np.asarray(fallback, float)
     if x is None:
         raise RuntimeError(f"QP solver {solver!r} found no solution")
     return np.asarray(x, float)
@@ -330,8 +336,9 @@ def allocate_constrained(v, phi_delta: float = 0.0, theta_delta: float = 0.0,
 
     ``mode="lexicographic"`` (sequential QP)
         for each axis in ``priority`` in turn, minimise (a_k F - v_k)^2 within the bounds
-        while keeping what the axes before it achieved; then, with all three achieved
-        values fixed, minimise F^T W F. A lower-priority axis never costs a higher one
+        while keeping what the axes before it achieved (to 1e-9 of the force scale, so
+        round-off cannot make the stage infeasible); then, with all three achieved
+        values kept, minimise F^T W F. A lower-priority axis never costs a higher one
         anything.
     ``mode="weighted"`` (Härkegård's wls_alloc formulation, solved by a QP)
         minimise sum_k w_k (a_k F - v_k)^2 + eps F^T W F within the bounds, the weights
@@ -377,19 +384,30 @@ def allocate_constrained(v, phi_delta: float = 0.0, theta_delta: float = 0.0,
         notes["stages"] = 0
     elif mode == "lexicographic":
         idx = [AXES.index(a) for a in pr]
-        eq_rows: list[int] = []
-        eq_vals: list[float] = []
+        kept: list[int] = []
+        kept_vals: list[float] = []
         reg = 1e-12 * np.eye(4)
+        band = 1e-9 * scale  # the achieved values are kept to within this (round-off)
+
+        def keep_rows():
+            if not kept:
+                return None, None
+            rows = np.array([A[j] for j in kept])
+            vals = np.array(kept_vals)
+            return np.vstack([rows, -rows]), np.concatenate([vals + band, -(vals - band)])
+
+        F = np.clip(F, lower, upper)
         for k in idx:
             a = A[k]
             P = 2.0 * (np.outer(a, a) + reg * float(a @ a))
-            q = -2.0 * v[k] * a
-            Aeq = np.array([A[j] for j in eq_rows]) if eq_rows else None
-            beq = np.array(eq_vals) if eq_rows else None
-            F = _solve_qp(P, q, A=Aeq, b=beq, lb=lower, ub=upper, solver=solver)
-            eq_rows.append(k)
-            eq_vals.append(float(A[k] @ F))
-        F = _solve_qp(2.0 * Wm, np.zeros(4), A=A, b=A @ F, lb=lower, ub=upper, solver=solver)
+            G, h = keep_rows()
+            F = _solve_qp(P, -2.0 * v[k] * a, G=G, h=h, lb=lower, ub=upper, solver=solver,
+                          fallback=F)
+            kept.append(k)
+            kept_vals.append(float(A[k] @ F))
+        G, h = keep_rows()
+        F = _solve_qp(2.0 * Wm, np.zeros(4), G=G, h=h, lb=lower, ub=upper, solver=solver,
+                      fallback=F)
         notes["stages"] = len(idx) + 1
     else:
         w = np.zeros(3)
