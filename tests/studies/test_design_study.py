@@ -1,0 +1,43 @@
+"""The design study and the ``activecab design`` command end to end."""
+
+import json
+
+import pytest
+
+from activecab.cli import main
+from activecab.params import default
+from activecab.studies.design import run_design
+
+KEYS = ("rise_time_s", "overshoot_pct", "settling_time_s", "bandwidth_rad_s",
+        "gain_margin_db", "phase_margin_deg", "attenuation_up_to_hz", "amplitude_ratio")
+
+
+def test_frame_study_has_tables_and_ratios():
+    study = run_design(default("frame"), duration=8.0, settle=4.0,
+                       frequencies={"roll": (2.0,), "pitch": (2.0,), "heave": (2.0,)})
+    assert set(study.axes) == {"heave", "roll", "pitch"}
+    for a in study.axes.values():
+        assert a.indices["bandwidth_rad_s"] == pytest.approx(15.0, rel=1e-6)
+        assert 0.0 < a.amplitude_ratio["2"] < 1.0
+        assert 0.0 < a.stroke_used_m["2"] < 0.1
+    assert study.provenance["params"] == "frame"
+
+
+def test_design_command_json_and_figures(tmp_path, capsys):
+    assert main(["design", "--config", "cabin", "--json", "--out", str(tmp_path)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for axis in ("roll", "pitch", "heave"):
+        assert all(k in doc[axis] for k in KEYS)
+        assert set(doc[axis]["amplitude_ratio"]) == ({"0.5", "2", "4"} if axis == "heave"
+                                                     else {"0.5", "2", "3"})
+    assert doc["provenance"]["params"] == "cabin"
+    for name in ("bode.png", "sensitivity.png", "response_roll.png", "design.json"):
+        assert (tmp_path / name).stat().st_size > 0
+    assert not list(tmp_path.glob(".*tmp*"))
+
+
+def test_design_command_refuses_bad_params_file(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[control]\npid_damping = -1.0\n")
+    assert main(["design", "--params", str(bad)]) == 2
+    assert "pid_damping" in capsys.readouterr().err
