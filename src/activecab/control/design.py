@@ -57,6 +57,7 @@ __all__ = [
     "bandwidth",
     "centring_feedback",
     "robustness",
+    "transmissibility",
 ]
 
 
@@ -379,3 +380,53 @@ def robustness(params: ParameterSet, design: AxisDesign, kind: str = "open_loop"
         "phase_margin_deg": float(np.abs(pms).min()) if pms.size else float("inf"),
         "open_loop_unstable_poles": int(np.sum(np.real(G.poles()) > 1e-9)),
     }
+
+
+def transmissibility(params: ParameterSet, axis: str, f_hz, designs=None,
+                     feedback_linearisation: bool = True, mode: str | None = None):
+    """Linear prediction of upper / lower frame motion (complex) at ``f_hz`` (Hz).
+
+    The sampled-data loop of :mod:`activecab.control.outer`, linearised at rest, evaluated
+    for the fundamental of a lower-frame sine: the discrete controllers at z = exp(j w
+    T_s), the zero-order hold as (1 - exp(-j w T_s)) / (j w T_s), the plant continuous
+    (aliases at 1/T_s - f and up are neglected: the plant 1/s^2 suppresses them). Roll
+    (pitch alike), with G_c = C_r LP + K_c and bushings k + d s:
+
+        phi / phi_l = (Z G_c + k + d s) / (I s^2 + Z (C_y + K_c) + k + d s - k_tip)
+
+    with k_tip = g m_cab h_cab + coeff_rod only without feedback linearisation. Heave,
+    with the band-passed displacement estimate H(z) (j w)^2 z_l fed into the measurement:
+
+        z_u / z_l = Z (C_y (1 - H (j w)^2) + K_c) / (m s^2 + Z (C_y + K_c)).
+    """
+    from activecab.control.discrete import (backward_euler, chain_tf,
+                                            heave_reference_filter, lowpass)
+
+    ctl = params.control
+    ts = ctl.outer_ts
+    des = (design_all(params) if designs is None else designs)[axis]
+    w = 2 * np.pi * np.atleast_1d(np.asarray(f_hz, float))
+    s = 1j * w
+    z = np.exp(s * ts)
+    zoh = (1 - 1 / z) / (s * ts)
+    k_c, d_c, tf_c = centring_feedback(params, axis, mode)
+    K = backward_euler(np.polyadd(k_c * np.array([tf_c, 1.0]), [d_c, 0.0]), [tf_c, 1.0], ts)
+
+    def ev(sys):
+        return _response(sys, w)
+
+    cy, kc = ev(des.C_y), ev(K)
+    inertia = axis_inertia(params, axis)
+    if axis == "heave":
+        H = ev(chain_tf(heave_reference_filter(ctl.heave_hp_hz, ctl.heave_lp_hz, ts)))
+        out = zoh * (cy * (1 - H * s**2) + kc) / (inertia * s**2 + zoh * (cy + kc))
+    else:
+        b = params.bushings
+        kb, db = (b.k_roll, b.d_roll) if axis == "roll" else (b.k_pitch, b.d_pitch)
+        k_tip = 0.0 if feedback_linearisation else params.environment.g * (
+            params.static_moment) + (params.cabin.coeff_rod if params.cabin else 0.0)
+        lp = ev(chain_tf(lowpass(reference_lowpass_hz(params), ts)))
+        cr = ev(des.C_r)
+        out = (zoh * (cr * lp + kc) + kb + db * s) / (
+            inertia * s**2 + zoh * (cy + kc) + kb + db * s - k_tip)
+    return out if np.ndim(f_hz) else complex(out[0])
