@@ -14,6 +14,7 @@ from activecab.control import discrete as d
 TS = 0.02
 
 
+@pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")  # kp = ki = kd = 0 cases
 @given(st.floats(0, 5e4), st.floats(0, 1e5), st.floats(0, 5e3), st.floats(0.001, 0.1),
        st.floats(0, 1), st.floats(0, 1))
 def test_pid_step_equals_its_transfer_functions(kp, ki, kd, tf, b, c):

@@ -80,3 +80,36 @@ def test_roll_follows_slow_and_attenuates_near_2_hz(params, fl):
                     / sine_amplitude(run.t[sel], run.lower[sel, 2], f)[0])
     assert ratio[0.5] > 0.75
     assert ratio[2.0] < 0.6
+
+
+@pytest.mark.parametrize("params,fl,axis,f,rtol", [
+    (FRAME, True, "roll", 2.0, 1e-3), (FRAME, True, "heave", 4.0, 1e-3),
+    (CABIN, False, "pitch", 3.0, 1e-3), (CABIN, False, "heave", 0.5, 1e-3),
+    # with feedback linearisation the sampled cancellation of the tipping torque leaves a
+    # small residual between samples that the linear prediction ignores
+    (CABIN, True, "roll", 3.0, 1e-2)])
+def test_small_sines_match_the_linear_sampled_data_prediction(params, fl, axis, f, rtol):
+    from activecab.control.design import transmissibility
+
+    col, lower = {"roll": (State.PHI, 2), "pitch": (State.THETA, 4),
+                  "heave": (State.Z_E, 0)}[axis]
+    run = simulate(params, sine(axis, 1e-4, f, 10.0, dt=DT), controller_array(params, fl),
+                   substeps=SUB)
+    sel = run.t > 5.0
+    a_u, ph_u = sine_amplitude(run.t[sel], run.x[sel, col], f)
+    a_l, ph_l = sine_amplitude(run.t[sel], run.lower[sel, lower], f)
+    T = transmissibility(params, axis, f, feedback_linearisation=fl)
+    assert a_u / a_l == pytest.approx(abs(T), rel=rtol)
+    assert np.radians(ph_u - ph_l) == pytest.approx(np.angle(T), abs=5 * rtol)
+
+
+def test_heave_follows_slow_ground_and_attenuates_in_the_band():
+    ctl = controller_array(FRAME)
+    ratio = {}
+    for f in (0.5, 2.0):
+        run = simulate(FRAME, sine("heave", 0.02, f, 10.0, dt=DT), ctl, substeps=SUB)
+        sel = run.t > 5.0
+        ratio[f] = (sine_amplitude(run.t[sel], run.x[sel, State.Z_E], f)[0]
+                    / sine_amplitude(run.t[sel], run.lower[sel, 0], f)[0])
+        assert np.abs(run.strokes).max() < 0.1
+    assert ratio[0.5] > 0.85 and ratio[2.0] < 0.7

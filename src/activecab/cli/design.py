@@ -42,6 +42,8 @@ def study_json(study: DesignStudy) -> dict:
     for axis, a in study.axes.items():
         entry = {k: a.indices[k] for k in KEYS}
         entry["amplitude_ratio"] = a.amplitude_ratio
+        entry["amplitude_ratio_linear"] = {f"{r.freq_hz:g}": r.amplitude_ratio_linear
+                                           for r in a.responses}
         entry["stroke_used_m"] = a.stroke_used_m
         entry["force_peak_n"] = {f"{r.freq_hz:g}": r.force_peak_n for r in a.responses}
         entry["phase_deg"] = {f"{r.freq_hz:g}": r.phase_deg for r in a.responses}
@@ -74,11 +76,12 @@ def print_tables(study: DesignStudy) -> None:
         print(f"{labels[k]:<26}" + "".join(f"{_fmt(study.axes[a].indices[k]):>12}"
                                            for a in axes)
               + f"   {REQUIREMENTS.get(k, '')}")
-    print(f"\n{'closed loop (3-DOF)':<26}{'f (Hz)':>8}{'ratio':>9}{'phase':>9}"
-          f"{'stroke (mm)':>13}{'force (kN)':>12}")
+    print(f"\n{'closed loop (3-DOF)':<26}{'f (Hz)':>8}{'ratio':>9}{'linear':>9}"
+          f"{'phase':>9}{'stroke (mm)':>13}{'force (kN)':>12}")
     for a in axes:
         for r in study.axes[a].responses:
-            print(f"{a:<26}{r.freq_hz:>8g}{r.amplitude_ratio:>9.3f}{r.phase_deg:>9.1f}"
+            print(f"{a:<26}{r.freq_hz:>8g}{r.amplitude_ratio:>9.3f}"
+                  f"{r.amplitude_ratio_linear:>9.3f}{r.phase_deg:>9.1f}"
                   f"{1000 * r.stroke_used_m:>13.1f}{r.force_peak_n / 1000:>12.2f}")
     print(f"  thesis: {REQUIREMENTS['amplitude_ratio']}")
     print(f"\n{'robustness (open-loop plant)':<30}{'max |pole|':>11}{'GM (dB)':>9}"
@@ -121,6 +124,17 @@ def write_figures(study: DesignStudy, out: Path) -> list[Path]:
     ax.legend(fontsize=7)
     ax.set_title(f"sensitivity and complementary sensitivity (fig. 4.4)\n{title}", fontsize=8)
     paths.append(_save(fig, out / "sensitivity.png"))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for axis, a in study.axes.items():
+        line, = ax.semilogx(a.f_curve, np.abs(a.transmissibility), label=f"{axis} (linear)")
+        ax.plot([r.freq_hz for r in a.responses], [r.amplitude_ratio for r in a.responses],
+                "o", color=line.get_color(), label=f"{axis} (3-DOF simulation)")
+    ax.axhline(1.0, color="k", lw=0.5)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("upper / lower amplitude")
+    ax.legend(fontsize=7)
+    ax.set_title(f"transmissibility from the lower frame (cf. fig. 4.2)\n{title}", fontsize=8)
+    paths.append(_save(fig, out / "transmissibility.png"))
     for axis, a in study.axes.items():
         fig, axs = plt.subplots(len(a.responses), 1, figsize=(7, 2.2 * len(a.responses)))
         unit, scale = ("mm", 1000.0) if axis == "heave" else ("deg", 180 / np.pi)

@@ -37,7 +37,7 @@ import control
 import numpy as np
 from scipy.optimize import brentq
 
-from activecab.control.discrete import Pid, pid_coefficients, pid_tf
+from activecab.control.discrete import Pid, pid_coefficients, pid_poly, pid_tf
 from activecab.mechanics.linear import AXES, axis_plant
 from activecab.params.schema import ParameterSet
 
@@ -150,25 +150,58 @@ def design_axis(params: ParameterSet, axis: str, plant=None) -> AxisDesign:
     k = _plant_gain(G)
     Gd = control.c2d(G, ts, "zoh")
 
-    def build(omega):
+    ng, dg = _poly(Gd, "num"), _poly(Gd, "den")
+
+    def gains(omega):
         kp, ki, kd, tf = pid_gains(k, omega, ctl.pid_damping, ctl.pid_filter_ratio,
                                    ctl.pid_integral_ratio)
-        coef = pid_coefficients(kp, ki, kd, tf, ts, b=ctl.pid_setpoint_weight, c=0.0)
-        return coef, _loops(G, Gd, coef)
+        return pid_coefficients(kp, ki, kd, tf, ts, b=ctl.pid_setpoint_weight, c=0.0)
+
+    def t_ry(omega):  # numerator and denominator of T_ry, by polynomials only (fast)
+        coef = gains(omega)
+        ny, dc = pid_poly(coef, "feedback")
+        nr, _ = pid_poly(coef, "reference")
+        return np.polymul(ng, nr), np.polyadd(np.polymul(dg, dc), np.polymul(ng, ny))
 
     def gap(omega):
-        T_ry = build(omega)[1][5]
-        return bandwidth(T_ry) - ctl.outer_bandwidth
+        return _bandwidth_poly(*t_ry(omega), ts) - ctl.outer_bandwidth
 
-    lo, hi = 0.2 * ctl.outer_bandwidth, 0.2 * ctl.outer_bandwidth
+    def stable(omega):
+        return bool(np.all(np.abs(np.roots(t_ry(omega)[1])) < 1))
+
+    lo, hi = 0.2 * ctl.outer_bandwidth, 0.5 * ctl.outer_bandwidth
     while gap(hi) < 0:  # widen until the bandwidth is passed, the loop still stable
-        hi *= 1.1
-        if not np.all(np.abs(build(hi)[1][5].poles()) < 1):
+        lo, hi = hi, hi * 1.15
+        if not stable(hi):
             raise ValueError(f"{axis}: no stable design reaches {ctl.outer_bandwidth} rad/s "
                              f"with T_s = {ts} s and this pole pattern")
     omega = brentq(gap, lo, hi, xtol=1e-10)
-    coef, (C_y, C_r, L, S, T, T_ry) = build(omega)
+    if not stable(omega):
+        raise ValueError(f"{axis}: the design reaching {ctl.outer_bandwidth} rad/s is "
+                         "unstable with this pole pattern")
+    coef = gains(omega)
+    C_y, C_r, L, S, T, T_ry = _loops(G, Gd, coef)
     return AxisDesign(axis, G, Gd, coef, float(omega), C_y, C_r, L, S, T, T_ry)
+
+
+def _bandwidth_poly(num, den, ts) -> float:
+    """:func:`bandwidth` of num(z)/den(z) without building a python-control object."""
+    w = frequency_grid(ts)
+    z = np.exp(1j * w * ts)
+    mag = np.abs(np.polyval(num, z) / np.polyval(den, z))
+    level = abs(np.polyval(num, 1.0) / np.polyval(den, 1.0)) * 10 ** (-3 / 20)
+    below = np.flatnonzero(mag < level)
+    if below.size == 0:
+        return float("inf")
+    i = below[0]
+    if i == 0:
+        return float(w[0])
+
+    def f(x):
+        zz = np.exp(1j * x * ts)
+        return abs(np.polyval(num, zz) / np.polyval(den, zz)) - level
+
+    return float(brentq(f, w[i - 1], w[i], xtol=1e-12))
 
 
 def design_all(params: ParameterSet) -> dict[str, AxisDesign]:

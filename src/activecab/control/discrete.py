@@ -37,6 +37,8 @@ __all__ = [
     "PidState",
     "Sec",
     "backward_euler",
+    "backward_euler_poly",
+    "pid_poly",
     "pid_coefficients",
     "pid_reset",
     "pid_step",
@@ -87,8 +89,9 @@ class Sec(IntEnum):
     SIZE = 4
 
 
-def backward_euler(num, den, ts: float) -> control.TransferFunction:
-    """Discretise N(s)/D(s) by s = (z - 1) / (T_s z); polynomials highest power first."""
+def backward_euler_poly(num, den, ts: float) -> tuple[np.ndarray, np.ndarray]:
+    """Polynomials in z (highest power first, den monic) of N(s)/D(s) at s = (z - 1)/(T_s z).
+    """
     num = np.atleast_1d(np.asarray(num, float))
     den = np.atleast_1d(np.asarray(den, float))
     n = max(num.size, den.size) - 1
@@ -108,7 +111,13 @@ def backward_euler(num, den, ts: float) -> control.TransferFunction:
 
     zn, zd = sub(num), sub(den)
     scale = zd[np.flatnonzero(zd)[0]]
-    return control.tf(zn / scale, zd / scale, ts)
+    return zn / scale, zd / scale
+
+
+def backward_euler(num, den, ts: float) -> control.TransferFunction:
+    """Discretise N(s)/D(s) by s = (z - 1) / (T_s z); polynomials highest power first."""
+    zn, zd = backward_euler_poly(num, den, ts)
+    return control.tf(zn, zd, ts)
 
 
 # ---------------------------------------------------------------------------------------
@@ -151,22 +160,30 @@ def pid_step(c, s, r, y):
     return c[Pid.KP] * (c[Pid.B] * r - y) + s[PidState.I] + s[PidState.D]
 
 
-def pid_continuous(c: np.ndarray, part: str = "feedback") -> control.TransferFunction:
-    """The continuous PID: ``part="feedback"`` (from -y) or ``"reference"`` (from r)."""
-    kp, ki, kd, tf = c[Pid.KP], c[Pid.KI], c[Pid.KD], c[Pid.TF]
-    wp, wd = (1.0, 1.0) if part == "feedback" else (c[Pid.B], c[Pid.C])
+def _pid_poly(c: np.ndarray, part: str) -> tuple[np.ndarray, np.ndarray]:
     if part not in ("feedback", "reference"):
         raise InputError("part", part, "'feedback' or 'reference'")
+    kp, ki, kd, tf = c[Pid.KP], c[Pid.KI], c[Pid.KD], c[Pid.TF]
+    wp, wd = (1.0, 1.0) if part == "feedback" else (c[Pid.B], c[Pid.C])
     # (wp kp s (tf s + 1) + ki (tf s + 1) + wd kd s^2) / (s (tf s + 1))
     num = np.polyadd(np.polyadd(wp * kp * np.array([tf, 1.0, 0.0]), ki * np.array([tf, 1.0])),
                      wd * kd * np.array([1.0, 0.0, 0.0]))
-    return control.tf(num, [tf, 1.0, 0.0])
+    return num, np.array([tf, 1.0, 0.0])
+
+
+def pid_continuous(c: np.ndarray, part: str = "feedback") -> control.TransferFunction:
+    """The continuous PID: ``part="feedback"`` (from -y) or ``"reference"`` (from r)."""
+    return control.tf(*_pid_poly(c, part))
+
+
+def pid_poly(c: np.ndarray, part: str = "feedback") -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and (monic) denominator in z of :func:`pid_tf`."""
+    return backward_euler_poly(*_pid_poly(c, part), float(c[Pid.TS]))
 
 
 def pid_tf(c: np.ndarray, part: str = "feedback") -> control.TransferFunction:
     """The discrete PID (``dt = T_s``) as :func:`pid_step` realises it (backward Euler)."""
-    G = pid_continuous(c, part)
-    return backward_euler(G.num[0][0], G.den[0][0], float(c[Pid.TS]))
+    return control.tf(*pid_poly(c, part), float(c[Pid.TS]))
 
 
 # ---------------------------------------------------------------------------------------

@@ -18,7 +18,7 @@ import numpy as np
 from activecab import __version__
 from activecab.control.design import (centring_feedback, design_all, indices,
                                       reference_lowpass_hz, robustness,
-                                      sensitivity_response)
+                                      sensitivity_response, transmissibility)
 from activecab.control.outer import controller_array, simulate
 from activecab.excitation.signals import sine
 from activecab.mechanics.frame import State
@@ -37,10 +37,15 @@ _COLUMN = {"heave": State.Z_E, "roll": State.PHI, "pitch": State.THETA}
 
 @dataclass(frozen=True)
 class SineResponse:
-    """Closed-loop response to one lower-frame sine (steady part fitted)."""
+    """Closed-loop response to one lower-frame sine (steady part fitted).
+
+    ``amplitude_ratio_linear`` is the sampled-data linear prediction
+    (:func:`activecab.control.design.transmissibility`) for comparison.
+    """
 
     freq_hz: float
     amplitude_ratio: float
+    amplitude_ratio_linear: float
     phase_deg: float
     stroke_used_m: float
     force_peak_n: float
@@ -62,6 +67,8 @@ class AxisStudy:
     S_mag: np.ndarray
     T_mag: np.ndarray
     L_resp: np.ndarray
+    f_curve: np.ndarray
+    transmissibility: np.ndarray
     step_t: np.ndarray
     step_y: np.ndarray
     responses: list[SineResponse]
@@ -142,14 +149,17 @@ def run_design(params: ParameterSet, feedback_linearisation: bool = True,
             lower_col = {"heave": 0, "roll": 2, "pitch": 4}[axis]
             a_u, ph_u = sine_amplitude(run.t[sel], run.x[sel, col], f)
             a_l, ph_l = sine_amplitude(run.t[sel], run.lower[sel, lower_col], f)
+            lin = transmissibility(params, axis, f, designs, feedback_linearisation)
             runs.append(SineResponse(
-                freq_hz=f, amplitude_ratio=a_u / a_l,
+                freq_hz=f, amplitude_ratio=a_u / a_l, amplitude_ratio_linear=abs(lin),
                 phase_deg=float((ph_u - ph_l + 180.0) % 360.0 - 180.0),
                 stroke_used_m=float(np.abs(run.strokes[sel]).max()),
                 force_peak_n=float(np.abs(run.forces[sel]).max()),
                 t=run.t, lower=run.lower[:, lower_col], upper=run.x[:, col],
                 label=run.label))
-        axes[axis] = AxisStudy(axis, ix, rob, centring, w, s_mag, t_mag, L,
+        f_curve = np.logspace(-1, math.log10(0.45 / ts), 300)
+        trans = transmissibility(params, axis, f_curve, designs, feedback_linearisation)
+        axes[axis] = AxisStudy(axis, ix, rob, centring, w, s_mag, t_mag, L, f_curve, trans,
                                np.asarray(resp.time), np.asarray(resp.outputs).ravel(), runs)
     prov = {"params": params.name, "base": params.base, "overrides": provenance(params),
             "excitation": "synthetic lower-frame sines, amplitudes "
