@@ -347,6 +347,34 @@ def allocate_constrained(v, phi_delta: float = 0.0, theta_delta: float = 0.0,
 
     The axes are compared in their own units (N, N m); the lever arms are of order 1 m.
 
+    Parameters
+    ----------
+    v : array_like, shape (3,)
+        Demand [U_z (N), U_phi (N m), U_theta (N m)].
+    phi_delta, theta_delta : float
+        Angle differences between the frames (rad).
+    params : ParameterSet, optional
+        Geometry and hydraulics; default ``default("cabin")``.
+    f_min, f_max : float or array_like (4,), optional
+        Force bounds (N); default :func:`force_bounds`.
+    f_prev : array_like (4,), optional
+        Forces of the previous sample (N); enables the rate bounds.
+    dt : float, optional
+        Sample time of the rate bound (s).
+    rate_max : float, optional
+        Force-rate bound (N/s).
+    priority : sequence of str
+        A permutation of ``("heave", "roll", "pitch")``, most important first.
+    mode : {"lexicographic", "weighted"}
+    priority_weights : sequence of 3 floats
+        Weights of ``mode="weighted"``, in the order of ``priority``.
+    W : array_like (4,) or (4, 4), optional
+        Weighting of the force norm (default identity, eq. 4.2).
+    solver : str
+        qpsolvers back end (``"quadprog"``, ``"clarabel"``, ...).
+    tol : float
+        Relative tolerance of the feasibility and active-bound tests.
+
     Returns
     -------
     AllocationResult

@@ -143,7 +143,20 @@ def _plant_gain(plant) -> float:
 
 
 def design_axis(params: ParameterSet, axis: str, plant=None) -> AxisDesign:
-    """Design the sPID of one axis by steps 1-4 of the module docstring."""
+    """Design the sPID of one axis by steps 1-4 of the module docstring.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        Plant parameters and the design targets of ``params.control``.
+    axis : {"heave", "roll", "pitch"}
+    plant : control.TransferFunction, optional
+        A continuous k / s^2 to design on instead of the axis' design plant.
+
+    Returns
+    -------
+    AxisDesign
+    """
     ctl = params.control
     ts = ctl.outer_ts
     G = axis_plant(params, axis, "design") if plant is None else plant
@@ -431,6 +444,23 @@ def transmissibility(params: ParameterSet, axis: str, f_hz, designs=None,
     with the band-passed displacement estimate H(z) (j w)^2 z_l fed into the measurement:
 
         z_u / z_l = Z (C_y (1 - H (j w)^2) + K_c) / (m s^2 + Z (C_y + K_c)).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    axis : {"heave", "roll", "pitch"}
+    f_hz : float or array_like
+        Frequencies (Hz).
+    designs : dict, optional
+        :func:`design_all` of ``params`` (computed if omitted).
+    feedback_linearisation : bool
+    mode : {"frame", "cabin"}, optional
+        Centring strategy; default ``params.base``.
+
+    Returns
+    -------
+    complex or ndarray of complex
+        Upper-frame over lower-frame motion (heave m/m, angles rad/rad).
     """
     from activecab.control.discrete import (backward_euler, chain_tf,
                                             heave_reference_filter, lowpass)

@@ -301,7 +301,24 @@ def simulate(params: ParameterSet, motion: LowerFrameMotion, ctl: np.ndarray | N
     """Simulate the outer loops on the nonlinear 3-DOF model with ideal force actuators.
 
     ``motion`` must be sampled at h/2 with h = T_s / substeps (default: inferred from the
-    motion's sample time). Starts at rest on the static forces unless ``x0`` is given.
+    motion's sample time). Starts at rest (level, mid-stroke) unless ``x0`` is given.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    motion : LowerFrameMotion
+        The lower frame's motion, sampled every h/2.
+    ctl : ndarray, optional
+        :func:`controller_array` (default: designed from ``params``, feedback
+        linearisation on).
+    substeps : int, optional
+        RK4 steps per outer sample.
+    x0 : array_like (8,), optional
+        Initial state (:class:`activecab.mechanics.frame.State`).
+
+    Returns
+    -------
+    ClosedLoopRun
     """
     ts = params.control.outer_ts
     ctl = controller_array(params) if ctl is None else ctl
