@@ -17,7 +17,7 @@ from activecab.errors import InputError
 
 __all__ = ["main", "COMMANDS"]
 
-COMMANDS = ("params", "model", "valve_closed", "sizing")
+COMMANDS = ("params", "model", "design", "valve_closed", "sizing")
 
 
 class _Parser(argparse.ArgumentParser):

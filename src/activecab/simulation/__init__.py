@@ -1,1 +1,2 @@
-"""The integrated simulation: kernel, cascade wiring, sensors, results."""
+"""The integrated simulation: time integration of the plant and the closed loop, sensors,
+results (thesis chapters 3-6)."""
