@@ -11,9 +11,11 @@ from enum import IntEnum
 
 import numpy as np
 
+import math
+
 from activecab.params.schema import ParameterSet
 
-__all__ = ["Mech", "mechanics_array", "Cyl", "cylinder_array"]
+__all__ = ["Mech", "mechanics_array", "Cyl", "cylinder_array", "Hyd", "hydraulics_array"]
 
 
 class Mech(IntEnum):
@@ -66,7 +68,8 @@ class Cyl(IntEnum):
     DEAD_B = 5          # dead length at the rod side (m)
     FRICTION = 6        # viscous friction (N s/m)
     P_FLOOR = 7         # absolute pressure floor (Pa)
-    SIZE = 8
+    VOLUME_CASE = 8     # chamber volumes: 1 variable with x (eq. 5.7), 2 constant (5.8)
+    SIZE = 9
 
 
 def cylinder_array(params: ParameterSet) -> np.ndarray:
@@ -77,4 +80,59 @@ def cylinder_array(params: ParameterSet) -> np.ndarray:
     p[Cyl.STROKE] = params.geometry.stroke
     p[Cyl.DEAD_A], p[Cyl.DEAD_B] = h.dead_length_A, h.dead_length_B
     p[Cyl.FRICTION], p[Cyl.P_FLOOR] = h.viscous_friction, h.p_floor
+    p[Cyl.VOLUME_CASE] = h.volume_case
+    return p
+
+
+class Hyd(IntEnum):
+    """Indices of one valve's and its supply's parameters (thesis 5.2, 5.5.1)."""
+
+    K_V = 0             # valve gain x_vmax / U_max (m/V), 5.2.2
+    U_MAX = 1           # command saturation (V)
+    X_VMAX = 2          # spool travel limit K_V U_MAX (m)
+    OMEGA_V = 3         # spool natural frequency (rad/s), eq. 5.6
+    ZETA_V = 4          # spool damping ratio, eq. 5.6
+    TAU_V = 5           # first-order spool time constant (s), eq. 5.6
+    ORDER = 6           # spool model order: 1 or 2
+    R_VA = 7            # flow coefficient of port A (m^2/(s sqrt(Pa))), 5.3.4
+    R_VB = 8            # flow coefficient of port B
+    P_S = 9             # supply pressure (Pa)
+    P_T = 10            # tank pressure (Pa)
+    C_L = 11            # laminar cross-port leakage (m^3/(s Pa))
+    P_TR = 12           # transition pressure of the regularised square root (Pa)
+    LAW = 13            # flow law: 0 the orifice law of 5.2-5.4, 1 the valve of 5.5.1
+    CD_REAL = 14        # discharge coefficient of the 5.5.1 valve (calibrated)
+    AREA_MAX = 15       # maximum landing area of the 5.5.1 valve (m^2)
+    AREA_LEAK = 16      # leakage area of a closed landing (m^2)
+    RHO = 17            # oil density (kg/m^3)
+    NU = 18             # kinematic viscosity (m^2/s)
+    RE_CR = 19          # critical Reynolds number of the 5.5.1 orifice law
+    SIZE = 20
+
+
+def hydraulics_array(params: ParameterSet, law: int = 0) -> np.ndarray:
+    """Flat float64 array of the valve and supply parameters, indexed by :class:`Hyd`.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    law : {0, 1}
+        0: the orifice law of eqs. 5.2-5.4 with the flow coefficients R_va, R_vb;
+        1: the near-to-reality valve of 5.5.1 (landing area proportional to the opening),
+        its discharge coefficient calibrated by
+        :func:`activecab.hydraulics.orifice.real_valve_cd`.
+    """
+    from activecab.hydraulics.orifice import real_valve_cd
+
+    h = params.hydraulics
+    p = np.zeros(Hyd.SIZE)
+    p[Hyd.K_V], p[Hyd.U_MAX], p[Hyd.X_VMAX] = h.K_v, h.U_max, h.x_v_max
+    p[Hyd.OMEGA_V] = 2.0 * math.pi * h.valve_freq_hz
+    p[Hyd.ZETA_V], p[Hyd.TAU_V], p[Hyd.ORDER] = h.valve_zeta, h.valve_tau, h.valve_order
+    p[Hyd.R_VA], p[Hyd.R_VB] = h.R_va, h.R_vb
+    p[Hyd.P_S], p[Hyd.P_T], p[Hyd.C_L], p[Hyd.P_TR] = h.P_s, h.P_t, h.C_L, h.p_transition
+    p[Hyd.LAW] = law
+    p[Hyd.CD_REAL] = real_valve_cd(params)
+    p[Hyd.AREA_MAX], p[Hyd.AREA_LEAK] = h.real_valve_area_max, h.real_valve_area_leak
+    p[Hyd.RHO], p[Hyd.NU], p[Hyd.RE_CR] = h.rho, h.real_valve_nu, h.real_valve_re_cr
     return p

@@ -174,6 +174,20 @@ class Hydraulics(_Section):
                                           gt=0)
     real_valve_dp_rated: float = quantity(35.0e5, "Pa", "given", "5.5.1: rated drop per "
                                           "landing", gt=0)
+    valve_order: int = quantity(2, "1", "given", "5.2.2: the second-order spool model is "
+                                "adopted (1 selects the first-order one)", ge=1, le=2)
+    volume_case: int = quantity(1, "1", "estimate", "5.3: case I (1, volumes vary with the "
+                                "position, physical) or case II (2, constant V_01, V_02, "
+                                "which the thesis adopts for simplicity)", ge=1, le=2)
+    real_valve_nu: float = quantity(32.0e-6, "m^2/s", "estimate", "VG32 kinematic "
+                                    "viscosity at 40 C; laminar transition of the "
+                                    "near-to-reality valve (5.5.1)", gt=0)
+    real_valve_re_cr: float = quantity(12.0, "1", "estimate", "critical Reynolds number "
+                                       "of the orifice law (SimHydraulics default, 5.5.1)",
+                                       gt=0)
+    real_valve_area_leak: float = quantity(1.0e-9, "m^2", "estimate", "leakage area of a "
+                                           "closed landing (5.5.2 attributes the pressure "
+                                           "transient to valve leakage)", gt=0)
     pump_flow_min: float = quantity(220.0 / 60000.0, "m^3/s", "given", "8.3: 220 l/min",
                                     gt=0)
     pump_flow_max: float = quantity(280.0 / 60000.0, "m^3/s", "given", "8.3: 280 l/min",
@@ -202,6 +216,17 @@ class Control(_Section):
     inner_bandwidth_hz: float = quantity(15.0, "Hz", "given", "4.2.2, 5.6", gt=0)
     imc_order: int = quantity(3, "1", "given", "5.6: IMC filter order", ge=1, le=6)
     imc_lambda: float = quantity(0.012, "s", "given", "5.6: printed IMC time constant", gt=0)
+    imc_lambda_default: float = quantity(
+        0.00469, "s", "derived", "IMC time constant of the default force loop: solved "
+        "(activecab.control.force.lambda_for_bandwidth) so that the sampled loop with the "
+        "70 Hz valve, cabin configuration, reaches inner_bandwidth_hz at -3 dB; 5.6's "
+        "0.012 s gives only about 6.8 Hz", gt=0)
+    tracking_amplitude: float = quantity(1000.0, "N", "estimate", "sine amplitude of the "
+                                         "1 Hz / 2 Hz tracking test (figs. 5.24-5.27 lost); "
+                                         "keeps the quarter mass within +/-0.05 m at 1 Hz",
+                                         gt=0)
+    flow_study_force: float = quantity(7500.0, "N", "given", "5.5.3: sine force amplitude "
+                                       "per cylinder of the flow-demand study", gt=0)
 
 
 class Environment(_Section):

@@ -1,0 +1,88 @@
+"""Spool dynamics of the proportional valve (thesis 5.2.2, eq. 5.6).
+
+First order:  x_v' = (K U - x_v) / t
+Second order: x_v'' = K omega_v^2 U - 2 zeta omega_v x_v' - omega_v^2 x_v
+
+with K = x_vmax / U_max = 8.3333e-4 m/V, omega_v = 2 pi 70 Hz, zeta = 1. The command is
+saturated at +/- U_max, and the spool cannot travel past +/- x_vmax (an end stop: at the
+limit the spool velocity is zeroed, see :func:`clamp_spool`).
+
+Time constant: 5.2.2 prints t = 1/(zeta omega_v) = 0.00318 s, but with omega_v = 70 Hz =
+439.8 rad/s, 1/omega_v = 0.00227 s (0.00318 s is 1/(2 pi 50 Hz)). We use
+t = 1/(2 pi 70 Hz) = 0.00227 s (``hydraulics.valve_tau``), so that the first-order model has
+the same 70 Hz corner as the second-order one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import control
+from numba import njit
+
+from activecab.params.flat import Hyd
+from activecab.params.schema import ParameterSet
+
+__all__ = ["saturate", "valve_rhs", "clamp_spool", "valve_tf"]
+
+
+@njit(cache=True)
+def saturate(u, h):
+    """The valve command clipped to +/- U_max (V)."""
+    u_max = h[Hyd.U_MAX]
+    return min(max(u, -u_max), u_max)
+
+
+@njit(cache=True)
+def valve_rhs(xv, xvd, u, h):
+    """Spool derivatives (x_v', x_v'') of eq. 5.6 for the command ``u`` (V).
+
+    The command is saturated at +/- U_max. For the first-order model the second state is
+    unused and its derivative is 0. At the travel limit +/- x_vmax a motion further out is
+    stopped (no wind-up: the spool leaves the limit as soon as the command reverses).
+    """
+    us = saturate(u, h)
+    k = h[Hyd.K_V]
+    xmax = h[Hyd.X_VMAX]
+    if h[Hyd.ORDER] == 1.0:
+        d1 = (k * us - xv) / h[Hyd.TAU_V]
+        if (xv >= xmax and d1 > 0.0) or (xv <= -xmax and d1 < 0.0):
+            d1 = 0.0
+        return d1, 0.0
+    w = h[Hyd.OMEGA_V]
+    d2 = w * w * (k * us - xv) - 2.0 * h[Hyd.ZETA_V] * w * xvd
+    if (xv >= xmax and xvd >= 0.0 and d2 > 0.0) or (xv <= -xmax and xvd <= 0.0 and d2 < 0.0):
+        return 0.0, 0.0
+    return xvd, d2
+
+
+@njit(cache=True)
+def clamp_spool(xv, xvd, h):
+    """Project the spool state onto its travel: |x_v| <= x_vmax, outward velocity zeroed."""
+    xmax = h[Hyd.X_VMAX]
+    if xv > xmax:
+        return xmax, min(xvd, 0.0)
+    if xv < -xmax:
+        return -xmax, max(xvd, 0.0)
+    return xv, xvd
+
+
+def valve_tf(params: ParameterSet, order: int | None = None,
+             unit_gain: bool = False) -> control.TransferFunction:
+    """The linear spool model of eq. 5.6 from command (V) to spool displacement (m).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    order : {1, 2}, optional
+        Model order; default ``hydraulics.valve_order``.
+    unit_gain : bool
+        DC gain 1 instead of K (fig. 5.3).
+    """
+    h = params.hydraulics
+    order = h.valve_order if order is None else order
+    k = 1.0 if unit_gain else h.K_v
+    if order == 1:
+        return control.tf([k], [h.valve_tau, 1.0])
+    w = 2.0 * math.pi * h.valve_freq_hz
+    return control.tf([k * w * w], [1.0, 2.0 * h.valve_zeta * w, w * w])
