@@ -39,7 +39,7 @@ from activecab.params.flat import Cyl, Hyd
 from activecab.params.schema import ParameterSet
 
 __all__ = ["One", "Load", "Log", "load_array", "single_rhs", "ros2_step", "new_work",
-           "log_sample", "simulate_open_loop", "static_pressures", "rest_state"]
+           "log_sample", "track_peaks", "simulate_open_loop", "static_pressures", "rest_state"]
 
 
 class One(IntEnum):
@@ -230,7 +230,7 @@ def log_sample(y, u, c, h, row):
 
 
 @njit(cache=True)
-def _track_peaks(y, h, row):
+def track_peaks(y, h, row):
     _, _, q_pa, q_pb = valve_flows(y[One.XV], y[One.PA], y[One.PB], h)
     if q_pa > row[Log.QPA_MAX]:
         row[Log.QPA_MAX] = q_pa
@@ -250,10 +250,10 @@ def simulate_open_loop(y, u_seq, n_sub, dt, c, h, load, work, log):
         log_sample(y, u_seq[k], c, h, row)
         row[Log.QPA_MAX] = 0.0
         row[Log.QPB_MAX] = 0.0
-        _track_peaks(y, h, row)
+        track_peaks(y, h, row)
         for _ in range(n_sub):
             ros2_step(y, u_seq[k], dt, c, h, load, work)
-            _track_peaks(y, h, row)
+            track_peaks(y, h, row)
 
 
 def static_pressures(params: ParameterSet, p_l: float, positive: bool = True

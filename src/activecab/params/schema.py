@@ -217,7 +217,7 @@ class Control(_Section):
     imc_order: int = quantity(3, "1", "given", "5.6: IMC filter order", ge=1, le=6)
     imc_lambda: float = quantity(0.012, "s", "given", "5.6: printed IMC time constant", gt=0)
     imc_lambda_default: float = quantity(
-        0.00469, "s", "derived", "IMC time constant of the default force loop: solved "
+        0.00679, "s", "derived", "IMC time constant of the default force loop: solved "
         "(activecab.control.force.lambda_for_bandwidth) so that the sampled loop with the "
         "70 Hz valve, cabin configuration, reaches inner_bandwidth_hz at -3 dB; 5.6's "
         "0.012 s gives only about 6.8 Hz", gt=0)
