@@ -1,0 +1,25 @@
+"""``activecab hydraulics --json --out``: keys, figures, provenance."""
+
+import json
+
+from activecab.cli import main
+
+
+def test_json_keys_and_figures(tmp_path, capsys):
+    assert main(["hydraulics", "--json", "--out", str(tmp_path)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("force_loop", "force_loop_thesis"):
+        fl = data[key]
+        assert {"lambda_s", "bandwidth_hz", "tracking"} <= fl.keys()
+        assert [t["freq_hz"] for t in fl["tracking"]] == [1.0, 2.0]
+        for t in fl["tracking"]:
+            assert {"freq_hz", "gain", "phase_deg", "max_abs_voltage_v"} <= t.keys()
+    assert data["force_loop_thesis"]["lambda_s"] == 0.012
+    rows = data["flow_demand"]
+    assert rows[0]["freq_hz"] == 0.5 and rows[-1]["freq_hz"] == 5.0
+    assert {"freq_hz", "peak_extend_lpm", "peak_retract_lpm"} <= rows[0].keys()
+    assert data["linearisation"]["step_error_small"] < 0.01
+    assert data["params"] == "cabin" and data["model"]
+    pngs = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert len(pngs) == len(data["figures"]) >= 10
+    assert not list(tmp_path.glob(".*"))   # no temporary left behind
