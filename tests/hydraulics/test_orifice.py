@@ -7,8 +7,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from activecab.hydraulics.orifice import (leakage, real_flow, real_valve_cd, rated_flow,
-                                          sqrt_reg, valve_flows)
+from activecab.hydraulics.orifice import leakage, orifice_flows, sqrt_reg
+from activecab.hydraulics.real_valve import real_flow, real_valve_cd, rated_flow
+from activecab.hydraulics.valve import valve_flows
 from activecab.params import default
 from activecab.params.flat import Hyd, hydraulics_array
 
@@ -61,6 +62,7 @@ def test_sqrt_reg_laminar_at_zero():
 
 def test_closed_valve_passes_nothing_and_leakage_is_laminar():
     assert valve_flows(0.0, 1e7, 5e6, H0) == (0.0, 0.0, 0.0, 0.0)
+    assert orifice_flows(0.0, 1e7, 5e6, H0) == (0.0, 0.0, 0.0, 0.0)
     assert leakage(7.1e6, 0.1e6, H0) == pytest.approx(P.hydraulics.C_L * 7.0e6)
 
 

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from activecab.hydraulics.orifice import valve_flows
+from activecab.hydraulics.valve import valve_flows
 from activecab.hydraulics.simplified import flow_gain, load_flow, steady_pressures
 from activecab.params import default
 from activecab.params.flat import cylinder_array, hydraulics_array

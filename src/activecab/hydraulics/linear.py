@@ -44,7 +44,7 @@ from activecab.hydraulics.simplified import (Simp, flow_gain, load_flow, simplif
                                              simplified_rhs)
 from activecab.hydraulics.cylinder import working_volumes
 from activecab.hydraulics.single import load_array
-from activecab.params.flat import Cyl, Hyd, cylinder_array, hydraulics_array
+from activecab.params.flat import cylinder_array, hydraulics_array
 from activecab.params.schema import ParameterSet
 
 __all__ = ["OperatingPoint", "LinearHydraulics", "operating_point", "linearize",

@@ -25,10 +25,8 @@ C_L P_L in 5.31. We use laminar cross-port leakage from A to B, linear in the pr
 difference, Q_C = C_L (P_A - P_B): a leakage gap is laminar, and it is defined for both
 signs.
 
-The near-to-reality valve of 5.5.1 (``law = 1`` in :class:`~activecab.params.flat.Hyd`)
-has landing areas proportional to the opening, A = A_max |x_v| / x_vmax + A_leak (the full
-command opens the 0.020 m of 5.5.1), and the SimHydraulics orifice law with a
-Reynolds-number transition, its discharge coefficient calibrated by :func:`real_valve_cd`.
+The near-to-reality valve of 5.5.1 is in :mod:`~activecab.hydraulics.real_valve`;
+:func:`activecab.hydraulics.valve.valve_flows` chooses between the two laws.
 """
 
 from __future__ import annotations
@@ -38,10 +36,8 @@ import math
 from numba import njit
 
 from activecab.params.flat import Hyd
-from activecab.params.schema import ParameterSet
 
-__all__ = ["sqrt_reg", "real_flow", "valve_flows", "leakage", "real_valve_cd",
-           "rated_flow"]
+__all__ = ["sqrt_reg", "orifice_flows", "leakage"]
 
 
 @njit(cache=True)
@@ -55,22 +51,7 @@ def sqrt_reg(dp, p_tr):
 
 
 @njit(cache=True)
-def real_flow(opening, dp, h):
-    """Flow of one landing of the 5.5.1 valve (m^3/s) at spool displacement ``opening``.
-
-    A = A_max opening / x_vmax + A_leak; q = C_d A sqrt(2/rho) dp / (dp^2 + p_cr^2)^(1/4)
-    with the transition pressure p_cr = rho/2 (Re_cr nu / (C_d D_H))^2 and the hydraulic
-    diameter D_H = sqrt(4 A / pi) (SimHydraulics).
-    """
-    a = h[Hyd.AREA_MAX] * opening / h[Hyd.X_VMAX] + h[Hyd.AREA_LEAK]
-    cd = h[Hyd.CD_REAL]
-    d_h = math.sqrt(4.0 * a / math.pi)
-    p_cr = 0.5 * h[Hyd.RHO] * (h[Hyd.RE_CR] * h[Hyd.NU] / (cd * d_h)) ** 2
-    return cd * a * math.sqrt(2.0 / h[Hyd.RHO]) * sqrt_reg(dp, p_cr)
-
-
-@njit(cache=True)
-def valve_flows(xv, pa, pb, h):
+def orifice_flows(xv, pa, pb, h):
     """Port flows of the valve at spool displacement ``xv`` (eqs. 5.2-5.3, both directions).
 
     Parameters
@@ -93,17 +74,11 @@ def valve_flows(xv, pa, pb, h):
     ps, pt = h[Hyd.P_S], h[Hyd.P_T]
     xp = xv if xv > 0.0 else 0.0
     xn = -xv if xv < 0.0 else 0.0
-    if h[Hyd.LAW] == 0.0:
-        p_tr = h[Hyd.P_TR]
-        q_pa = h[Hyd.R_VA] * xp * sqrt_reg(ps - pa, p_tr)
-        q_at = h[Hyd.R_VA] * xn * sqrt_reg(pa - pt, p_tr)
-        q_pb = h[Hyd.R_VB] * xn * sqrt_reg(ps - pb, p_tr)
-        q_bt = h[Hyd.R_VB] * xp * sqrt_reg(pb - pt, p_tr)
-    else:
-        q_pa = real_flow(xp, ps - pa, h)
-        q_at = real_flow(xn, pa - pt, h)
-        q_pb = real_flow(xn, ps - pb, h)
-        q_bt = real_flow(xp, pb - pt, h)
+    p_tr = h[Hyd.P_TR]
+    q_pa = h[Hyd.R_VA] * xp * sqrt_reg(ps - pa, p_tr)
+    q_at = h[Hyd.R_VA] * xn * sqrt_reg(pa - pt, p_tr)
+    q_pb = h[Hyd.R_VB] * xn * sqrt_reg(ps - pb, p_tr)
+    q_bt = h[Hyd.R_VB] * xp * sqrt_reg(pb - pt, p_tr)
     return q_pa - q_at, q_pb - q_bt, q_pa, q_pb
 
 
@@ -111,33 +86,3 @@ def valve_flows(xv, pa, pb, h):
 def leakage(pa, pb, h):
     """Laminar cross-port leakage from A to B, Q_C = C_L (P_A - P_B) (m^3/s)."""
     return h[Hyd.C_L] * (pa - pb)
-
-
-def rated_flow(params: ParameterSet) -> float:
-    """The valve's rated flow at full opening and ``real_valve_dp_rated`` per landing (m^3/s).
-
-    It is the data-sheet point from which 5.3.4 computes R_va = Q / (x_vmax sqrt(dP/2)):
-    Q = R_va x_vmax sqrt(dp_rated).
-    """
-    h = params.hydraulics
-    return h.R_va * h.x_v_max * math.sqrt(h.real_valve_dp_rated)
-
-
-def real_valve_cd(params: ParameterSet) -> float:
-    """Discharge coefficient calibrating the 5.5.1 valve to the rated flow.
-
-    Solves C_d so that one fully open landing (area A_max + A_leak) passes
-    :func:`rated_flow` at the rated drop (35 bar per landing, 5.5.1) under the law of
-    :func:`real_flow`, by fixed-point iteration on the transition pressure (which depends
-    on C_d; it converges in a few steps since p_cr << dp_rated at full opening).
-    """
-    h = params.hydraulics
-    q, dp = rated_flow(params), h.real_valve_dp_rated
-    a = h.real_valve_area_max + h.real_valve_area_leak
-    d_h = math.sqrt(4.0 * a / math.pi)
-    cd = q / (a * math.sqrt(2.0 * dp / h.rho))
-    for _ in range(60):
-        p_cr = 0.5 * h.rho * (h.real_valve_re_cr * h.real_valve_nu / (cd * d_h)) ** 2
-        s = dp / (dp * dp + p_cr * p_cr) ** 0.25
-        cd = q / (a * math.sqrt(2.0 / h.rho) * s)
-    return cd

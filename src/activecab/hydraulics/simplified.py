@@ -6,7 +6,9 @@ ignored in the flow law (5.10): the flow continuity alpha Q_A = -Q_B through the
 P_L = F_L / A_A = P_A - alpha P_B (5.18), and the flow becomes (5.26-5.28)
 
     Q_A = K_L U sqrt(P_s - alpha P_t - P_L)        U >= 0
-    Q_A = K_L U sqrt(P_L + alpha P_s - P_t)        U < 0,     K_L = sigma R_va K / sqrt(alpha^3 + sigma^2)
+    Q_A = K_L U sqrt(P_L + alpha P_s - P_t)        U < 0
+
+with K_L = sigma R_va K / sqrt(alpha^3 + sigma^2).
 
 The load pressure builds up as (5.29-5.31)
 
@@ -45,7 +47,7 @@ from activecab.params.flat import Cyl, Hyd
 from activecab.params.schema import ParameterSet
 
 __all__ = ["Simp", "flow_gain", "steady_pressures", "load_flow", "simplified_rhs",
-           "simplified_leakage"]
+           "simplified_leakage", "initial_state"]
 
 
 class Simp(IntEnum):

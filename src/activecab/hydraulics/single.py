@@ -19,8 +19,10 @@ limit at any affordable step. We use the two-stage, second-order, L-stable Rosen
 method ROS2 (Verwer, Spee, Blom & Hundsdorfer, SIAM J. Sci. Comput. 20, 1999), which is
 second order for any Jacobian approximation, with a forward-difference Jacobian per step.
 The end stops, the spool travel and the pressure floor are projections after each step.
-The convergence test (tests/hydraulics/test_single.py) shows the step of 1e-4 s changes
-the force response by < 0.5 % of its amplitude against 2.5e-5 s.
+The convergence test (tests/hydraulics/test_single.py) checks the order: under the
+500 Hz force loop (2 Hz, 1 kN) the step of 1e-4 s differs from 1e-6 s by 2.1 % of the
+amplitude in the start transient (where the controller meets a moving mass) and by
+0.014 % over the settled last period; each halving of the step divides the error by 4.
 """
 
 from __future__ import annotations
@@ -33,8 +35,8 @@ from numba import njit
 
 from activecab.hydraulics.cylinder import (clamp_pressure, clamp_stroke, end_stop,
                                            piston_force, pressure_rates)
-from activecab.hydraulics.orifice import leakage, valve_flows
-from activecab.hydraulics.valve import clamp_spool, valve_rhs
+from activecab.hydraulics.orifice import leakage
+from activecab.hydraulics.valve import clamp_spool, valve_flows, valve_rhs
 from activecab.params.flat import Cyl, Hyd
 from activecab.params.schema import ParameterSet
 

@@ -20,10 +20,12 @@ import math
 import control
 from numba import njit
 
+from activecab.hydraulics.orifice import orifice_flows
+from activecab.hydraulics.real_valve import real_valve_flows
 from activecab.params.flat import Hyd
 from activecab.params.schema import ParameterSet
 
-__all__ = ["saturate", "valve_rhs", "clamp_spool", "valve_tf"]
+__all__ = ["saturate", "valve_rhs", "clamp_spool", "valve_tf", "valve_flows"]
 
 
 @njit(cache=True)
@@ -86,3 +88,16 @@ def valve_tf(params: ParameterSet, order: int | None = None,
         return control.tf([k], [h.valve_tau, 1.0])
     w = 2.0 * math.pi * h.valve_freq_hz
     return control.tf([k * w * w], [1.0, 2.0 * h.valve_zeta * w, w * w])
+
+
+@njit(cache=True)
+def valve_flows(xv, pa, pb, h):
+    """Port flows (q_a, q_b, q_pa, q_pb) at spool displacement ``xv`` (m).
+
+    q_a, q_b flow into chambers A and B; q_pa, q_pb are drawn from the supply through the
+    landings P->A (extension) and P->B (retraction), all in m^3/s. ``h[Hyd.LAW]`` 0: the
+    orifice law of eqs. 5.2-5.4; 1: the valve of 5.5.1.
+    """
+    if h[Hyd.LAW] == 0.0:
+        return orifice_flows(xv, pa, pb, h)
+    return real_valve_flows(xv, pa, pb, h)

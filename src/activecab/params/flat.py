@@ -122,7 +122,7 @@ def hydraulics_array(params: ParameterSet, law: int = 0) -> np.ndarray:
         its discharge coefficient calibrated by
         :func:`activecab.hydraulics.orifice.real_valve_cd`.
     """
-    from activecab.hydraulics.orifice import real_valve_cd
+    from activecab.hydraulics.real_valve import real_valve_cd
 
     h = params.hydraulics
     p = np.zeros(Hyd.SIZE)

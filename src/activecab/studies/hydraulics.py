@@ -25,8 +25,8 @@ from scipy.integrate import solve_ivp
 from activecab.control.force import (ImcDesign, bandwidth_hz, closed_loop, design_imc,
                                      filter_bandwidth_hz, new_controller_state,
                                      run_force_loops)
-from activecab.hydraulics.linear import linearize, operating_point, quarter_load
-from activecab.hydraulics.orifice import real_valve_cd, rated_flow, real_flow
+from activecab.hydraulics.linear import linearize, quarter_load
+from activecab.hydraulics.real_valve import real_valve_cd, rated_flow, real_flow
 from activecab.hydraulics.simplified import Simp, simplified_rhs
 from activecab.hydraulics.single import (Load, Log, One, load_array, new_work, rest_state,
                                          simulate_open_loop, static_pressures)

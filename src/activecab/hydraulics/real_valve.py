@@ -1,0 +1,90 @@
+"""The near-to-reality valve of thesis 5.5.1 (SimHydraulics "maximum area and opening").
+
+Each landing's area is proportional to its opening, A = A_max h / h_max + A_leak, with the
+maximum opening h_max = 0.020 m and area A_max = 3.14e-4 m^2 of 5.5.1; the full command
+(spool x_vmax) opens h_max, so A = A_max |x_v| / x_vmax + A_leak. The flow is the
+SimHydraulics orifice law q = C_d A sqrt(2/rho) dp / (dp^2 + p_cr^2)^(1/4) with the
+transition pressure p_cr = rho/2 (Re_cr nu / (C_d D_H))^2 and D_H = sqrt(4 A / pi) the
+hydraulic diameter. 5.5.1 calibrates the valve so that one landing at 35 bar passes the
+valve's rated flow; :func:`real_valve_cd` solves for the discharge coefficient that does
+this, the rated flow being the data-sheet point from which 5.3.4 derives R_va
+(:func:`rated_flow`). So calibrated, the two valves agree in the turbulent range; they
+differ near zero drop (Reynolds-number transition) and through the closed landings'
+leakage area. The open-loop comparison of 5.5.2 is
+:func:`activecab.studies.hydraulics.real_valve_comparison`.
+
+The printed maximum area and opening give C_d = 0.0385: far below a sharp-edged orifice's
+0.6-0.7, i.e. the thesis' tuned area is about 17 times the real flow area of the valve
+at its rated flow; we keep the thesis' numbers and report the coefficient.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from activecab.hydraulics.orifice import sqrt_reg
+from activecab.params.flat import Hyd
+from activecab.params.schema import ParameterSet
+
+__all__ = ["real_flow", "real_valve_flows", "real_valve_cd", "rated_flow"]
+
+
+@njit(cache=True)
+def real_flow(opening, dp, h):
+    """Flow of one landing of the 5.5.1 valve (m^3/s) at spool displacement ``opening``.
+
+    A = A_max opening / x_vmax + A_leak; q = C_d A sqrt(2/rho) dp / (dp^2 + p_cr^2)^(1/4)
+    with the transition pressure p_cr = rho/2 (Re_cr nu / (C_d D_H))^2 and the hydraulic
+    diameter D_H = sqrt(4 A / pi) (SimHydraulics).
+    """
+    a = h[Hyd.AREA_MAX] * opening / h[Hyd.X_VMAX] + h[Hyd.AREA_LEAK]
+    cd = h[Hyd.CD_REAL]
+    d_h = math.sqrt(4.0 * a / math.pi)
+    p_cr = 0.5 * h[Hyd.RHO] * (h[Hyd.RE_CR] * h[Hyd.NU] / (cd * d_h)) ** 2
+    return cd * a * math.sqrt(2.0 / h[Hyd.RHO]) * sqrt_reg(dp, p_cr)
+
+
+@njit(cache=True)
+def real_valve_flows(xv, pa, pb, h):
+    """Port flows (q_a, q_b, q_pa, q_pb) of the 5.5.1 valve, as
+    :func:`~activecab.hydraulics.orifice.orifice_flows`."""
+    ps, pt = h[Hyd.P_S], h[Hyd.P_T]
+    xp = xv if xv > 0.0 else 0.0
+    xn = -xv if xv < 0.0 else 0.0
+    q_pa = real_flow(xp, ps - pa, h)
+    q_at = real_flow(xn, pa - pt, h)
+    q_pb = real_flow(xn, ps - pb, h)
+    q_bt = real_flow(xp, pb - pt, h)
+    return q_pa - q_at, q_pb - q_bt, q_pa, q_pb
+
+
+def rated_flow(params: ParameterSet) -> float:
+    """The valve's rated flow at full opening and ``real_valve_dp_rated`` per landing (m^3/s).
+
+    It is the data-sheet point from which 5.3.4 computes R_va = Q / (x_vmax sqrt(dP/2)):
+    Q = R_va x_vmax sqrt(dp_rated).
+    """
+    h = params.hydraulics
+    return h.R_va * h.x_v_max * math.sqrt(h.real_valve_dp_rated)
+
+
+def real_valve_cd(params: ParameterSet) -> float:
+    """Discharge coefficient calibrating the 5.5.1 valve to the rated flow.
+
+    Solves C_d so that one fully open landing (area A_max + A_leak) passes
+    :func:`rated_flow` at the rated drop (35 bar per landing, 5.5.1) under the law of
+    :func:`real_flow`, by fixed-point iteration on the transition pressure (which depends
+    on C_d; it converges in a few steps since p_cr << dp_rated at full opening).
+    """
+    h = params.hydraulics
+    q, dp = rated_flow(params), h.real_valve_dp_rated
+    a = h.real_valve_area_max + h.real_valve_area_leak
+    d_h = math.sqrt(4.0 * a / math.pi)
+    cd = q / (a * math.sqrt(2.0 * dp / h.rho))
+    for _ in range(60):
+        p_cr = 0.5 * h.rho * (h.real_valve_re_cr * h.real_valve_nu / (cd * d_h)) ** 2
+        s = dp / (dp * dp + p_cr * p_cr) ** 0.25
+        cd = q / (a * math.sqrt(2.0 / h.rho) * s)
+    return cd
