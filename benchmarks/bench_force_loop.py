@@ -1,7 +1,7 @@
 """Benchmark: 60 s of four cylinders under the 500 Hz IMC force loop.
 
 Each cylinder carries a quarter of the suspended mass and tracks its weight plus a 1 kN
-sine (1, 1.5, 2 and 2.5 Hz), starting on its periodic motion; the plant is integrated by
+sine (1, 1.5, 2 and 2.5 Hz, ramped in over two periods) from rest at mid-stroke; the plant is integrated by
 ROS2 at 1e-4 s (:mod:`activecab.hydraulics.single`). Prints simulated seconds per second
 of wall time (after a warm-up run that compiles the kernels).
 
@@ -11,7 +11,6 @@ of wall time (after a warm-up run that compiles the kernels).
 from __future__ import annotations
 
 import argparse
-import math
 import time
 
 import numpy as np
@@ -21,7 +20,8 @@ from activecab.hydraulics.linear import quarter_load
 from activecab.hydraulics.single import Log, One, load_array
 from activecab.params import default
 from activecab.params.flat import cylinder_array, hydraulics_array
-from activecab.studies.hydraulics import periodic_start
+from activecab.hydraulics.single import rest_state
+from activecab.studies.hydraulics import sine_reference
 
 
 def main() -> None:
@@ -41,8 +41,8 @@ def main() -> None:
     def run(seconds):
         n = int(round(seconds / ts))
         t = np.arange(n) * ts
-        ref = f_e + amp * np.sin(2 * math.pi * np.outer(t, freqs))
-        y = np.vstack([periodic_start(params, m, amp, f) for f in freqs])
+        ref = np.column_stack([sine_reference(f_e, amp, f, t, 2.0) for f in freqs])
+        y = np.vstack([rest_state(params, m) for _ in freqs])
         loads = np.tile(load_array(m, f_e), (4, 1))
         cs = new_controller_state(design, 4)
         log = np.zeros((n, 4, Log.SIZE))

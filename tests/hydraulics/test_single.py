@@ -13,9 +13,8 @@ P = default("cabin")
 def test_refined_step_changes_the_response_little_and_at_second_order():
     """Closed loop at 2 Hz, 1 kN: the step 1e-4 s against 5e-5 and 2.5e-5 s.
 
-    Tolerance: the force differs by < 3 % of the amplitude over the whole run (the
-    largest error sits in the start transient, where the controller meets a moving mass)
-    and the tracking gain by < 0.2 %; halving the step divides the error by about 4.
+    Tolerance: the force differs by < 0.2 % of the amplitude over the whole run and the
+    tracking gain by < 0.05 %; halving the step divides the error by about 4.
     """
     d = design_imc(P)
     f0, fr = 1000.0, 2.0
@@ -23,7 +22,7 @@ def test_refined_step_changes_the_response_little_and_at_second_order():
             (DT_DEFAULT, DT_DEFAULT / 2, DT_DEFAULT / 4)]
     e1 = np.max(np.abs(runs[0].data["force"] - runs[2].data["force"]))
     e2 = np.max(np.abs(runs[1].data["force"] - runs[2].data["force"]))
-    assert e1 / f0 < 0.03
+    assert e1 / f0 < 0.002
     assert 2.5 < e1 / e2 < 6.0   # (1 - 1/4) / (1/4 - 1/16) = 4 for a second-order method
     n = int(round(1.0 / fr / d.ts))
 
@@ -32,4 +31,4 @@ def test_refined_step_changes_the_response_little_and_at_second_order():
         return abs(_fit(run.t[-n:], run.data["force"][-n:], w)
                    / _fit(run.t[-n:], run.data["ref"][-n:], w))
 
-    assert gain(runs[0]) == pytest.approx(gain(runs[2]), rel=2e-3)
+    assert gain(runs[0]) == pytest.approx(gain(runs[2]), rel=5e-4)

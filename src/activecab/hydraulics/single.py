@@ -20,9 +20,9 @@ method ROS2 (Verwer, Spee, Blom & Hundsdorfer, SIAM J. Sci. Comput. 20, 1999), w
 second order for any Jacobian approximation, with a forward-difference Jacobian per step.
 The end stops, the spool travel and the pressure floor are projections after each step.
 The convergence test (tests/hydraulics/test_single.py) checks the order: under the
-500 Hz force loop (2 Hz, 1 kN) the step of 1e-4 s differs from 1e-6 s by 2.1 % of the
-amplitude in the start transient (where the controller meets a moving mass) and by
-0.014 % over the settled last period; each halving of the step divides the error by 4.
+500 Hz force loop (2 Hz, 1 kN, ramped in from rest) the step of 1e-4 s changes the force
+by 0.05 % of the amplitude against 1e-6 s; each halving of the step divides the error
+by 4.
 """
 
 from __future__ import annotations

@@ -220,7 +220,7 @@ class Control(_Section):
         0.00679, "s", "derived", "IMC time constant of the default force loop: solved "
         "(activecab.control.force.lambda_for_bandwidth) so that the sampled loop with the "
         "70 Hz valve, cabin configuration, reaches inner_bandwidth_hz at -3 dB; 5.6's "
-        "0.012 s gives only about 6.8 Hz", gt=0)
+        "0.012 s gives 6.8 Hz (filter alone), 8.1 Hz (sampled loop with the valve)", gt=0)
     tracking_amplitude: float = quantity(1000.0, "N", "estimate", "sine amplitude of the "
                                          "1 Hz / 2 Hz tracking test (figs. 5.24-5.27 lost); "
                                          "keeps the quarter mass within +/-0.05 m at 1 Hz",

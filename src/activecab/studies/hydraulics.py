@@ -7,10 +7,10 @@
 - :func:`convergence` (the integrator's step-size check), and :func:`run_all`.
 
 One-cylinder set-up throughout (5.3.5): the cylinder carries a quarter of the suspended
-mass against its weight, starting at mid-stroke. A sine force reference F_e + F0 sin(wt)
-on a free mass makes it drift away unless it starts on its periodic motion, so the
-closed-loop runs start on the periodic solution of m v' + d v = F0 sin(wt) about
-mid-stroke (:func:`periodic_start`), and gains are fitted over the last full period.
+mass against its weight, starting at rest at mid-stroke. A sine force reference
+F_e + F0 sin(wt) switched on at once would push the free mass away at the mean velocity
+F0/(m w), so the closed-loop runs ramp the amplitude in over two periods
+(:func:`sine_reference`); gains are fitted over the last full period.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from activecab.hydraulics.linear import linearize, quarter_load
 from activecab.hydraulics.real_valve import real_valve_cd, rated_flow, real_flow
 from activecab.hydraulics.simplified import Simp, simplified_rhs
 from activecab.hydraulics.single import (Load, Log, One, load_array, new_work, rest_state,
-                                         simulate_open_loop, static_pressures)
+                                         simulate_open_loop)
 from activecab.hydraulics.valve import valve_tf
 from activecab.params.flat import cylinder_array, hydraulics_array
 from activecab.params.schema import ParameterSet
@@ -39,7 +39,7 @@ __all__ = ["LPM", "Series", "ValveResponse", "EndStopResponse", "BodeComparison"
            "ForceLoop", "FlowRow", "Convergence", "HydraulicsReport", "valve_response",
            "end_stop_response", "bulk_modulus_bode", "linearisation_check",
            "real_valve_comparison", "force_loop", "flow_demand", "convergence", "run_all",
-           "periodic_start", "run_closed_loop"]
+           "sine_reference", "run_closed_loop"]
 
 LPM = 60000.0  # (l/min) per (m^3/s), for printing only
 
@@ -317,42 +317,37 @@ def real_valve_comparison(params: ParameterSet, amplitude_v: float = 1.0,
                                flow_lpm=flow, ideal=ideal, real=real, max_diff=diff)
 
 
-def periodic_start(params: ParameterSet, mass: float, f0: float, freq_hz: float
-                   ) -> np.ndarray:
-    """One-cylinder state on the periodic motion of m v' + d v = F0 sin(wt) at t = 0.
+def sine_reference(f_e: float, f0: float, freq_hz: float, t: np.ndarray,
+                   ramp_periods: float) -> np.ndarray:
+    """F_e + F0 w(t) sin(2 pi f t) with the raised-cosine ramp w over ``ramp_periods``.
 
-    v(t) = Im(F0 e^{jwt} / (d + j m w)), x(t) = mid-stroke + Im(F0 e^{jwt} /
-    (j w (d + j m w))); pressures of the steady flow at P_L = m g / A_A; the spool where the
-    flow A_A v(0) needs it.
+    A sine force on a free mass from rest would push it off at the mean velocity
+    F0 / (m w); the slow ramp leaves a residual of order (w T_ramp)^-2 of that, so the
+    mass oscillates about its start instead of drifting into a stop.
     """
-    hy = params.hydraulics
-    w = 2 * math.pi * freq_hz
-    z = hy.viscous_friction + 1j * mass * w
-    v0 = (f0 / z).imag
-    x0 = 0.5 * params.geometry.stroke + (f0 / (1j * w * z)).imag
-    y = rest_state(params, mass, x=x0)
-    p_l = mass * params.environment.g / hy.A_A
-    y[One.PA], y[One.PB] = static_pressures(params, p_l, positive=v0 >= 0)
-    y[One.V] = v0
-    q = hy.A_A * v0
-    dp = hy.P_s - y[One.PA] if v0 >= 0 else y[One.PA] - hy.P_t
-    y[One.XV] = float(np.clip(q / (hy.R_va * math.sqrt(max(dp, 1.0))), -hy.x_v_max,
-                              hy.x_v_max))
-    return y
+    t_r = ramp_periods / freq_hz
+    env = np.where(t < t_r, 0.5 * (1 - np.cos(math.pi * np.clip(t / max(t_r, 1e-12), 0, 1))),
+                   1.0)
+    return f_e + f0 * env * np.sin(2 * math.pi * freq_hz * t)
 
 
 def run_closed_loop(params: ParameterSet, design: ImcDesign, f0: float, freq_hz: float,
                     periods: float, mass: float | None = None, dt: float = DT_DEFAULT,
-                    law: int = 0) -> Series:
-    """One cylinder under the force loop tracking F_e + F0 sin(2 pi f t)."""
+                    law: int = 0, ramp_periods: float = 2.0) -> Series:
+    """One cylinder under the force loop tracking F_e + F0 sin(2 pi f t).
+
+    Starts at rest at mid-stroke carrying the mass (:func:`rest_state`), the amplitude
+    ramped in over ``ramp_periods`` (:func:`sine_reference`), then ``periods`` full
+    periods.
+    """
     m = quarter_load(params)[0] if mass is None else mass
     f_e = m * params.environment.g
     c, h = _arrays(params, law)
     ts = design.ts
-    n = int(round(periods / freq_hz / ts))
+    n = int(round((periods + ramp_periods) / freq_hz / ts))
     t = np.arange(n) * ts
-    ref = (f_e + f0 * np.sin(2 * math.pi * freq_hz * t)).reshape(n, 1)
-    y = periodic_start(params, m, f0, freq_hz).reshape(1, One.SIZE)
+    ref = sine_reference(f_e, f0, freq_hz, t, ramp_periods).reshape(n, 1)
+    y = rest_state(params, m).reshape(1, One.SIZE)
     cs = new_controller_state(design, 1)
     n_sub = max(1, round(ts / dt))
     log = np.zeros((n, 1, Log.SIZE))
@@ -371,7 +366,7 @@ def _fit(t, y, w):
     return complex(s, co)
 
 
-def _tracking(params, design, f0, freq_hz, periods=3.0, dt=DT_DEFAULT) -> Tracking:
+def _tracking(params, design, f0, freq_hz, periods=2.0, dt=DT_DEFAULT) -> Tracking:
     run = run_closed_loop(params, design, f0, freq_hz, periods, dt=dt)
     w = 2 * math.pi * freq_hz
     n_last = int(round(1.0 / freq_hz / design.ts))
@@ -410,7 +405,9 @@ def flow_demand(params: ParameterSet, freqs_hz=(0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.
     sine references (5.5.3, fig. 5.21).
 
     Extension flow is the flow P->A, retraction flow P->B (what the pump supplies), the
-    peak over ``periods`` periods from the periodic start (the thesis reads one cycle).
+    peak over the ``periods`` full-amplitude periods after a one-period ramp (the thesis
+    reads one cycle). ``hit_end_stop`` flags the frequencies where the stroke, not the
+    valve or the loop, ended the motion.
     """
     design = design_imc(params, lam=lam)
     f0 = params.control.flow_study_force
@@ -418,7 +415,9 @@ def flow_demand(params: ParameterSet, freqs_hz=(0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.
     hy = params.hydraulics
     rows = []
     for fr in freqs_hz:
-        run = run_closed_loop(params, design, f0, fr, periods)
+        run = run_closed_loop(params, design, f0, fr, periods, ramp_periods=1.0)
+        full = run.t >= 1.0 / fr
+        run = Series(t=run.t[full], data={k: v[full] for k, v in run.data.items()})
         x = run.data["x"]
         hit = bool(np.any(x <= 1e-9) or np.any(x >= params.geometry.stroke - 1e-9))
         sat = float(np.mean(np.abs(run.data["u"]) >= hy.U_max * (1 - 1e-9)))
