@@ -38,7 +38,7 @@ def main() -> None:
     ts = design.ts
     n_sub = max(1, round(ts / args.dt))
 
-    def run(seconds):
+    def run(seconds, jac_every):
         n = int(round(seconds / ts))
         t = np.arange(n) * ts
         ref = np.column_stack([sine_reference(f_e, amp, f, t, 2.0) for f in freqs])
@@ -48,15 +48,18 @@ def main() -> None:
         log = np.zeros((n, 4, Log.SIZE))
         work = np.zeros((4, 18, One.SIZE))
         t0 = time.perf_counter()
-        run_force_loops(y, design.packed, cs, ref, n_sub, ts / n_sub, c, h, loads, work, log)
+        run_force_loops(y, design.packed, cs, ref, n_sub, ts / n_sub, c, h, loads, work, log,
+                        jac_every)
         return time.perf_counter() - t0, log
 
-    run(0.1)  # compile
-    wall, log = run(args.seconds)
-    assert loads_ok(log)
-    print(f"four cylinders, {args.seconds:g} s simulated, force loop 500 Hz, ROS2 dt "
-          f"{ts / n_sub:g} s: wall {wall:.2f} s, {args.seconds / wall:.1f} simulated s per "
-          f"wall s")
+    for jac_every, label in ((n_sub, "Jacobian once per sample (default)"),
+                             (1, "Jacobian every step")):
+        run(0.1, jac_every)  # compile
+        wall, log = run(args.seconds, jac_every)
+        assert loads_ok(log)
+        print(f"four cylinders, {args.seconds:g} s simulated, force loop 500 Hz, ROS2 dt "
+              f"{ts / n_sub:g} s, {label}: wall {wall:.2f} s, "
+              f"{args.seconds / wall:.1f} simulated s per wall s")
 
 
 def loads_ok(log) -> bool:

@@ -32,3 +32,27 @@ def test_refined_step_changes_the_response_little_and_at_second_order():
                    / _fit(run.t[-n:], run.data["ref"][-n:], w))
 
     assert gain(runs[0]) == pytest.approx(gain(runs[2]), rel=5e-4)
+
+
+def test_jacobian_once_per_sample_matches_every_step():
+    """ROS2 is second order for any Jacobian: refreshing it once per 500 Hz sample changes
+    the smooth closed-loop response by far less than the step error itself."""
+    from activecab.control.force import new_controller_state, run_force_loops
+    from activecab.hydraulics.single import Log, One, load_array, rest_state
+    from activecab.params.flat import cylinder_array, hydraulics_array
+    from activecab.studies.hydraulics import sine_reference
+
+    d = design_imc(P)
+    c, h = cylinder_array(P), hydraulics_array(P)
+    m = P.mass / 4
+    n = 500
+    ref = sine_reference(m * 9.81, 1000.0, 2.0, np.arange(n) * d.ts, 1.0).reshape(n, 1)
+    out = []
+    for every in (1, 20):
+        y = rest_state(P, m).reshape(1, One.SIZE)
+        log = np.zeros((n, 1, Log.SIZE))
+        run_force_loops(y, d.packed, new_controller_state(d, 1), ref, 20, d.ts / 20, c, h,
+                        load_array(m, m * 9.81).reshape(1, 2), np.zeros((1, 18, One.SIZE)),
+                        log, every)
+        out.append(log[:, 0, Log.FORCE])
+    assert np.max(np.abs(out[0] - out[1])) < 1e-4 * 1000.0

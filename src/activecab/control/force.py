@@ -239,7 +239,7 @@ def new_controller_state(design: ImcDesign, n: int = 1) -> np.ndarray:
 
 
 @njit(cache=True)
-def run_force_loops(y, ctrl, cs, ref, n_sub, dt, c, h, loads, work, log):
+def run_force_loops(y, ctrl, cs, ref, n_sub, dt, c, h, loads, work, log, jac_every=1):
     """Closed-loop force control of N independent cylinders, each carrying its load.
 
     At each controller sample k (period ``n_sub * dt``) every cylinder's force is measured,
@@ -266,6 +266,9 @@ def run_force_loops(y, ctrl, cs, ref, n_sub, dt, c, h, loads, work, log):
         ROS2 scratch per cylinder.
     log : ndarray (K, N, Log.SIZE)
         Samples at the start of each interval, with the peak supply flows over it.
+    jac_every : int
+        Refresh the ROS2 Jacobian every ``jac_every`` steps, counted from each sample
+        (``n_sub``: once per controller sample).
     """
     n_cyl = y.shape[0]
     for k in range(ref.shape[0]):
@@ -278,6 +281,6 @@ def run_force_loops(y, ctrl, cs, ref, n_sub, dt, c, h, loads, work, log):
             row[Log.QPA_MAX] = 0.0
             row[Log.QPB_MAX] = 0.0
             track_peaks(yi, h, row)
-            for _ in range(n_sub):
-                ros2_step(yi, u, dt, c, h, loads[i], work[i])
+            for j in range(n_sub):
+                ros2_step(yi, u, dt, c, h, loads[i], work[i], j % jac_every == 0)
                 track_peaks(yi, h, row)

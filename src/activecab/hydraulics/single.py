@@ -172,19 +172,30 @@ def _scale(j, c, h):
 
 
 @njit(cache=True)
-def ros2_step(y, u, dt, c, h, load, work):
+def ros2_step(y, u, dt, c, h, load, work, refresh=True):
     """Advance the one-cylinder state ``y`` by ``dt`` (s) in place, command ``u`` held.
 
     Verwer's ROS2 (see the module docstring): (I - g dt J) k1 = f(y),
     (I - g dt J) k2 = f(y + dt k1) - 2 k1, y <- y + dt (3 k1 + k2) / 2, g = 1 + 1/sqrt(2),
     then the projections onto the end stops, the spool travel and the pressure floor.
-    ``work`` is :func:`new_work`'s scratch array.
+    ``work`` is :func:`new_work`'s scratch array; it keeps the factorised iteration matrix,
+    which ``refresh=False`` reuses (ROS2 stays second order with any Jacobian, so a
+    Jacobian refreshed once per controller sample costs no accuracy order; the step
+    ``dt`` must be the same as at the last refresh).
     """
+    single_rhs(y, u, c, h, load, work[0])
+    if refresh:
+        _factor(y, u, dt, c, h, load, work)
+    _ros2_stages(y, u, dt, c, h, load, work)
+
+
+@njit(cache=True)
+def _factor(y, u, dt, c, h, load, work):
+    # forward-difference Jacobian at y (f(y) already in work[0]) and LU of I - g dt J
     n = One.SIZE
-    f0, k1, k2, yt, ft, piv = work[0], work[1], work[2], work[3], work[4], work[17]
+    f0, yt, ft, piv = work[0], work[3], work[4], work[17]
     jac = work[5:11]
     w = work[11:17]
-    single_rhs(y, u, c, h, load, f0)
     for j in range(n):
         eps = 1e-7 * max(abs(y[j]), _scale(j, c, h))
         for i in range(n):
@@ -199,6 +210,13 @@ def ros2_step(y, u, dt, c, h, load, work):
             w[i, j] = -gdt * jac[i, j]
         w[i, i] += 1.0
     _lu(w, piv, n)
+
+
+@njit(cache=True)
+def _ros2_stages(y, u, dt, c, h, load, work):
+    n = One.SIZE
+    f0, k1, k2, yt, ft, piv = work[0], work[1], work[2], work[3], work[4], work[17]
+    w = work[11:17]
     for i in range(n):
         k1[i] = f0[i]
     _lu_solve(w, piv, k1, n)
@@ -241,11 +259,12 @@ def track_peaks(y, h, row):
 
 
 @njit(cache=True)
-def simulate_open_loop(y, u_seq, n_sub, dt, c, h, load, work, log):
+def simulate_open_loop(y, u_seq, n_sub, dt, c, h, load, work, log, jac_every=1):
     """Open-loop run: the command ``u_seq[k]`` held over sample k of ``n_sub`` steps ``dt``.
 
     ``y`` is advanced in place; ``log[k]`` receives the sample at the start of interval k
-    (and the peak supply flows over it).
+    (and the peak supply flows over it). The Jacobian is refreshed every ``jac_every``
+    steps, counted from the start of each sample.
     """
     for k in range(u_seq.shape[0]):
         row = log[k]
@@ -253,8 +272,8 @@ def simulate_open_loop(y, u_seq, n_sub, dt, c, h, load, work, log):
         row[Log.QPA_MAX] = 0.0
         row[Log.QPB_MAX] = 0.0
         track_peaks(y, h, row)
-        for _ in range(n_sub):
-            ros2_step(y, u_seq[k], dt, c, h, load, work)
+        for j in range(n_sub):
+            ros2_step(y, u_seq[k], dt, c, h, load, work, j % jac_every == 0)
             track_peaks(y, h, row)
 
 

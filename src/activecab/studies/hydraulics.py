@@ -44,6 +44,7 @@ __all__ = ["LPM", "Series", "ValveResponse", "EndStopResponse", "BodeComparison"
 LPM = 60000.0  # (l/min) per (m^3/s), for printing only
 
 DT_DEFAULT = 1.0e-4      # integration step (s), see convergence()
+# the ROS2 Jacobian is refreshed once per controller sample (every n_sub steps)
 
 
 @dataclass
@@ -202,7 +203,7 @@ def _open_loop(params, y, u_seq, dt=DT_DEFAULT, law=0, mass=None):
     n_sub = max(1, round(ts / dt))
     log = np.zeros((u_seq.size, Log.SIZE))
     simulate_open_loop(y, np.ascontiguousarray(u_seq, float), n_sub, ts / n_sub, c, h,
-                       load_array(m, f_e), new_work(), log)
+                       load_array(m, f_e), new_work(), log, n_sub)
     t = np.arange(u_seq.size) * ts
     return Series(t=t, data={k.name.lower(): log[:, k].copy() for k in Log if k is not Log.SIZE})
 
@@ -353,7 +354,7 @@ def run_closed_loop(params: ParameterSet, design: ImcDesign, f0: float, freq_hz:
     log = np.zeros((n, 1, Log.SIZE))
     run_force_loops(y, design.packed, cs, ref, n_sub, ts / n_sub, c, h,
                     load_array(m, f_e).reshape(1, Load.SIZE), np.zeros((1, 18, One.SIZE)),
-                    log)
+                    log, n_sub)
     data = {k.name.lower(): log[:, 0, k].copy() for k in Log if k is not Log.SIZE}
     data["ref"] = ref[:, 0]
     return Series(t=t, data=data)
