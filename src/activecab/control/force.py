@@ -78,7 +78,15 @@ class ImcDesign:
 
 
 def filter_bandwidth_hz(lam: float, order: int) -> float:
-    """-3 dB frequency of Gf = 1/(lambda s + 1)^n (Hz): sqrt(2^(1/n) - 1) / (2 pi lambda)."""
+    """-3 dB frequency of Gf = 1/(lambda s + 1)^n (Hz): sqrt(2^(1/n) - 1) / (2 pi lambda).
+
+    Parameters
+    ----------
+    lam : float
+        Filter time constant (s).
+    order : int
+        Filter order n.
+    """
     return math.sqrt(2.0 ** (1.0 / order) - 1.0) / (2.0 * math.pi * lam)
 
 
@@ -133,6 +141,13 @@ def closed_loop(design: ImcDesign, params: ParameterSet,
     The "true" plant is the linearised cylinder with (``with_valve``) the spool dynamics of
     eq. 5.6 that the process model omits, sampled with a zero-order hold; the controller is
     the discrete IMC loop Gc / (1 - Gc Gp) of the design.
+
+    Parameters
+    ----------
+    design : ImcDesign
+    params : ParameterSet
+    with_valve : bool
+        Include the spool dynamics in the true plant.
     """
     gp = design.gp
     if with_valve:
@@ -147,6 +162,13 @@ def bandwidth_hz(sys: control.LTI, f_max: float | None = None) -> float:
 
     For a discrete system the search stops at the Nyquist frequency (returns ``nan`` if
     the gain stays above -3 dB there).
+
+    Parameters
+    ----------
+    sys : control.LTI
+        SISO system, continuous or discrete.
+    f_max : float, optional
+        Upper end of the search (Hz).
     """
     dt = sys.dt if sys.isdtime() else None
     f_hi = (0.5 / dt if dt else 1e4) if f_max is None else f_max
@@ -170,7 +192,16 @@ def bandwidth_hz(sys: control.LTI, f_max: float | None = None) -> float:
 def lambda_for_bandwidth(params: ParameterSet, target_hz: float | None = None,
                          with_valve: bool = True) -> float:
     """The filter time constant whose sampled closed loop has the -3 dB bandwidth
-    ``target_hz`` (default ``control.inner_bandwidth_hz``), by Brent's method."""
+    ``target_hz`` (default ``control.inner_bandwidth_hz``), by Brent's method.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    target_hz : float, optional
+        Closed-loop -3 dB bandwidth to meet (Hz).
+    with_valve : bool
+        Include the spool dynamics (as :func:`closed_loop`).
+    """
     target = params.control.inner_bandwidth_hz if target_hz is None else target_hz
     plant = linearize(params)
 
@@ -233,7 +264,14 @@ def imc_step(ctrl, s, r, y):
 
 
 def new_controller_state(design: ImcDesign, n: int = 1) -> np.ndarray:
-    """Zeroed controller states for ``n`` cylinders (with the scratch :func:`imc_step` uses)."""
+    """Zeroed controller states for ``n`` cylinders (with the scratch :func:`imc_step` uses).
+
+    Parameters
+    ----------
+    design : ImcDesign
+    n : int
+        Number of cylinders.
+    """
     nc, npl = int(design.packed[Imc.NC]), int(design.packed[Imc.NP])
     return np.zeros((n, nc + npl + max(nc, npl)))
 

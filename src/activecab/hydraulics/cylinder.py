@@ -63,6 +63,13 @@ def working_volumes(x, c):
     ``c[Cyl.VOLUME_CASE]`` selects: 1 the variable volumes of :func:`chamber_volumes`
     (clipped to the stroke), 2 the constant V_01 = A_A (dead_A + stroke) and
     V_02 = A_B (stroke + dead_B).
+
+    Parameters
+    ----------
+    x : float
+        Piston position from fully retracted (m).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
     """
     if c[Cyl.VOLUME_CASE] == 2.0:
         return (c[Cyl.A_A] * (c[Cyl.DEAD_A] + c[Cyl.STROKE]),
@@ -102,7 +109,17 @@ def pressure_rates(x, xdot, pa, pb, q_a, q_b, q_c, c):
 
 @njit(cache=True)
 def piston_force(pa, pb, xdot, c):
-    """Net cylinder force on the load, P_A A_A - P_B A_B - d x' (N), eq. 5.5."""
+    """Net cylinder force on the load, P_A A_A - P_B A_B - d x' (N), eq. 5.5.
+
+    Parameters
+    ----------
+    pa, pb : float
+        Chamber pressures (Pa, absolute).
+    xdot : float
+        Piston velocity (m/s).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    """
     return pa * c[Cyl.A_A] - pb * c[Cyl.A_B] - c[Cyl.FRICTION] * xdot
 
 
@@ -112,6 +129,17 @@ def end_stop(x, v, a, c):
 
     Returns (x', v'): at x <= 0 a velocity or acceleration into the stop is zeroed, and
     likewise at x >= stroke; elsewhere (v, a).
+
+    Parameters
+    ----------
+    x : float
+        Piston position from fully retracted (m).
+    v : float
+        Piston velocity (m/s).
+    a : float
+        Piston acceleration without the stops (m/s^2).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
     """
     if x <= 0.0 and v <= 0.0:
         return 0.0, max(a, 0.0)
@@ -122,7 +150,17 @@ def end_stop(x, v, a, c):
 
 @njit(cache=True)
 def clamp_stroke(x, v, c):
-    """Project (x, v) onto the stroke: x in [0, stroke], velocity into a stop zeroed."""
+    """Project (x, v) onto the stroke: x in [0, stroke], velocity into a stop zeroed.
+
+    Parameters
+    ----------
+    x : float
+        Piston position from fully retracted (m).
+    v : float
+        Piston velocity (m/s).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    """
     if x <= 0.0:
         return 0.0, max(v, 0.0)
     if x >= c[Cyl.STROKE]:
@@ -132,5 +170,13 @@ def clamp_stroke(x, v, c):
 
 @njit(cache=True)
 def clamp_pressure(p, c):
-    """A chamber pressure held at or above the floor ``p_floor`` (Pa)."""
+    """A chamber pressure held at or above the floor ``p_floor`` (Pa).
+
+    Parameters
+    ----------
+    p : float
+        Chamber pressure (Pa).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    """
     return max(p, c[Cyl.P_FLOOR])

@@ -109,6 +109,14 @@ def operating_point(params: ParameterSet, mass: float | None = None,
 
     Defaults: the quarter mass, mid-stroke. U_q solves (Gamma + alpha^2) Q_A(U_q, P_Lq) =
     (Gamma + alpha) Q_C(P_Lq) so that P_L' = 0 at v = 0.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    mass : float, optional
+        Carried mass (kg).
+    x : float, optional
+        Piston position (m).
     """
     m = quarter_load(params)[0] if mass is None else mass
     f_ext = m * params.environment.g
@@ -171,6 +179,13 @@ def finite_difference_jacobian(params: ParameterSet, point: OperatingPoint | Non
     """Central-difference Jacobian of :func:`simplified_rhs` in (v, P_L) and U at ``point``.
 
     Returns (A, B) in the state order of :func:`linearize` for comparison with 5.37.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    point : OperatingPoint, optional
+    rel : float
+        Relative increment of the load pressure.
     """
     op = operating_point(params) if point is None else point
     c, h = cylinder_array(params), hydraulics_array(params)

@@ -46,6 +46,13 @@ def sqrt_reg(dp, p_tr):
 
     Equal to sign(dp) sqrt(|dp|) to within 1 % for |dp| > 5 p_tr; linear with slope
     1/sqrt(p_tr) at dp = 0.
+
+    Parameters
+    ----------
+    dp : float
+        Pressure difference (Pa).
+    p_tr : float
+        Transition pressure (Pa).
     """
     return dp / math.sqrt(math.sqrt(dp * dp + p_tr * p_tr))
 
@@ -84,5 +91,13 @@ def orifice_flows(xv, pa, pb, h):
 
 @njit(cache=True)
 def leakage(pa, pb, h):
-    """Laminar cross-port leakage from A to B, Q_C = C_L (P_A - P_B) (m^3/s)."""
+    """Laminar cross-port leakage from A to B, Q_C = C_L (P_A - P_B) (m^3/s).
+
+    Parameters
+    ----------
+    pa, pb : float
+        Chamber pressures (Pa, absolute).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
     return h[Hyd.C_L] * (pa - pb)

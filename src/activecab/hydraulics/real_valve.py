@@ -38,6 +38,15 @@ def real_flow(opening, dp, h):
     A = A_max opening / x_vmax + A_leak; q = C_d A sqrt(2/rho) dp / (dp^2 + p_cr^2)^(1/4)
     with the transition pressure p_cr = rho/2 (Re_cr nu / (C_d D_H))^2 and the hydraulic
     diameter D_H = sqrt(4 A / pi) (SimHydraulics).
+
+    Parameters
+    ----------
+    opening : float
+        Spool displacement opening the landing (m), >= 0.
+    dp : float
+        Pressure drop across the landing (Pa).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
     """
     a = h[Hyd.AREA_MAX] * opening / h[Hyd.X_VMAX] + h[Hyd.AREA_LEAK]
     cd = h[Hyd.CD_REAL]
@@ -49,7 +58,17 @@ def real_flow(opening, dp, h):
 @njit(cache=True)
 def real_valve_flows(xv, pa, pb, h):
     """Port flows (q_a, q_b, q_pa, q_pb) of the 5.5.1 valve, as
-    :func:`~activecab.hydraulics.orifice.orifice_flows`."""
+    :func:`~activecab.hydraulics.orifice.orifice_flows`.
+
+    Parameters
+    ----------
+    xv : float
+        Spool displacement (m).
+    pa, pb : float
+        Chamber pressures (Pa, absolute).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
     ps, pt = h[Hyd.P_S], h[Hyd.P_T]
     xp = xv if xv > 0.0 else 0.0
     xn = -xv if xv < 0.0 else 0.0

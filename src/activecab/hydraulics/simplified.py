@@ -68,7 +68,15 @@ def _ratios(c, h):
 
 @njit(cache=True)
 def flow_gain(c, h):
-    """K_L = sigma R_va K / sqrt(alpha^3 + sigma^2) (m^3/(s V sqrt(Pa))), eq. 5.26."""
+    """K_L = sigma R_va K / sqrt(alpha^3 + sigma^2) (m^3/(s V sqrt(Pa))), eq. 5.26.
+
+    Parameters
+    ----------
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
     alpha, sigma = _ratios(c, h)
     return sigma * h[Hyd.R_VA] * h[Hyd.K_V] / math.sqrt(alpha**3 + sigma * sigma)
 
@@ -76,7 +84,19 @@ def flow_gain(c, h):
 @njit(cache=True)
 def steady_pressures(p_l, u, c, h):
     """Chamber pressures (P_A, P_B) of the steady flow at load pressure ``p_l`` (corrected
-    5.21-5.22; for ``u < 0`` the corresponding relations of 5.4.1.2)."""
+    5.21-5.22; for ``u < 0`` the corresponding relations of 5.4.1.2).
+
+    Parameters
+    ----------
+    p_l : float
+        Load pressure (Pa).
+    u : float
+        Valve command (V); its sign selects the spool direction.
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
     alpha, sigma = _ratios(c, h)
     s2 = sigma * sigma
     den = alpha**3 + s2
@@ -96,6 +116,17 @@ def load_flow(u, p_l, c, h):
 
     ``u`` is saturated at +/- U_max; a negative square-root argument (the load pressure
     beyond what the supply can move) gives no flow.
+
+    Parameters
+    ----------
+    u : float
+        Valve command (V).
+    p_l : float
+        Load pressure (Pa).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
     """
     alpha, _ = _ratios(c, h)
     us = min(max(u, -h[Hyd.U_MAX]), h[Hyd.U_MAX])
@@ -109,14 +140,42 @@ def load_flow(u, p_l, c, h):
 
 @njit(cache=True)
 def simplified_leakage(p_l, u, c, h):
-    """Q_C = C_L (P_A - P_B) at the steady-state pressures of ``p_l`` (m^3/s)."""
+    """Q_C = C_L (P_A - P_B) at the steady-state pressures of ``p_l`` (m^3/s).
+
+    Parameters
+    ----------
+    p_l : float
+        Load pressure (Pa).
+    u : float
+        Valve command (V); its sign selects the spool direction.
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
     pa, pb = steady_pressures(p_l, u, c, h)
     return h[Hyd.C_L] * (pa - pb)
 
 
 @njit(cache=True)
 def simplified_rhs(y, u, c, h, load, out):
-    """Derivative of the simplified model's state ``y`` (:class:`Simp`), in place (5.31)."""
+    """Derivative of the simplified model's state ``y`` (:class:`Simp`), in place (5.31).
+
+    Parameters
+    ----------
+    y : ndarray
+        State (:class:`Simp`).
+    u : float
+        Valve command (V).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    load : ndarray
+        The load (:class:`~activecab.hydraulics.single.Load`).
+    out : ndarray
+        Receives the derivative, same layout as ``y``.
+    """
     alpha, _ = _ratios(c, h)
     x, v, p_l = y[Simp.X], y[Simp.V], y[Simp.P_L]
     a_a = c[Cyl.A_A]
@@ -134,7 +193,16 @@ def simplified_rhs(y, u, c, h, load, out):
 
 
 def initial_state(params: ParameterSet, p_l: float, x: float | None = None) -> np.ndarray:
-    """A simplified-model state at rest at load pressure ``p_l`` (default mid-stroke)."""
+    """A simplified-model state at rest at load pressure ``p_l`` (default mid-stroke).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    p_l : float
+        Load pressure (Pa).
+    x : float, optional
+        Piston position (m).
+    """
     y = np.zeros(Simp.SIZE)
     y[Simp.X] = 0.5 * params.geometry.stroke if x is None else x
     y[Simp.P_L] = p_l

@@ -82,7 +82,15 @@ class Log(IntEnum):
 
 
 def load_array(mass: float, f_ext: float) -> np.ndarray:
-    """Flat load array (:class:`Load`)."""
+    """Flat load array (:class:`Load`).
+
+    Parameters
+    ----------
+    mass : float
+        Carried mass (kg).
+    f_ext : float
+        External force opposing extension (N).
+    """
     p = np.zeros(Load.SIZE)
     p[Load.MASS], p[Load.F_EXT] = mass, f_ext
     return p
@@ -93,6 +101,21 @@ def single_rhs(y, u, c, h, load, out):
     """Derivative of the one-cylinder state ``y`` for the valve command ``u`` (V), in place.
 
     Eqs. 5.5 (with the end stops of fig. 5.6), 5.6 and 5.7/5.8; see the module docstring.
+
+    Parameters
+    ----------
+    y : ndarray
+        One-cylinder state (:class:`~activecab.hydraulics.single.One`).
+    u : float
+        Valve command (V).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    load : ndarray
+        The load (:class:`~activecab.hydraulics.single.Load`).
+    out : ndarray
+        Receives the derivative, same layout as ``y``.
     """
     x, v, pa, pb = y[One.X], y[One.V], y[One.PA], y[One.PB]
     q_a, q_b, _, _ = valve_flows(y[One.XV], pa, pb, h)
@@ -182,6 +205,25 @@ def ros2_step(y, u, dt, c, h, load, work, refresh=True):
     which ``refresh=False`` reuses (ROS2 stays second order with any Jacobian, so a
     Jacobian refreshed once per controller sample costs no accuracy order; the step
     ``dt`` must be the same as at the last refresh).
+
+    Parameters
+    ----------
+    y : ndarray
+        One-cylinder state (:class:`One`), advanced in place.
+    u : float
+        Valve command (V).
+    dt : float
+        Integration step (s).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    load : ndarray
+        The load (:class:`~activecab.hydraulics.single.Load`).
+    work : ndarray
+        Scratch array of :func:`new_work`.
+    refresh : bool
+        Recompute the Jacobian and its factorisation.
     """
     single_rhs(y, u, c, h, load, work[0])
     if refresh:
@@ -236,7 +278,21 @@ def _ros2_stages(y, u, dt, c, h, load, work):
 
 @njit(cache=True)
 def log_sample(y, u, c, h, row):
-    """Fill the logged columns (:class:`Log`) of one sample from the state, in place."""
+    """Fill the logged columns (:class:`Log`) of one sample from the state, in place.
+
+    Parameters
+    ----------
+    y : ndarray
+        One-cylinder state (:class:`~activecab.hydraulics.single.One`).
+    u : float
+        Valve command (V), logged after saturation.
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    row : ndarray
+        The log row (:class:`Log`).
+    """
     q_a, q_b, _, _ = valve_flows(y[One.XV], y[One.PA], y[One.PB], h)
     row[Log.X] = y[One.X]
     row[Log.V] = y[One.V]
@@ -251,6 +307,17 @@ def log_sample(y, u, c, h, row):
 
 @njit(cache=True)
 def track_peaks(y, h, row):
+    """Raise the peak supply-flow columns of a log row to the flows at state ``y``.
+
+    Parameters
+    ----------
+    y : ndarray
+        One-cylinder state (:class:`One`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    row : ndarray
+        The log row (:class:`Log`) whose columns QPA_MAX and QPB_MAX are updated.
+    """
     _, _, q_pa, q_pb = valve_flows(y[One.XV], y[One.PA], y[One.PB], h)
     if q_pa > row[Log.QPA_MAX]:
         row[Log.QPA_MAX] = q_pa
@@ -265,6 +332,29 @@ def simulate_open_loop(y, u_seq, n_sub, dt, c, h, load, work, log, jac_every=1):
     ``y`` is advanced in place; ``log[k]`` receives the sample at the start of interval k
     (and the peak supply flows over it). The Jacobian is refreshed every ``jac_every``
     steps, counted from the start of each sample.
+
+    Parameters
+    ----------
+    y : ndarray
+        One-cylinder state (:class:`One`), advanced in place.
+    u_seq : ndarray
+        Valve command per sample (V).
+    n_sub : int
+        Steps per sample.
+    dt : float
+        Integration step (s).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    load : ndarray
+        The load (:class:`Load`).
+    work : ndarray
+        Scratch array of :func:`new_work`.
+    log : ndarray (K, Log.SIZE)
+        Receives the samples.
+    jac_every : int
+        Refresh the Jacobian every ``jac_every`` steps.
     """
     for k in range(u_seq.shape[0]):
         row = log[k]
@@ -287,6 +377,14 @@ def static_pressures(params: ParameterSet, p_l: float, positive: bool = True
     P_B = (alpha^2 P_s + sigma^2 P_t - alpha^2 P_L) / (alpha^3 + sigma^2);
     (x_v < 0) P_B = (alpha^2 P_t + sigma^2 P_s - alpha^2 P_L) / (alpha^3 + sigma^2),
     P_A = P_L + alpha P_B.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    p_l : float
+        Load pressure (Pa).
+    positive : bool
+        Spool direction x_v > 0.
     """
     h = params.hydraulics
     a, s2 = h.alpha, (h.R_vb / h.R_va) ** 2
@@ -306,6 +404,14 @@ def rest_state(params: ParameterSet, mass: float, x: float | None = None) -> np.
     Position ``x`` (default mid-stroke); the chamber pressures those of
     :func:`static_pressures` at the load pressure m g / A_A, so that a small spool motion
     starts without a pressure jump.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    mass : float
+        Carried mass (kg).
+    x : float, optional
+        Piston position (m).
     """
     y = np.zeros(One.SIZE)
     y[One.X] = 0.5 * params.geometry.stroke if x is None else x

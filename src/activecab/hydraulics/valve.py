@@ -30,7 +30,15 @@ __all__ = ["saturate", "valve_rhs", "clamp_spool", "valve_tf", "valve_flows"]
 
 @njit(cache=True)
 def saturate(u, h):
-    """The valve command clipped to +/- U_max (V)."""
+    """The valve command clipped to +/- U_max (V).
+
+    Parameters
+    ----------
+    u : float
+        Valve command (V).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
     u_max = h[Hyd.U_MAX]
     return min(max(u, -u_max), u_max)
 
@@ -42,6 +50,17 @@ def valve_rhs(xv, xvd, u, h):
     The command is saturated at +/- U_max. For the first-order model the second state is
     unused and its derivative is 0. At the travel limit +/- x_vmax a motion further out is
     stopped (no wind-up: the spool leaves the limit as soon as the command reverses).
+
+    Parameters
+    ----------
+    xv : float
+        Spool displacement (m).
+    xvd : float
+        Spool velocity (m/s).
+    u : float
+        Valve command (V).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
     """
     us = saturate(u, h)
     k = h[Hyd.K_V]
@@ -60,7 +79,17 @@ def valve_rhs(xv, xvd, u, h):
 
 @njit(cache=True)
 def clamp_spool(xv, xvd, h):
-    """Project the spool state onto its travel: |x_v| <= x_vmax, outward velocity zeroed."""
+    """Project the spool state onto its travel: |x_v| <= x_vmax, outward velocity zeroed.
+
+    Parameters
+    ----------
+    xv : float
+        Spool displacement (m).
+    xvd : float
+        Spool velocity (m/s).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
     xmax = h[Hyd.X_VMAX]
     if xv > xmax:
         return xmax, min(xvd, 0.0)
@@ -97,6 +126,15 @@ def valve_flows(xv, pa, pb, h):
     q_a, q_b flow into chambers A and B; q_pa, q_pb are drawn from the supply through the
     landings P->A (extension) and P->B (retraction), all in m^3/s. ``h[Hyd.LAW]`` 0: the
     orifice law of eqs. 5.2-5.4; 1: the valve of 5.5.1.
+
+    Parameters
+    ----------
+    xv : float
+        Spool displacement (m).
+    pa, pb : float
+        Chamber pressures (Pa, absolute).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
     """
     if h[Hyd.LAW] == 0.0:
         return orifice_flows(xv, pa, pb, h)

@@ -191,7 +191,14 @@ def _flow(rep, out):
 
 
 def hydraulics_figures(rep: HydraulicsReport, out: str | Path) -> list[Path]:
-    """Write every chapter-5 figure of ``rep`` as PNG into ``out``; returns the paths."""
+    """Write every chapter-5 figure of ``rep`` as PNG into ``out``; returns the paths.
+
+    Parameters
+    ----------
+    rep : HydraulicsReport
+    out : str or Path
+        Destination folder.
+    """
     out = Path(out)
     paths = [_valve(rep, out), _end_stop(rep, out), _bulk(rep, out)]
     paths += _steps(rep, out)

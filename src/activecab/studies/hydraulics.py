@@ -215,6 +215,16 @@ def end_stop_response(params: ParameterSet, u_step: float = 3.0, t_reverse: floa
     The command ``u_step`` (V) drives the piston from mid-stroke into the stop; at
     ``t_reverse`` it is reversed. The piston must stop at the stroke with zero velocity,
     and leave it as soon as the pressures reverse the net force (no wind-up).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    u_step : float
+        Command (V).
+    t_reverse : float
+        Time of the reversal (s).
+    t_end : float
+        Duration (s).
     """
     ts = params.control.inner_ts
     n = int(round(t_end / ts))
@@ -234,7 +244,14 @@ def end_stop_response(params: ParameterSet, u_step: float = 3.0, t_reverse: floa
 
 
 def bulk_modulus_bode(params: ParameterSet, betas=(1.0e9, 1.0e12)) -> BodeComparison:
-    """Bode plots of the linearised plant U -> F for two bulk moduli (fig. 5.9)."""
+    """Bode plots of the linearised plant U -> F for two bulk moduli (fig. 5.9).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    betas : sequence of float
+        Bulk moduli (Pa).
+    """
     f = np.geomspace(0.1, 2000.0, 600)
     mag, ph, res = {}, {}, {}
     for beta in betas:
@@ -277,6 +294,14 @@ def linearisation_check(params: ParameterSet, small: float = 0.001, large: float
     captions 0.05 V; we use 0.5 V. Errors are the largest deviation of the linear response
     from the simplified one relative to the simplified response's largest deviation from
     the operating point.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    small, large : float
+        Step sizes (V).
+    t_end : float
+        Duration (s).
     """
     from activecab.hydraulics.linear import finite_difference_jacobian
 
@@ -300,6 +325,16 @@ def real_valve_comparison(params: ParameterSet, amplitude_v: float = 1.0,
 
     Both models start at rest at mid-stroke carrying the quarter mass and see the same
     sine command.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    amplitude_v : float
+        Sine command amplitude (V).
+    freq_hz : float
+        Its frequency (Hz).
+    t_end : float
+        Duration (s).
     """
     hy = params.hydraulics
     _, h_real = _arrays(params, law=1)
@@ -325,6 +360,19 @@ def sine_reference(f_e: float, f0: float, freq_hz: float, t: np.ndarray,
     A sine force on a free mass from rest would push it off at the mean velocity
     F0 / (m w); the slow ramp leaves a residual of order (w T_ramp)^-2 of that, so the
     mass oscillates about its start instead of drifting into a stop.
+
+    Parameters
+    ----------
+    f_e : float
+        Static force (N).
+    f0 : float
+        Amplitude (N).
+    freq_hz : float
+        Frequency (Hz).
+    t : ndarray
+        Sample times (s).
+    ramp_periods : float
+        Length of the ramp in periods.
     """
     t_r = ramp_periods / freq_hz
     env = np.where(t < t_r, 0.5 * (1 - np.cos(math.pi * np.clip(t / max(t_r, 1e-12), 0, 1))),
@@ -340,6 +388,25 @@ def run_closed_loop(params: ParameterSet, design: ImcDesign, f0: float, freq_hz:
     Starts at rest at mid-stroke carrying the mass (:func:`rest_state`), the amplitude
     ramped in over ``ramp_periods`` (:func:`sine_reference`), then ``periods`` full
     periods.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    design : ImcDesign
+    f0 : float
+        Force amplitude (N).
+    freq_hz : float
+        Frequency (Hz).
+    periods : float
+        Full-amplitude periods after the ramp.
+    mass : float, optional
+        Carried mass (kg); default a quarter of the suspended mass.
+    dt : float
+        Integration step (s).
+    law : int
+        Flow law (0 orifice law, 1 the 5.5.1 valve).
+    ramp_periods : float
+        Ramp length in periods.
     """
     m = quarter_load(params)[0] if mass is None else mass
     f_e = m * params.environment.g
@@ -381,7 +448,18 @@ def _tracking(params, design, f0, freq_hz, periods=2.0, dt=DT_DEFAULT) -> Tracki
 def force_loop(params: ParameterSet, lam: float | None = None,
                freqs_hz=(1.0, 2.0), amplitude: float | None = None) -> ForceLoop:
     """Design the IMC loop with ``lam`` (default ``control.imc_lambda_default``), measure its
-    bandwidth and its tracking on the nonlinear one-cylinder model (figs. 5.23-5.27)."""
+    bandwidth and its tracking on the nonlinear one-cylinder model (figs. 5.23-5.27).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    lam : float, optional
+        Filter time constant (s).
+    freqs_hz : sequence of float
+        Tracking test frequencies (Hz).
+    amplitude : float, optional
+        Force amplitude (N); default ``control.tracking_amplitude``.
+    """
     design = design_imc(params, lam=lam)
     amp = params.control.tracking_amplitude if amplitude is None else amplitude
     t_cl = closed_loop(design, params, with_valve=True)
@@ -409,6 +487,16 @@ def flow_demand(params: ParameterSet, freqs_hz=(0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.
     peak over the ``periods`` full-amplitude periods after a one-period ramp (the thesis
     reads one cycle). ``hit_end_stop`` flags the frequencies where the stroke, not the
     valve or the loop, ended the motion.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    freqs_hz : sequence of float
+        Reference frequencies (Hz).
+    periods : float
+        Full-amplitude periods simulated.
+    lam : float, optional
+        Filter time constant (s).
     """
     design = design_imc(params, lam=lam)
     f0 = params.control.flow_study_force
@@ -432,7 +520,20 @@ def flow_demand(params: ParameterSet, freqs_hz=(0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.
 
 def convergence(params: ParameterSet, dt: float = DT_DEFAULT, refine: int = 4,
                 freq_hz: float = 2.0, periods: float = 1.0) -> Convergence:
-    """The closed-loop force response at step ``dt`` against ``dt / refine``."""
+    """The closed-loop force response at step ``dt`` against ``dt / refine``.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    dt : float
+        Step under test (s).
+    refine : int
+        Refinement factor of the reference step.
+    freq_hz : float
+        Reference frequency (Hz).
+    periods : float
+        Full-amplitude periods.
+    """
     design = design_imc(params)
     f0 = params.control.tracking_amplitude
     a = run_closed_loop(params, design, f0, freq_hz, periods, dt=dt)
