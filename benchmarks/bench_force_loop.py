@@ -1,9 +1,10 @@
 """Benchmark: 60 s of four cylinders under the 500 Hz IMC force loop.
 
 Each cylinder carries a quarter of the suspended mass and tracks its weight plus a 1 kN
-sine (1, 1.5, 2 and 2.5 Hz, ramped in over two periods) from rest at mid-stroke; the plant is integrated by
-ROS2 at 1e-4 s (:mod:`activecab.hydraulics.single`). Prints simulated seconds per second
-of wall time (after a warm-up run that compiles the kernels).
+sine (1, 1.5, 2 and 2.5 Hz, ramped in over two periods) from rest at mid-stroke; the
+plant is integrated by ROS2 at 1e-4 s (:mod:`activecab.hydraulics.single`). Prints
+simulated seconds per second of wall time (after a warm-up run that compiles the
+kernels), with the Jacobian refreshed once per sample and at every step.
 
     PYTHONPATH=src python benchmarks/bench_force_loop.py [--seconds 60] [--dt 1e-4]
 """
