@@ -17,7 +17,7 @@ from activecab.errors import InputError
 
 __all__ = ["main", "COMMANDS"]
 
-COMMANDS = ("params", "model", "hydraulics")
+COMMANDS = ("params", "model", "valve_closed", "hydraulics")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -13,8 +13,10 @@ in the earth frame and their rates.
 Equations of motion about O (3.16-3.17), with the CG of the cabin h_cab above O:
 
     m v_bz'       = sum(F_i) c - m g cos(phi) cos(theta) + m_cab h_cab (r^2 + p^2)
-    M [r', p']^T  = [sum(y_i F_i) c + T_phi + (g m_cab h_cab cos(theta) + coeff_rod) sin(phi),
-                     -sum(x_i F_i) c + T_theta + (g m_cab h_cab + coeff_rod) sin(theta)]^T
+    M [r', p']^T  = [sum(y_i F_i) c + T_phi + (g m_cab h_cab cos(theta) + coeff_rod) sin(phi)
+                     - m_cab h_cab v_bz r,
+                     -sum(x_i F_i) c + T_theta + (g m_cab h_cab + coeff_rod) sin(theta)
+                     - m_cab h_cab v_bz p]^T
     z_e', phi', theta' from eq. 3.9;  phi_d' = phi' - phi_l',  theta_d' = theta' - theta_l'
 
 with c = cos(phi_d) cos(theta_d), the cylinders pushing along the lower frame's normal
@@ -29,6 +31,9 @@ torques (3.33-3.36). M is the 2x2 inertia about O. Notes on the print:
   cos(theta): the frame's own CG lies in the joint plane, so only the cabin's mass tips,
   and gravity's body-y component carries the cos(theta).
 - 3.36 has a stray factor c on T_theta_rod.
+- Beyond the print: the moments about O carry the transport term -m_cab h_cab v_bz (r, p)
+  (m c x a_O with a_O = v_bz' e_z + omega x v_bz e_z). It is the counterpart of the
+  centrifugal force 3.32 (same order); without it the model would create energy.
 
 Every function here is a numba kernel over flat arrays (:mod:`activecab.params.flat`).
 """
@@ -117,9 +122,14 @@ def input_matrix(params: ParameterSet, phi_d: float = 0.0, theta_d: float = 0.0,
                  project_heave: bool = False) -> np.ndarray:
     """The 3x4 matrix from cylinder forces to [U_z, U_phi, U_theta] (eqs. 3.18, 4.3).
 
-    With ``project_heave=False`` (the thesis' A_eq of 4.3) the heave row is all ones; with
-    ``True`` it carries the same factor cos(phi_d) cos(theta_d) as the torque rows, as the
-    plant applies it.
+    Parameters
+    ----------
+    params : ParameterSet
+    phi_d, theta_d : float
+        Angle differences between the frames (rad).
+    project_heave : bool
+        ``False`` (the thesis' A_eq of 4.3): the heave row is all ones. ``True``: it carries
+        the same factor cos(phi_d) cos(theta_d) as the torque rows, as the plant applies it.
     """
     x, y = params.geometry.joints()
     c = math.cos(phi_d) * math.cos(theta_d)
@@ -164,14 +174,15 @@ def frame_derivatives(x, F, w, p, dx):
     tip_phi = (g * s * math.cos(theta) + p[Mech.COEFF_ROD]) * math.sin(phi)  # 3.33, 3.35
     tip_theta = (g * s + p[Mech.COEFF_ROD]) * math.sin(theta)               # 3.34, 3.36
 
-    m_phi = u_phi + t_phi + tip_phi
-    m_theta = u_theta + t_theta + tip_theta
+    v = x[State.V_BZ]
+    m_phi = u_phi + t_phi + tip_phi - s * v * r          # transport moment of 3.32's pair
+    m_theta = u_theta + t_theta + tip_theta - s * v * q
     ixx = p[Mech.I_XX]
     ixy = p[Mech.I_XY]
     iyy = p[Mech.I_YY]
     det = ixx * iyy - ixy * ixy
 
-    z_dot, phi_dot, theta_dot = euler_rates(phi, theta, x[State.V_BZ], r, q)  # 3.9
+    z_dot, phi_dot, theta_dot = euler_rates(phi, theta, v, r, q)            # 3.9
     dx[State.Z_E] = z_dot
     dx[State.V_BZ] = (fz + gravity_z + centrifugal) / m
     dx[State.PHI] = phi_dot
@@ -184,7 +195,19 @@ def frame_derivatives(x, F, w, p, dx):
 
 
 def frame_rhs(x, F, w, p) -> np.ndarray:
-    """Allocating convenience form of :func:`frame_derivatives`."""
+    """Allocating convenience form of :func:`frame_derivatives`.
+
+    Parameters
+    ----------
+    x, F, w, p : array_like
+        State, cylinder forces, disturbance and mechanical parameters, as for
+        :func:`frame_derivatives`.
+
+    Returns
+    -------
+    ndarray, shape (8,)
+        The time derivative of the state.
+    """
     dx = np.empty(State.SIZE)
     return frame_derivatives(np.asarray(x, float), np.asarray(F, float),
                              np.asarray(w, float), p, dx)
@@ -192,14 +215,32 @@ def frame_rhs(x, F, w, p) -> np.ndarray:
 
 @njit(cache=True)
 def cylinder_displacements(x, w, p, out):
-    """Cylinder displacements z_1..z_4 from mid-stroke (m) for a state and disturbance."""
+    """Cylinder displacements z_1..z_4 from mid-stroke (m) for a state and disturbance.
+
+    Parameters
+    ----------
+    x, w, p : ndarray
+        State, lower-frame disturbance and mechanical parameters (see
+        :func:`frame_derivatives`).
+    out : ndarray, shape (4,)
+        Receives the displacements.
+    """
     return pose_to_strokes(x[State.Z_E] - w[Dist.Z_L], x[State.PHI_D], x[State.THETA_D],
                            p[Mech.X1:Mech.X1 + 4], p[Mech.Y1:Mech.Y1 + 4], out)
 
 
 @njit(cache=True)
 def cylinder_velocities(x, w, p, out):
-    """Cylinder extension rates (m/s): the time derivative of the displacements."""
+    """Cylinder extension rates (m/s): the time derivative of the displacements.
+
+    Parameters
+    ----------
+    x, w, p : ndarray
+        State, lower-frame disturbance and mechanical parameters (see
+        :func:`frame_derivatives`).
+    out : ndarray, shape (4,)
+        Receives the rates.
+    """
     z_dot, phi_dot, theta_dot = euler_rates(x[State.PHI], x[State.THETA], x[State.V_BZ],
                                             x[State.R], x[State.P])
     return stroke_rates(x[State.PHI_D], x[State.THETA_D], z_dot - w[Dist.Z_L_DOT],
@@ -222,6 +263,12 @@ def mechanical_energy(x, params: ParameterSet) -> np.ndarray:
 
     Used to check passivity: with gravity and cylinder forces absent, the bushings can only
     dissipate. The gravity potential is left out on purpose: callers set g = 0.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., 8)
+        States.
+    params : ParameterSet
     """
     x = np.asarray(x, float)
     m = params.mass

@@ -7,15 +7,15 @@ number, and adding a parameter means adding it here once.
 
 from __future__ import annotations
 
+import math
 from enum import IntEnum
 
 import numpy as np
 
-import math
-
 from activecab.params.schema import ParameterSet
 
-__all__ = ["Mech", "mechanics_array", "Cyl", "cylinder_array", "Hyd", "hydraulics_array"]
+__all__ = ["Mech", "mechanics_array", "Cyl", "cylinder_array", "Fwd", "forwarder_array",
+           "Hyd", "hydraulics_array"]
 
 
 class Mech(IntEnum):
@@ -135,4 +135,59 @@ def hydraulics_array(params: ParameterSet, law: int = 0) -> np.ndarray:
     p[Hyd.CD_REAL] = real_valve_cd(params)
     p[Hyd.AREA_MAX], p[Hyd.AREA_LEAK] = h.real_valve_area_max, h.real_valve_area_leak
     p[Hyd.RHO], p[Hyd.NU], p[Hyd.RE_CR] = h.rho, h.real_valve_nu, h.real_valve_re_cr
+    return p
+
+
+class Fwd(IntEnum):
+    """Indices of the forwarder chassis model's parameters (synthetic excitation).
+
+    Wheels 0-7: bogies front-left, front-right, rear-left, rear-right (bogie = wheel // 2),
+    each bogie's front wheel first (even index), its rear wheel second.
+    """
+
+    MASS = 0            # machine mass, bogies included (kg)
+    I_XX = 1            # roll inertia about the ground-level axis, I_xx + m h^2 (kg m^2)
+    I_YY = 2            # pitch inertia about the ground-level axis, I_yy + m h^2 (kg m^2)
+    J_BOGIE = 3         # bogie beam inertia about its pivot (kg m^2)
+    K_TYRE = 4          # radial tyre stiffness (N/m)
+    C_TYRE = 5          # radial tyre damping (N s/m)
+    HALF = 6            # bogie half length, pivot to axle (m)
+    G = 7               # gravity (m/s^2)
+    PIVOT_X = 8         # x of each wheel's bogie pivot from the CG (m): PIVOT_X + wheel
+    WHEEL_Y = 16        # y of each wheel (m): WHEEL_Y + wheel
+    DEFLECT0 = 24       # static tyre deflection of each wheel (m): DEFLECT0 + wheel
+    TIP = 32            # gravity's tipping stiffness m g h about the ground axes (N m/rad)
+    SIZE = 33
+
+
+def forwarder_array(params: ParameterSet) -> np.ndarray:
+    """Flat float64 array of the forwarder model's parameters, indexed by :class:`Fwd`.
+
+    Roll and pitch turn about axes in the ground plane under the CG (the tyres do not
+    slip sideways or fore-aft), so the inertias gain m h^2 (parallel axes) and gravity a
+    tipping stiffness m g h; with ``cg_height = 0`` they turn about the CG. The static
+    tyre deflections follow from the statics of the rigid chassis on two
+    balanced bogie axles: the front bogies carry m g x_r / (x_r - x_f), the rear ones
+    m g (-x_f) / (x_r - x_f), shared equally by the left and right bogie and its two wheels.
+    """
+    f = params.forwarder
+    g = params.environment.g
+    p = np.zeros(Fwd.SIZE)
+    h = f.cg_height
+    p[Fwd.MASS] = f.mass
+    p[Fwd.I_XX] = f.I_xx + f.mass * h**2
+    p[Fwd.I_YY] = f.I_yy + f.mass * h**2
+    p[Fwd.TIP] = f.mass * g * h
+    p[Fwd.J_BOGIE], p[Fwd.K_TYRE], p[Fwd.C_TYRE] = f.bogie_inertia, f.tyre_stiffness, \
+        f.tyre_damping
+    p[Fwd.HALF], p[Fwd.G] = f.bogie_half_length, g
+    span = f.rear_bogie_x - f.front_bogie_x
+    load = (f.mass * g * f.rear_bogie_x / span / 4.0,
+            f.mass * g * -f.front_bogie_x / span / 4.0)
+    for w in range(8):
+        bogie = w // 2
+        rear = bogie >= 2
+        p[Fwd.PIVOT_X + w] = f.rear_bogie_x if rear else f.front_bogie_x
+        p[Fwd.WHEEL_Y + w] = (0.5 if bogie % 2 else -0.5) * f.track_width
+        p[Fwd.DEFLECT0 + w] = load[rear] / f.tyre_stiffness
     return p
