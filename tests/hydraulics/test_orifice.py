@@ -72,9 +72,10 @@ def test_real_valve_calibrated_to_rated_flow():
     assert q == pytest.approx(rated_flow(P), rel=1e-9)
     assert rated_flow(P) * 60000 == pytest.approx(65.0, abs=0.5)
     assert 0 < real_valve_cd(P) < 1
-    # area proportional to opening: half opening, half the (turbulent) flow
+    # area proportional to opening (plus the leakage area): flow in proportion
     q2 = real_flow(0.5 * hy.x_v_max, hy.real_valve_dp_rated, H1)
-    assert q2 / q == pytest.approx(0.5, rel=1e-3)
+    a_max, a_leak = hy.real_valve_area_max, hy.real_valve_area_leak
+    assert q2 / q == pytest.approx((0.5 * a_max + a_leak) / (a_max + a_leak), rel=1e-3)
     assert H1[Hyd.LAW] == 1.0
 
 

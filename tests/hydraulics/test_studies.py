@@ -26,8 +26,13 @@ def test_flow_demand_is_bounded_by_the_open_valve():
     assert row.peak_extend_lpm > 0.7 * q_max   # the valve saturates
 
 
-def test_real_valve_agrees_with_the_orifice_law_in_open_loop():
+def test_real_valve_motion_agrees_pressures_show_the_leakage():
+    """5.5.2: the calibrated valve moves the cylinder as the orifice law does; the
+    closed landings' leakage shows in the chamber pressures near the spool's null."""
     r = real_valve_comparison(P, t_end=1.0)
     assert r.max_diff["x"] < 1e-3
-    assert r.max_diff["pa"] < 1e5
     assert np.ptp(r.real.data["x"]) > 0.01      # it moved
+    assert 1e5 < r.max_diff["pa"] < 0.1 * P.hydraulics.P_s
+    tight = P.model_copy(update={"hydraulics": P.hydraulics.model_copy(
+        update={"real_valve_area_leak": 1e-12})})
+    assert real_valve_comparison(tight, t_end=1.0).max_diff["pa"] < 0.05 * r.max_diff["pa"]

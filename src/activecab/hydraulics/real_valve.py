@@ -10,7 +10,9 @@ valve's rated flow; :func:`real_valve_cd` solves for the discharge coefficient t
 this, the rated flow being the data-sheet point from which 5.3.4 derives R_va
 (:func:`rated_flow`). So calibrated, the two valves agree in the turbulent range; they
 differ near zero drop (Reynolds-number transition) and through the closed landings'
-leakage area. The open-loop comparison of 5.5.2 is
+leakage area (an estimate, ``real_valve_area_leak``), which near the spool's null feeds
+both chambers from the supply and drains them to the tank: the chamber pressures differ
+by some bar while the motion agrees, as 5.5.2 reports. The open-loop comparison of 5.5.2 is
 :func:`activecab.studies.hydraulics.real_valve_comparison`.
 
 The printed maximum area and opening give C_d = 0.0385: far below a sharp-edged orifice's

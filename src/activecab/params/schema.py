@@ -190,9 +190,11 @@ class Hydraulics(_Section):
     real_valve_re_cr: float = quantity(12.0, "1", "estimate", "critical Reynolds number "
                                        "of the orifice law (SimHydraulics default, 5.5.1)",
                                        gt=0)
-    real_valve_area_leak: float = quantity(1.0e-9, "m^2", "estimate", "leakage area of a "
-                                           "closed landing (5.5.2 attributes the pressure "
-                                           "transient to valve leakage)", gt=0)
+    real_valve_area_leak: float = quantity(5.0e-7, "m^2", "estimate", "leakage area of a "
+                                           "closed landing of the 5.5.1 valve: about "
+                                           "0.25 l/min per landing at 210 bar; 5.5.2 "
+                                           "attributes its pressure transient to valve "
+                                           "leakage", gt=0)
     pump_flow_min: float = quantity(220.0 / 60000.0, "m^3/s", "given", "8.3: 220 l/min",
                                     gt=0)
     pump_flow_max: float = quantity(280.0 / 60000.0, "m^3/s", "given", "8.3: 280 l/min",
