@@ -23,3 +23,11 @@ def test_json_keys_and_figures(tmp_path, capsys):
     pngs = sorted(p.name for p in tmp_path.glob("*.png"))
     assert len(pngs) == len(data["figures"]) >= 10
     assert not list(tmp_path.glob(".*"))   # no temporary left behind
+
+
+def test_unwritable_out_is_one_line_error(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["hydraulics", "--out", str(blocker / "sub")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("activecab: error: --out") and len(err.strip().splitlines()) == 1

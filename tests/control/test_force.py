@@ -76,6 +76,7 @@ def test_command_stays_within_u_max():
 def test_tracking_on_the_nonlinear_model():
     fl = force_loop(P)
     assert fl.stable
+    assert fl.gain_at_bandwidth_nonlinear == pytest.approx(1 / math.sqrt(2), abs=0.07)
     for tr in fl.tracking:
         assert 0.95 < tr.gain < 1.05
         assert -20.0 < tr.phase_deg < 0.0

@@ -19,7 +19,8 @@ def register(sub) -> None:
 def _loop(fl: ForceLoop) -> dict:
     return {"lambda_s": fl.lam, "order": fl.order, "ts_s": fl.ts,
             "bandwidth_hz": fl.bandwidth_hz, "bandwidth_model_only_hz": fl.bandwidth_model_hz,
-            "filter_bandwidth_hz": fl.filter_bandwidth_hz, "stable": fl.stable,
+            "filter_bandwidth_hz": fl.filter_bandwidth_hz,
+            "gain_at_bandwidth_nonlinear": fl.gain_at_bandwidth_nonlinear, "stable": fl.stable,
             "max_pole_radius": fl.max_pole_radius,
             "tracking": [{"freq_hz": t.freq_hz, "amplitude_n": t.amplitude_n, "gain": t.gain,
                           "phase_deg": t.phase_deg, "max_abs_voltage_v": t.max_abs_voltage_v}
@@ -92,8 +93,8 @@ def _print(rep: HydraulicsReport, s: dict) -> None:
                        f"{t['phase_deg']:.1f} deg |U| <= {t['max_abs_voltage_v']:.2f} V"
                        for t in fl["tracking"])
         print(f"  force loop ({label}, lambda {fl['lambda_s'] * 1e3:.2f} ms): bandwidth "
-              f"{fl['bandwidth_hz']:.2f} Hz (filter alone {fl['filter_bandwidth_hz']:.2f} Hz); "
-              f"{tr}")
+              f"{fl['bandwidth_hz']:.2f} Hz (filter alone {fl['filter_bandwidth_hz']:.2f} Hz, "
+              f"nonlinear gain there {fl['gain_at_bandwidth_nonlinear']:.3f}); {tr}")
     print("  flow demand at 7500 N (l/min per cylinder):  freq  extend  retract")
     for r in rep.flow_demand:
         print(f"    {r.freq_hz:4.1f} Hz  {r.peak_extend_lpm:6.1f}  {r.peak_retract_lpm:6.1f}"
@@ -104,14 +105,34 @@ def _print(rep: HydraulicsReport, s: dict) -> None:
           f"max force difference {rep.convergence.max_force_diff_rel:.2%} of the amplitude")
 
 
+def _writable(folder: str) -> None:
+    """Refuse an output folder that cannot be created, before any computing."""
+    from pathlib import Path
+
+    from activecab.errors import InputError
+
+    try:
+        Path(folder).mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InputError("--out", folder, f"a folder that can be written "
+                         f"({err.strerror})") from err
+
+
 def _run(args) -> int:
     params = params_from(args)
+    if args.out:
+        _writable(args.out)
     rep = run_all(params)
     s = summary(rep)
     if args.out:
+        from activecab.errors import InputError
         from activecab.report.hydraulics_figures import hydraulics_figures
 
-        s["figures"] = [str(p) for p in hydraulics_figures(rep, args.out)]
+        try:
+            s["figures"] = [str(p) for p in hydraulics_figures(rep, args.out)]
+        except OSError as err:
+            raise InputError("--out", args.out, f"a folder that can be written "
+                             f"({err.strerror})") from err
     if args.json:
         print(dumps(s))
     else:

@@ -133,6 +133,7 @@ class ForceLoop:
     stable: bool
     max_pole_radius: float
     tracking: list[Tracking]
+    gain_at_bandwidth_nonlinear: float  # nonlinear model's gain at bandwidth_hz (~0.707)
     bode_freq_hz: np.ndarray
     bode_mag_db: np.ndarray
     bode_phase_deg: np.ndarray
@@ -450,6 +451,10 @@ def force_loop(params: ParameterSet, lam: float | None = None,
     """Design the IMC loop with ``lam`` (default ``control.imc_lambda_default``), measure its
     bandwidth and its tracking on the nonlinear one-cylinder model (figs. 5.23-5.27).
 
+    The bandwidth is that of the sampled linear loop with the valve
+    (:func:`~activecab.control.force.closed_loop`); ``gain_at_bandwidth_nonlinear`` checks
+    it on the nonlinear model with a sine of a quarter of the tracking amplitude.
+
     Parameters
     ----------
     params : ParameterSet
@@ -465,14 +470,18 @@ def force_loop(params: ParameterSet, lam: float | None = None,
     t_cl = closed_loop(design, params, with_valve=True)
     t_model = closed_loop(design, params, with_valve=False)
     poles = t_cl.poles()
+    bw = bandwidth_hz(t_cl)
+    # cross-check on the nonlinear model: a small sine at the linear loop's bandwidth
+    check = _tracking(params, design, 0.25 * amp, bw, periods=4.0)
     f = np.geomspace(0.1, 0.999 / (2 * design.ts), 400)
     resp = np.squeeze(t_cl(np.exp(2j * math.pi * f * design.ts)))
     return ForceLoop(
-        lam=design.lam, order=design.order, ts=design.ts, bandwidth_hz=bandwidth_hz(t_cl),
+        lam=design.lam, order=design.order, ts=design.ts, bandwidth_hz=bw,
         bandwidth_model_hz=bandwidth_hz(t_model),
         filter_bandwidth_hz=filter_bandwidth_hz(design.lam, design.order),
         stable=bool(np.all(np.abs(poles) < 1.0)), max_pole_radius=float(np.max(np.abs(poles))),
         tracking=[_tracking(params, design, amp, fr) for fr in freqs_hz],
+        gain_at_bandwidth_nonlinear=check.gain,
         bode_freq_hz=f, bode_mag_db=20 * np.log10(np.abs(resp)),
         bode_phase_deg=np.unwrap(np.angle(resp)) * 180 / math.pi)
 
