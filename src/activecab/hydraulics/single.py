@@ -40,8 +40,9 @@ from activecab.hydraulics.valve import clamp_spool, valve_flows, valve_rhs
 from activecab.params.flat import Cyl, Hyd
 from activecab.params.schema import ParameterSet
 
-__all__ = ["One", "Load", "Log", "load_array", "single_rhs", "ros2_step", "new_work",
-           "log_sample", "track_peaks", "simulate_open_loop", "static_pressures", "rest_state"]
+__all__ = ["One", "Load", "Log", "load_array", "actuator_rhs", "single_rhs", "ros2_step",
+           "new_work", "log_sample", "track_peaks", "simulate_open_loop", "static_pressures",
+           "rest_state"]
 
 
 class One(IntEnum):
@@ -97,6 +98,37 @@ def load_array(mass: float, f_ext: float) -> np.ndarray:
 
 
 @njit(cache=True)
+def actuator_rhs(x, xdot, pa, pb, xv, xvd, u, c, h):
+    """Derivatives (P_A', P_B', x_v', x_v'') of one actuator moved at ``xdot`` (eqs. 5.6-5.8).
+
+    The hydraulic half of every plant: the one-cylinder model below adds a mass, the
+    integrated simulation adds the frame (the piston kinematics come from the frame's
+    strokes and stroke rates, the force :func:`~activecab.hydraulics.cylinder.piston_force`
+    goes back to it).
+
+    Parameters
+    ----------
+    x, xdot : float
+        Piston position (m) and velocity (m/s), the velocity after the end stops.
+    pa, pb : float
+        Chamber pressures (Pa, absolute).
+    xv, xvd : float
+        Spool displacement (m) and velocity (m/s).
+    u : float
+        Valve command (V).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
+    q_a, q_b, _, _ = valve_flows(xv, pa, pb, h)
+    q_c = leakage(pa, pb, h)
+    dpa, dpb = pressure_rates(x, xdot, pa, pb, q_a, q_b, q_c, c)
+    dxv, dxvd = valve_rhs(xv, xvd, u, h)
+    return dpa, dpb, dxv, dxvd
+
+
+@njit(cache=True)
 def single_rhs(y, u, c, h, load, out):
     """Derivative of the one-cylinder state ``y`` for the valve command ``u`` (V), in place.
 
@@ -105,7 +137,7 @@ def single_rhs(y, u, c, h, load, out):
     Parameters
     ----------
     y : ndarray
-        One-cylinder state (:class:`~activecab.hydraulics.single.One`).
+        One-cylinder state (:class:`One`).
     u : float
         Valve command (V).
     c : ndarray
@@ -113,17 +145,14 @@ def single_rhs(y, u, c, h, load, out):
     h : ndarray
         Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
     load : ndarray
-        The load (:class:`~activecab.hydraulics.single.Load`).
+        The load (:class:`Load`).
     out : ndarray
         Receives the derivative, same layout as ``y``.
     """
     x, v, pa, pb = y[One.X], y[One.V], y[One.PA], y[One.PB]
-    q_a, q_b, _, _ = valve_flows(y[One.XV], pa, pb, h)
-    q_c = leakage(pa, pb, h)
     f = piston_force(pa, pb, v, c)
     xdot, a = end_stop(x, v, (f - load[Load.F_EXT]) / load[Load.MASS], c)
-    dpa, dpb = pressure_rates(x, xdot, pa, pb, q_a, q_b, q_c, c)
-    dxv, dxvd = valve_rhs(y[One.XV], y[One.XVD], u, h)
+    dpa, dpb, dxv, dxvd = actuator_rhs(x, xdot, pa, pb, y[One.XV], y[One.XVD], u, c, h)
     out[One.X] = xdot
     out[One.V] = a
     out[One.PA] = dpa
