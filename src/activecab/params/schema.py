@@ -175,6 +175,10 @@ class Hydraulics(_Section):
                               "cavitation", gt=0)
     viscous_friction: float = quantity(2000.0, "N s/m", "estimate", "piston and rod seals; "
                                        "5.2 assumption 6 neglects friction (set 0)", ge=0)
+    stop_stiffness: float = quantity(5.0e7, "N/m", "estimate", "contact stiffness of the "
+                                     "cylinder's end stops in the integrated plant", gt=0)
+    stop_damping: float = quantity(1.6e5, "N s/m", "estimate", "end-stop damping, about "
+                                   "0.5 of critical for a quarter of the cabin", ge=0)
     real_valve_x_max: float = quantity(0.020, "m", "given", "5.5.1: maximum opening", gt=0)
     real_valve_area_max: float = quantity(3.14e-4, "m^2", "given", "5.5.1: maximum area",
                                           gt=0)

@@ -1,0 +1,152 @@
+"""The integrated plant: the 3-DOF frame on four hydraulic actuators (thesis chapter 6).
+
+The state (:class:`Plant`) is the frame's eight states of eq. 3.15 followed, per cylinder,
+by the chamber pressures P_A, P_B and the spool displacement and velocity x_v, x_v'. The
+cylinder positions and rates are not states: they follow from the frame's pose relative to
+the lower frame (:func:`~activecab.mechanics.frame.cylinder_displacements`), so the
+kinematic loop closes exactly. The physics is composed, never rewritten:
+
+- frame: :func:`activecab.mechanics.frame.frame_derivatives`;
+- each actuator: :func:`activecab.hydraulics.single.actuator_rhs` (valve 5.6, orifice
+  5.2-5.4, pressure build-up 5.7) and the force of eq. 5.5
+  (:func:`activecab.hydraulics.cylinder.piston_force`);
+- end stops: at 0 and at the full stroke a stiff, damped stop (``hydraulics.stop_*``)
+  holds the frame; the thesis' velocity reset of fig. 5.6 has no meaning when the piston
+  is tied to a 2 t body, so the stop is a contact force;
+- baselines (:class:`Mode`): ``LOCKED``, every valve closed (sealed chambers,
+  :func:`activecab.hydraulics.locked.valve_closed_force`), and ``PASSIVE``, a spring and
+  damper at each cylinder (:func:`activecab.mechanics.passive.passive_forces`); their
+  hydraulic states stay constant.
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+import numpy as np
+from numba import njit
+
+from activecab.hydraulics.cylinder import piston_force
+from activecab.hydraulics.locked import valve_closed_force
+from activecab.hydraulics.single import actuator_rhs
+from activecab.hydraulics.valve import valve_flows
+from activecab.mechanics.frame import (State, cylinder_displacements, cylinder_velocities,
+                                       frame_derivatives)
+from activecab.mechanics.passive import passive_forces
+from activecab.params.flat import Cyl
+
+__all__ = ["Plant", "Mode", "Aux", "plant_derivatives", "cylinder_index"]
+
+
+class Mode(IntEnum):
+    """Which suspension the plant has."""
+
+    ACTIVE = 0    # valves driven by the force loops
+    LOCKED = 1    # valves closed (3.10.1)
+    PASSIVE = 2   # spring-damper elements
+
+
+class Plant(IntEnum):
+    """Layout of the plant state: the frame, then four actuators of four states each."""
+
+    FRAME = 0
+    CYL = State.SIZE      # cylinder i starts at CYL + 4 i
+    PA = 0                # offsets within a cylinder block
+    PB = 1
+    XV = 2
+    XVD = 3
+    SIZE = State.SIZE + 16
+
+
+class Aux(IntEnum):
+    """Layout of the per-cylinder auxiliary outputs of :func:`plant_derivatives`."""
+
+    X = 0         # cylinder position from fully retracted (m)
+    XDOT = 1      # extension rate (m/s)
+    FORCE = 2     # total force on the frame (N): hydraulic, friction and end stop
+    Q_A = 3       # flow into A (m^3/s)
+    Q_B = 4       # flow into B (m^3/s)
+    Q_PA = 5      # supply flow through P->A (m^3/s)
+    Q_PB = 6      # supply flow through P->B (m^3/s)
+    SIZE = 7
+
+
+def cylinder_index(i: int, field: int) -> int:
+    """Index of ``field`` (a :class:`Plant` offset) of cylinder ``i`` (0-3) in the state.
+
+    Parameters
+    ----------
+    i : int
+        Cylinder, 0 (front-left) to 3 (rear-right).
+    field : int
+        ``Plant.PA``, ``Plant.PB``, ``Plant.XV`` or ``Plant.XVD``.
+    """
+    return Plant.CYL + 4 * i + field
+
+
+@njit(cache=True)
+def _stop_force(x, xdot, c, k_stop, d_stop):
+    if x < 0.0:
+        f = -k_stop * x - d_stop * xdot
+        return max(f, 0.0)
+    over = x - c[Cyl.STROKE]
+    if over > 0.0:
+        f = -k_stop * over - d_stop * xdot
+        return min(f, 0.0)
+    return 0.0
+
+
+@njit(cache=True)
+def plant_derivatives(y, u, w, mode, pm, pc, ph, pb, dy, aux):
+    """Right-hand side of the integrated plant, written into ``dy``; ``aux`` per cylinder.
+
+    Parameters
+    ----------
+    y : ndarray, shape (24,)
+        Plant state (:class:`Plant`).
+    u : ndarray, shape (4,)
+        Valve commands (V), held by the force loops.
+    w : ndarray, shape (6,)
+        Lower-frame disturbance (:class:`~activecab.mechanics.frame.Dist`).
+    mode : int
+        :class:`Mode`.
+    pm, pc, ph : ndarray
+        Mechanical, cylinder and valve parameters (:mod:`activecab.params.flat`).
+    pb : ndarray
+        Baseline and end-stop parameters: [k_stop, d_stop, k_passive, c_passive,
+        preload_1..4, P_A0_1..4, P_B0_1..4] (see :func:`activecab.simulation.kernel`).
+    dy : ndarray, shape (24,)
+        Receives the derivative.
+    aux : ndarray, shape (4, 7)
+        Receives the per-cylinder outputs (:class:`Aux`).
+    """
+    z = aux[:, Aux.X]
+    zd = aux[:, Aux.XDOT]
+    frame = y[:State.SIZE]
+    cylinder_displacements(frame, w, pm, z)
+    cylinder_velocities(frame, w, pm, zd)
+    mid = 0.5 * pc[Cyl.STROKE]
+    F = aux[:, Aux.FORCE]
+    if mode == 2:
+        passive_forces(z, zd, pb[2], pb[3], pb[4:8], F)
+    for i in range(4):
+        x = mid + z[i]
+        xdot = zd[i]
+        o = Plant.CYL + 4 * i
+        if mode == 0:
+            pa, pbb, xv, xvd = y[o], y[o + 1], y[o + 2], y[o + 3]
+            F[i] = piston_force(pa, pbb, xdot, pc)
+            dpa, dpb, dxv, dxvd = actuator_rhs(x, xdot, pa, pbb, xv, xvd, u[i], pc, ph)
+            dy[o], dy[o + 1], dy[o + 2], dy[o + 3] = dpa, dpb, dxv, dxvd
+            q_a, q_b, q_pa, q_pb = valve_flows(xv, pa, pbb, ph)
+            aux[i, Aux.Q_A], aux[i, Aux.Q_B] = q_a, q_b
+            aux[i, Aux.Q_PA], aux[i, Aux.Q_PB] = q_pa, q_pb
+        else:
+            if mode == 1:
+                F[i] = valve_closed_force(x, xdot, mid, pb[8 + i], pb[12 + i], pc)
+            dy[o] = dy[o + 1] = dy[o + 2] = dy[o + 3] = 0.0
+            aux[i, Aux.Q_A] = aux[i, Aux.Q_B] = aux[i, Aux.Q_PA] = aux[i, Aux.Q_PB] = 0.0
+        F[i] += _stop_force(x, xdot, pc, pb[0], pb[1])
+        aux[i, Aux.X] = x
+    frame_derivatives(frame, F, w, pm, dy[:State.SIZE])
+    return dy
