@@ -70,6 +70,33 @@ class Geometry(_Section):
                                "the frames", gt=0, lt=math.pi / 2)
     max_pitch: float = quantity(math.radians(6.0), "rad", "given", "3.1: +/-6 deg between "
                                 "the frames", gt=0, lt=math.pi / 2)
+    # ---- the linkage of the detailed multibody model (1.4.1, 3.1, 3.10.2; CAD lost) ----
+    # Rod ends lie in the plane rod_z above the joint plane at mid-stroke, rods horizontal
+    # there; each rod's upper-frame bushing is given, its lower-frame bushing lies one rod
+    # length away along +y (lateral rods) or +x (longitudinal rod).
+    lateral_rod_x_front: float = quantity(-0.4, "m", "estimate", "x of the front lateral "
+                                          "rod (1.4.1: two lateral rods; CAD lost); near "
+                                          "the centre so that pitch, which swings these "
+                                          "rods, leaves room for k_pitch of 3.26 (beyond "
+                                          "+/-0.55 m their bushings alone exceed it)")
+    lateral_rod_x_rear: float = quantity(0.4, "m", "estimate", "x of the rear lateral rod")
+    lateral_rod_y_upper: float = quantity(-0.335, "m", "estimate", "y of the lateral rods' "
+                                          "upper-frame bushings: -short_rod_length / 2, "
+                                          "the rods centred on O, which leaves the lumped "
+                                          "bushing stiffness free of heave-roll coupling, "
+                                          "as the diagonal k_1, k_2 of 3.20-3.21 assume")
+    long_rod_x_upper: float = quantity(-0.5685, "m", "estimate", "x of the longitudinal "
+                                       "rod's upper-frame bushing: -long_rod_length / 2, "
+                                       "centred on O (no heave-pitch coupling)")
+    long_rod_y: float = quantity(0.0, "m", "estimate", "y of the longitudinal rod: centre "
+                                 "line")
+    rod_z: float = quantity(0.0, "m", "estimate", "height of the rod axes above the joint "
+                            "plane at mid-stroke: 0 puts the roll and pitch centres at O, "
+                            "as the 3-DOF model and the second-order displacements of "
+                            "eqs. 3.1-3.2 assume")
+    rod_outer_radius: float = quantity(0.030, "m", "estimate", "steel tube 60 mm", gt=0)
+    rod_wall: float = quantity(0.005, "m", "estimate", "steel tube wall 5 mm", gt=0)
+    steel_density: float = quantity(7850.0, "kg/m^3", "given", "3.10.2: 7.85 g/cm^3", gt=0)
 
     @property
     def l_width(self) -> float:
@@ -100,6 +127,9 @@ class UpperFrame(_Section):
                            "1/(kg m^2) of eq. 4.14", gt=0)
     I_yy: float = quantity(90.0, "kg m^2", "estimate", "frame of the derived length", gt=0)
     I_xy: float = quantity(0.0, "kg m^2", "given", "3.8: I_1, I_4 small, slightly coupled")
+    I_zz: float = quantity(1.0 / 0.03782 + 90.0, "kg m^2", "estimate", "yaw, for the "
+                           "multibody model: perpendicular-axis theorem of a flat frame, "
+                           "I_xx + I_yy", gt=0)
 
 
 class Cabin(_Section):
@@ -113,6 +143,8 @@ class Cabin(_Section):
                            "1.8 m tall, 1750 kg", gt=0)
     I_yy: float = quantity(850.0, "kg m^2", "estimate", "about its own CG: box 1.6 m long, "
                            "1.8 m tall, 1750 kg", gt=0)
+    I_zz: float = quantity(660.0, "kg m^2", "estimate", "yaw about its own CG, for the "
+                           "multibody model: box 1.4 m x 1.6 m, 1750 kg", gt=0)
     coeff_rod: float = quantity(0.0, "N m", "estimate", "eqs. 3.33-3.36: 'could be estimated "
                                 "by experiments'")
     seat_x: float = quantity(0.0, "m", "estimate", "seat reference point, x from O "
@@ -292,6 +324,10 @@ class ParameterSet(BaseModel):
                           ("geometry.l_l1 + geometry.l_l2", g.l_length))
             raise InputError(key, value, "must be > 0 m: the joints must span a width "
                              "and a length, else A_eq (eq. 4.3) is singular")
+        if g.rod_wall >= g.rod_outer_radius:
+            raise InputError("geometry.rod_wall", g.rod_wall, "the rod tube's wall must be "
+                             f"thinner than geometry.rod_outer_radius = "
+                             f"{g.rod_outer_radius:g} m")
         f = self.frame
         if f.I_xx * f.I_yy <= f.I_xy**2:
             raise InputError("frame.I_xy", f.I_xy, "the inertia matrix must be positive "

@@ -1,0 +1,427 @@
+"""The detailed model against the 3-DOF model (thesis 3.10.3) and what 3.1 neglects.
+
+- :func:`sine_response`: a gravity-compensated sine input of force (heave) or torque (roll,
+  pitch), allocated to the four cylinders by the least-norm allocation of 4.2
+  (F = A_eq^+ u), applied identically (zero-order hold) to both models with the lower frame
+  at rest; amplitude and phase of each model's response from a least-squares sine fit.
+- :func:`valve_closed`: locked cylinders, moving lower frame: the upper frame must follow
+  (figs. 3.6-3.7).
+- :func:`neglected_motions`: the longitudinal, lateral and yaw motion and the cylinder
+  inclinations the linkage makes over the stroke workspace, next to eqs. 3.1-3.4.
+
+Thesis inputs (3.10.3): 15 N m in roll and pitch, 10 N in heave, at 0.5, 1, 2 and 3 Hz.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from numba import njit
+from scipy.integrate import solve_ivp
+
+from activecab.mechanics.frame import (Dist, State, frame_derivatives, frame_rhs, input_matrix,
+                                       static_forces)
+from activecab.mechanics.kinematics import pose_to_strokes
+from activecab.mechanics.multibody.linkage import (cylinder_inclinations, linkage_geometry,
+                                                   solve_pose)
+from activecab.mechanics.multibody.model import DetailedModel, Numerics
+from activecab.params.flat import mechanics_array
+from activecab.params.schema import ParameterSet
+
+__all__ = [
+    "THESIS_AMPLITUDES",
+    "THESIS_FREQUENCIES_HZ",
+    "SineFit",
+    "SineResponse",
+    "sine_fit",
+    "sine_forces",
+    "simulate_simplified",
+    "simulate_detailed",
+    "sine_response",
+    "ValveClosed",
+    "valve_closed",
+    "Neglected",
+    "neglected_motions",
+    "DriveCheck",
+    "drive_check",
+]
+
+THESIS_AMPLITUDES = {"heave": 10.0, "roll": 15.0, "pitch": 15.0}   # N, N m, N m (3.10.3)
+THESIS_FREQUENCIES_HZ = (0.5, 1.0, 2.0, 3.0)                       # 3.10.3
+_AXIS_ROW = {"heave": 0, "roll": 1, "pitch": 2}
+_AXIS_STATE = {"heave": State.Z_E, "roll": State.PHI, "pitch": State.THETA}
+
+
+@dataclass(frozen=True)
+class SineFit:
+    """y ~ a sin(w t) + b cos(w t) + c + d t: amplitude, phase (rad, of sin), residual."""
+
+    amplitude: float
+    phase: float
+    offset: float
+    drift: float
+    rms_residual: float
+
+
+def sine_fit(t: np.ndarray, y: np.ndarray, freq_hz: float) -> SineFit:
+    """Least-squares fit of a sine at ``freq_hz`` plus offset and linear drift."""
+    w = 2 * math.pi * freq_hz
+    A = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t), t - t.mean()])
+    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+    res = y - A @ coef
+    return SineFit(float(math.hypot(coef[0], coef[1])), float(math.atan2(coef[1], coef[0])),
+                   float(coef[2]), float(coef[3]), float(np.sqrt(np.mean(res**2))))
+
+
+def sine_forces(params: ParameterSet, axis: str, amplitude: float, freq_hz: float,
+                t: np.ndarray, ramp: float) -> np.ndarray:
+    """Cylinder forces (len(t), 4) for a virtual-input sine on one axis (4.2 allocation).
+
+    The sine is faded in over ``ramp`` s by a half cosine so that the free transients
+    stay small. Gravity is not included (both models are gravity compensated).
+    """
+    if axis not in _AXIS_ROW:
+        raise ValueError(f"axis must be one of {tuple(_AXIS_ROW)}")
+    alloc = np.linalg.pinv(input_matrix(params))[:, _AXIS_ROW[axis]]
+    fade = np.where(t < ramp, 0.5 * (1 - np.cos(math.pi * np.clip(t / ramp, 0, 1))), 1.0)
+    u = amplitude * fade * np.sin(2 * math.pi * freq_hz * t)
+    return u[:, None] * alloc[None, :]
+
+
+@njit(cache=True)
+def _rk4_zoh(x0, F, F0, w, p, h, every, out):
+    """RK4 of the 3-DOF model with cylinder forces F0 + F[k] held over step k."""
+    x = x0.copy()
+    k1 = np.empty_like(x)
+    k2 = np.empty_like(x)
+    k3 = np.empty_like(x)
+    k4 = np.empty_like(x)
+    f = np.empty(4)
+    j = 0
+    for k in range(F.shape[0]):
+        if k % every == 0:
+            out[j] = x
+            j += 1
+        for i in range(4):
+            f[i] = F0[i] + F[k, i]
+        frame_derivatives(x, f, w, p, k1)
+        frame_derivatives(x + 0.5 * h * k1, f, w, p, k2)
+        frame_derivatives(x + 0.5 * h * k2, f, w, p, k3)
+        frame_derivatives(x + h * k3, f, w, p, k4)
+        x = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return out
+
+
+def simulate_simplified(params: ParameterSet, F: np.ndarray, h: float, every: int
+                        ) -> np.ndarray:
+    """States (every ``every``-th step) of the 3-DOF model, gravity compensated by the
+    static forces of :func:`~activecab.mechanics.frame.static_forces`, lower frame at rest.
+    """
+    n_out = (F.shape[0] + every - 1) // every
+    out = np.empty((n_out, State.SIZE))
+    return _rk4_zoh(np.zeros(State.SIZE), np.ascontiguousarray(F, float),
+                    static_forces(params), np.zeros(6), mechanics_array(params), h, every,
+                    out)
+
+
+@dataclass(frozen=True)
+class DetailedRun:
+    """Samples of a detailed run: states (3-DOF terms), neglected motions, closure error."""
+
+    state: np.ndarray           # (k, 8)
+    x: np.ndarray               # (k,) m
+    y: np.ndarray               # (k,) m
+    yaw: np.ndarray             # (k,) rad
+    inclination: np.ndarray     # (k,) largest cylinder angle to the lower normal, rad
+    closure_pos: float          # largest loop-closure position error, m
+    closure_ang: float          # largest loop-closure orientation error, rad
+    wall_s: float               # wall time of the stepping, s
+
+
+def simulate_detailed(model: DetailedModel, F: np.ndarray, h: float, every: int
+                      ) -> DetailedRun:
+    """Step a :class:`DetailedModel` with forces F[k] held over each interval ``h``."""
+    k_out = (F.shape[0] + every - 1) // every
+    st = np.empty((k_out, State.SIZE))
+    ex = np.empty((k_out, 4))
+    cp = ca = 0.0
+    j = 0
+    t0 = time.perf_counter()
+    for k in range(F.shape[0]):
+        if k % every == 0:
+            st[j] = model.read()
+            e = model.extra()
+            ex[j] = e["x"], e["y"], e["yaw"], e["cylinder_inclination"].max()
+            p_err, a_err = model.closure_error()
+            cp, ca = max(cp, p_err), max(ca, a_err)
+            j += 1
+        model.set_cylinder_forces(F[k])
+        model.step(h)
+    wall = time.perf_counter() - t0
+    return DetailedRun(st, ex[:, 0], ex[:, 1], ex[:, 2], ex[:, 3], cp, ca, wall)
+
+
+@dataclass(frozen=True)
+class SineResponse:
+    """One comparison case of 3.10.3."""
+
+    axis: str
+    freq_hz: float
+    input_amplitude: float          # N (heave) or N m
+    simplified: SineFit             # of z_e (m) or the angle (rad)
+    detailed: SineFit
+    amplitude_ratio: float          # detailed over simplified
+    phase_diff_deg: float           # detailed minus simplified, wrapped to (-180, 180]
+    max_x_mm: float                 # largest longitudinal displacement in the run
+    max_y_mm: float
+    max_yaw_deg: float
+    max_inclination_deg: float
+    closure_pos_m: float
+    closure_ang_rad: float
+    sim_s_per_wall_s: float
+    t: np.ndarray                   # sample times (s)
+    y_simplified: np.ndarray        # response samples
+    y_detailed: np.ndarray
+
+
+def sine_response(params: ParameterSet, axis: str, freq_hz: float,
+                  amplitude: float | None = None, duration: float = 16.0,
+                  ramp: float = 3.0, fit_periods_min_s: float = 4.0, h: float = 1e-3,
+                  numerics: Numerics = Numerics(), sample_dt: float = 5e-3) -> SineResponse:
+    """Run one case on both models and compare amplitude and phase.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        The thesis compares the ``frame`` configuration (with the cabin the open loop is
+        unstable).
+    axis : {"heave", "roll", "pitch"}
+    freq_hz : float
+    amplitude : float, optional
+        Virtual input amplitude, N or N m; default :data:`THESIS_AMPLITUDES`.
+    duration, ramp : float
+        Simulated time and fade-in time (s).
+    fit_periods_min_s : float
+        The fit uses the last whole number of periods spanning at least this long.
+    h : float
+        Zero-order-hold interval of the forces (s), a multiple of the MuJoCo step.
+    numerics : Numerics
+    sample_dt : float
+        Output sample interval (s), a multiple of ``h``.
+    """
+    amplitude = THESIS_AMPLITUDES[axis] if amplitude is None else amplitude
+    n = int(round(duration / h))
+    t = np.arange(n) * h
+    F = sine_forces(params, axis, amplitude, freq_hz, t, ramp)
+    every = int(round(sample_dt / h))
+    xs = simulate_simplified(params, F, h, every)
+    model = DetailedModel(params, numerics, gravity_compensated=True)
+    run = simulate_detailed(model, F, h, every)
+    ts = t[::every]
+    period = 1.0 / freq_hz
+    n_per = max(1, math.ceil(fit_periods_min_s / period))
+    win = ts >= ts[-1] + sample_dt - n_per * period - 1e-9
+    i = _AXIS_STATE[axis]
+    fs = sine_fit(ts[win], xs[win, i], freq_hz)
+    fd = sine_fit(ts[win], run.state[win, i], freq_hz)
+    dphi = math.degrees(fd.phase - fs.phase)
+    dphi = (dphi + 180.0) % 360.0 - 180.0
+    return SineResponse(axis, freq_hz, amplitude, fs, fd, fd.amplitude / fs.amplitude,
+                        dphi, 1e3 * np.abs(run.x).max(), 1e3 * np.abs(run.y).max(),
+                        math.degrees(np.abs(run.yaw).max()),
+                        math.degrees(run.inclination.max()), run.closure_pos,
+                        run.closure_ang, duration / run.wall_s, ts, xs[:, i],
+                        run.state[:, i])
+
+
+@dataclass(frozen=True)
+class ValveClosed:
+    """Locked cylinders under a moving lower frame (figs. 3.6-3.7), per drive method."""
+
+    axis: str
+    freq_hz: float
+    amplitude: float                # m or rad, of the lower frame
+    drive: str
+    max_follow_error: float         # max |upper - lower| in the axis (m or rad)
+    max_follow_error_rel: float     # relative to the amplitude
+    t: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+
+
+def valve_closed(params: ParameterSet, axis: str, amplitude: float, freq_hz: float,
+                 duration: float = 3.0, drive: str = "feedforward", h: float = 1e-3,
+                 numerics: Numerics = Numerics(), sample_dt: float = 5e-3,
+                 settle: float = 0.5) -> ValveClosed:
+    """Lower frame in a sine on one axis, cylinders locked, gravity acting.
+
+    The cylinders are locked at mid-stroke at t = 0 and the frame left ``settle`` s to
+    take its weight before the lower frame starts a sine that begins at rest
+    (displacement a (1 - cos w t) / 2 ... as a sine with matched start: position
+    a sin(w t), velocity and acceleration its derivatives).
+    """
+    model = DetailedModel(params, numerics, gravity_compensated=False, drive=drive)
+    model.lock_cylinders(True)
+    col = {"heave": 0, "roll": 1, "pitch": 2}[axis]
+    i = _AXIS_STATE[axis]
+    wn = 2 * math.pi * freq_hz
+    n_settle = int(round(settle / h))
+    for _ in range(n_settle):
+        model.step(h)
+    base = model.read()[i]
+    n = int(round(duration / h))
+    every = int(round(sample_dt / h))
+    ts, lo, up = [], [], []
+    for k in range(n):
+        tk = k * h
+        pos, vel, acc = np.zeros(3), np.zeros(3), np.zeros(3)
+        pos[col] = amplitude * math.sin(wn * tk)
+        vel[col] = amplitude * wn * math.cos(wn * tk)
+        acc[col] = -amplitude * wn * wn * math.sin(wn * tk)
+        model.set_lower_frame(pos, vel, acc)
+        if k % every == 0:
+            ts.append(tk)
+            lo.append(pos[col])
+            up.append(model.read()[i] - base)
+        model.step(h)
+    lo, up = np.array(lo), np.array(up)
+    err = float(np.abs(up - lo).max())
+    return ValveClosed(axis, freq_hz, amplitude, drive, err, err / amplitude,
+                       np.array(ts), lo, up)
+
+
+@dataclass(frozen=True)
+class Neglected:
+    """What the 3-DOF model neglects, from the exact linkage kinematics (3.1)."""
+
+    max_longitudinal_mm: float      # over the stroke workspace
+    max_lateral_mm: float
+    max_yaw_deg: float
+    max_cylinder_inclination_deg: float
+    at_roll_limit: dict             # pure roll of max_roll, z_d = 0
+    at_pitch_limit: dict            # pure pitch of max_pitch
+    at_heave_limits: dict           # level, z_d = -/+ stroke/2
+    thesis_formulas: dict           # eqs. 3.1-3.4 evaluated on this geometry
+    thesis_printed: dict            # the numbers printed in 3.1-3.4
+    grid_points: int
+
+
+def _neglect_at(link, z, phi, theta) -> dict:
+    x, y, psi = solve_pose(link, z, phi, theta)
+    inc = cylinder_inclinations(link, z, phi, theta, x, y, psi)
+    return {"x_mm": 1e3 * x, "y_mm": 1e3 * y, "yaw_deg": math.degrees(psi),
+            "cylinder_inclination_deg": np.degrees(inc[:, 0]).tolist(),
+            "cylinder_inclination_roll_plane_deg": np.degrees(inc[:, 1]).tolist(),
+            "cylinder_inclination_pitch_plane_deg": np.degrees(inc[:, 2]).tolist()}
+
+
+def neglected_motions(params: ParameterSet, n_grid: int = 9) -> Neglected:
+    """Sweep the stroke workspace (|z_i| <= stroke/2) on an n^3 grid of heave, roll
+    (+/- max_roll) and pitch (+/- max_pitch) and take the largest neglected motions."""
+    g = params.geometry
+    link = linkage_geometry(params)
+    x_j, y_j = g.joints()
+    half = 0.5 * g.stroke
+    zs = np.linspace(-half, half, n_grid)
+    phis = np.linspace(-g.max_roll, g.max_roll, n_grid)
+    ths = np.linspace(-g.max_pitch, g.max_pitch, n_grid)
+    strokes = np.empty(4)
+    mx = my = myaw = minc = 0.0
+    count = 0
+    for z in zs:
+        for phi in phis:
+            for th in ths:
+                pose_to_strokes(z, phi, th, x_j, y_j, strokes)
+                if np.abs(strokes).max() > half + 1e-12:
+                    continue
+                x, y, psi = solve_pose(link, z, phi, th)
+                inc = cylinder_inclinations(link, z, phi, th, x, y, psi)[:, 0].max()
+                mx, my = max(mx, abs(x)), max(my, abs(y))
+                myaw, minc = max(myaw, abs(psi)), max(minc, inc)
+                count += 1
+    L = g.cylinder_length
+    formulas = {
+        "X_max_mm (3.1)": 1e3 * (1 - math.cos(g.max_pitch)) * g.long_rod_length,
+        "Y_max_mm (3.2)": 1e3 * (1 - math.cos(g.max_roll)) * g.short_rod_length,
+        "roll_cyl_max_deg (3.3)": math.degrees(math.asin((1 - math.cos(g.max_roll))
+                                                         * g.l_width / (2 * L))),
+        "pitch_cyl_max_deg (3.4)": math.degrees(math.asin((1 - math.cos(g.max_pitch))
+                                                          * g.l_length / (2 * L))),
+        "L_cylinder_implied_by_3.3_m": (1 - math.cos(math.radians(12))) * g.l_width
+        / (2 * math.sin(math.radians(2.555))),
+        "L_cylinder_implied_by_3.4_m": (1 - math.cos(math.radians(6))) * g.l_length
+        / (2 * math.sin(math.radians(1.1689))),
+    }
+    printed = {"X_max_mm (3.1)": 6.2286, "Y_max_mm (3.2)": 14.6411,
+               "roll_cyl_max_deg (3.3)": 2.555, "pitch_cyl_max_deg (3.4)": 1.1689}
+    return Neglected(1e3 * mx, 1e3 * my, math.degrees(myaw), math.degrees(minc),
+                     _neglect_at(link, 0.0, g.max_roll, 0.0),
+                     _neglect_at(link, 0.0, 0.0, g.max_pitch),
+                     {"bottom": _neglect_at(link, -half, 0.0, 0.0),
+                      "top": _neglect_at(link, half, 0.0, 0.0)},
+                     formulas, printed, count)
+
+
+@dataclass(frozen=True)
+class DriveCheck:
+    """The upper frame's roll under a lower-frame roll sine through the bushings alone
+    (cylinder forces zero, gravity compensated): the 3-DOF model against the detailed
+    model driven with the right acceleration ("feedforward") and by overwriting its
+    qpos/qvel only ("overwrite"), each at the MuJoCo step and at half of it."""
+
+    freq_hz: float
+    amplitude_rad: float
+    simplified_amplitude_rad: float
+    detailed_amplitude_rad: dict      # drive -> {timestep_s: amplitude}
+    ratio_to_simplified: dict         # drive -> ratio at the default step
+
+
+def drive_check(params: ParameterSet, freq_hz: float = 2.0,
+                amplitude: float = math.radians(5.0), duration: float = 8.0,
+                h: float = 1e-3, numerics: Numerics = Numerics()) -> DriveCheck:
+    """Measure how the lower frame's driving method changes the response (see
+    :class:`DriveCheck`); the fit uses the last 2 s."""
+    w = 2 * math.pi * freq_hz
+    n = int(round(duration / h))
+    t = np.arange(n) * h
+    win = t >= duration - 2.0
+    p = mechanics_array(params)
+    f0 = static_forces(params)
+
+    def dist(tk):
+        d = np.zeros(Dist.SIZE)
+        d[Dist.PHI_L] = amplitude * math.sin(w * tk)
+        d[Dist.PHI_L_DOT] = amplitude * w * math.cos(w * tk)
+        return d
+
+    sol = solve_ivp(lambda tk, x: frame_rhs(x, f0, dist(tk), p), (0, t[-1]),
+                    np.zeros(State.SIZE), t_eval=t, rtol=1e-9, atol=1e-12)
+    simp = sine_fit(t[win], sol.y[State.PHI][win], freq_hz).amplitude
+    det: dict = {}
+    for drive in ("feedforward", "overwrite"):
+        det[drive] = {}
+        for ts in (numerics.timestep, numerics.timestep / 2):
+            model = DetailedModel(params, Numerics(**{**numerics.__dict__, "timestep": ts}),
+                                  gravity_compensated=True, drive=drive)
+            y = np.empty(n)
+            for k in range(n):
+                tk = t[k]
+                model.set_lower_frame([0.0, amplitude * math.sin(w * tk), 0.0],
+                                      [0.0, amplitude * w * math.cos(w * tk), 0.0],
+                                      [0.0, -amplitude * w * w * math.sin(w * tk), 0.0])
+                y[k] = model.read()[State.PHI]
+                model.step(h)
+            det[drive][ts] = sine_fit(t[win], y[win], freq_hz).amplitude
+    return DriveCheck(freq_hz, amplitude, simp, det,
+                      {d: det[d][numerics.timestep] / simp for d in det})
+
+
+def closure_and_speed(model: DetailedModel) -> dict:
+    """The MuJoCo model's size, for provenance."""
+    m = model.model
+    return {"nq": m.nq, "nv": m.nv, "neq": m.neq, "timestep_s": m.opt.timestep,
+            "integrator": mujoco.mjtIntegrator(m.opt.integrator).name}

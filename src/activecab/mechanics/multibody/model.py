@@ -1,0 +1,490 @@
+"""The detailed multibody model of the suspension on MuJoCo (thesis 3.10.2).
+
+The thesis checks its 3-DOF model against a SimMechanics model generated from the CAD file;
+this is its counterpart, generated from the parameter set (:func:`mjcf`):
+
+- **lower frame**: a body on three driven joints (heave slide, pitch hinge, roll hinge, so
+  its rotation is Ry(theta_l) Rx(phi_l) as in :mod:`activecab.mechanics.kinematics`). Its
+  motion is prescribed with the right acceleration inside every step by the large-mass
+  method: the body has a huge isotropic mass and inertia (:attr:`Numerics.lower_mass`,
+  centre of mass at its joint origin, gravity compensated), so its joint-space inertia is
+  the constant diagonal diag(m, I, I); at each step its qpos and qvel are set to the
+  prescribed values and the generalized force diag(m, I, I) a is applied, so its
+  acceleration is the prescribed a to a relative error of (suspension reaction) / m.
+  Overwriting qpos/qvel alone (``drive="overwrite"``) gives a zero acceleration inside the
+  step and the locked frame lags: :func:`activecab.studies.compare_models` measures both.
+- **upper frame** (+ cabin, CG h_cab above O): a free body with the parameter set's mass
+  and inertia.
+- **rods**: two lateral rods and one longitudinal rod (steel tubes, mass and inertia from
+  the tube), each on a gimbal of three hinges (torsion, two conical) at each end: the
+  rubber bushings, as the thesis' gimbal blocks. The conical hinges carry the stiffness
+  and damping of :func:`~activecab.mechanics.multibody.linkage.bushing_rates` (lumped to
+  the thesis' k_roll, k_pitch, d_roll, d_pitch); torsion is free (the shaft slips, 3.6).
+  Each rod ends in a small body welded to the upper frame: the loop closure, with a stiff
+  solref/solimp (:class:`Numerics`). All rod hinges carry armature, without which the
+  free spin of a rod about its axis is unstable.
+- **cylinders**: four spatial tendons from the lower to the upper joint (spherical ends:
+  line-force elements along the actual, inclined joint-to-joint line), each driven by a
+  motor actuator of gear +1: a positive force pushes the frames apart, as the cylinder
+  force of eq. 3.18. Their length and rate are the stroke sensors. A tendon equality
+  per cylinder, off by default, locks it at its current length (valve closed, 3.10.1).
+
+:class:`DetailedModel` is the step-wise face an outer simulation loop drives:
+``set_lower_frame``, ``set_cylinder_forces``, ``step``, ``read`` (the state in the 3-DOF
+model's terms, :class:`~activecab.mechanics.frame.State`), ``strokes``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from xml.sax.saxutils import quoteattr
+
+import mujoco
+import numpy as np
+
+from activecab.errors import InputError
+from activecab.mechanics.frame import Dist, State
+from activecab.mechanics.multibody.linkage import (ROD_NAMES, Linkage, bushing_rates,
+                                                   conical_axes, euler_zyx,
+                                                   linkage_geometry)
+from activecab.params.schema import ParameterSet
+
+__all__ = ["Numerics", "mjcf", "DetailedModel", "DRIVES"]
+
+DRIVES = ("feedforward", "overwrite")
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """Numerical settings of the MuJoCo model (not physical parameters).
+
+    Attributes
+    ----------
+    timestep : float
+        MuJoCo time step (s).
+    integrator : str
+        ``"implicitfast"`` treats the bushing damping implicitly.
+    closure_timeconst : float
+        solref time constant of the loop closures and cylinder locks, in time steps
+        (MuJoCo needs >= 2 for stability); damping ratio 1.
+    solimp : tuple
+        solimp of the loop closures and locks: impedance 0.9999 at any violation, nearly
+        hard (the default 0.9-0.95 lets the closures give by millimetres).
+    rod_armature : float
+        Armature (kg m^2) on every rod hinge; without it a rod's spin is unstable.
+    end_mass : float
+        Mass (kg) of the small body at each rod's upper end that is welded to the frame.
+    lower_mass : float
+        Mass (kg) and isotropic inertia (kg m^2) of the driven lower frame.
+    """
+
+    timestep: float = 5e-4
+    integrator: str = "implicitfast"
+    closure_timeconst: float = 2.0
+    solimp: tuple = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+    rod_armature: float = 0.01
+    end_mass: float = 0.05
+    lower_mass: float = 1.0e9
+
+    def solref(self) -> str:
+        return f"{self.closure_timeconst * self.timestep:.9g} 1"
+
+    def solimp_str(self) -> str:
+        return " ".join(f"{v:.9g}" for v in self.solimp)
+
+
+def _v(a) -> str:
+    return " ".join(f"{float(x):.9g}" for x in np.ravel(a))
+
+
+def _tube_inertia(m: float, r_o: float, r_i: float, length: float, e: np.ndarray):
+    """Full inertia (xx yy zz xy xz yz) about the centre of a tube along unit ``e``."""
+    i_ax = 0.5 * m * (r_o**2 + r_i**2)
+    i_tr = m * (3.0 * (r_o**2 + r_i**2) + length**2) / 12.0
+    inertia = i_tr * np.eye(3) + (i_ax - i_tr) * np.outer(e, e)
+    return inertia[[0, 1, 2, 0, 0, 1], [0, 1, 2, 1, 2, 2]]
+
+
+def mjcf(params: ParameterSet, numerics: Numerics = Numerics(),
+         gravity_compensated: bool = False) -> str:
+    """The MJCF text of the suspension for a parameter set.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        Geometry, masses and inertias, bushings, gravity.
+    numerics : Numerics
+    gravity_compensated : bool
+        Compensate gravity on every suspended body (``gravcomp``), as the thesis does for
+        the model comparison of 3.10.3.
+    """
+    g = params.geometry
+    link = linkage_geometry(params)
+    rates = bushing_rates(params, link)
+    gc = ' gravcomp="1"' if gravity_compensated else ""
+    solref, solimp = numerics.solref(), numerics.solimp_str()
+    L = g.cylinder_length
+    f = params.frame
+    half_w = 0.5 * (g.l_w1 + g.l_w2)
+    half_l = 0.5 * (g.l_l1 + g.l_l2)
+    cx = 0.5 * (g.l_l2 - g.l_l1)
+    cy = 0.5 * (g.l_w2 - g.l_w1)
+    beam = 0.04
+    floor_z = -L - 0.35
+
+    out = []
+    w = out.append
+    w(f'<mujoco model={quoteattr("activecab suspension: " + params.name)}>')
+    w('  <compiler angle="radian" autolimits="true"/>')
+    w(f'  <option timestep="{numerics.timestep:.9g}" integrator="{numerics.integrator}" '
+      f'gravity="0 0 {-params.environment.g:.9g}"/>')
+    w('  <visual><global offwidth="1280" offheight="960"/>'
+      '<quality shadowsize="4096"/><headlight ambient="0.35 0.35 0.35"/></visual>')
+    w('  <default><geom contype="0" conaffinity="0"/><site size="0.015" rgba="1 1 1 1"/>'
+      '</default>')
+    w('  <asset>')
+    w('    <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" '
+      'rgb2="0.72 0.74 0.77" width="512" height="512"/>')
+    w('    <material name="floor" texture="grid" texrepeat="6 6"/>')
+    w('    <material name="lower" rgba="0.25 0.28 0.32 1"/>')
+    w('    <material name="upper" rgba="0.95 0.55 0.10 1"/>')
+    w('    <material name="rod" rgba="0.55 0.6 0.65 1"/>')
+    w('    <material name="bushing" rgba="0.08 0.08 0.08 1"/>')
+    w('    <material name="cabin" rgba="0.2 0.45 0.25 0.25"/>')
+    w('  </asset>')
+    w('  <worldbody>')
+    w('    <light pos="1.5 -2 4" dir="-0.3 0.5 -1" diffuse="0.8 0.8 0.8" castshadow="true"/>')
+    w(f'    <geom name="floor" type="plane" pos="0 0 {floor_z:.6g}" size="4 4 0.1" '
+      'material="floor"/>')
+    w('    <camera name="iso" pos="1.9 -2.1 1.0" xyaxes="0.75 0.66 0 -0.3 0.34 0.89"/>')
+    w('    <camera name="wide" pos="3.6 -4.0 2.6" xyaxes="0.75 0.66 0 -0.3 0.34 0.89"/>')
+    # ---- lower frame: driven, large-mass --------------------------------------------
+    M = numerics.lower_mass
+    w(f'    <body name="lower" pos="0 0 0" gravcomp="1">')
+    w(f'      <inertial pos="0 0 0" mass="{M:.9g}" diaginertia="{M:.9g} {M:.9g} {M:.9g}"/>')
+    w('      <joint name="lower_z" type="slide" axis="0 0 1"/>')
+    w('      <joint name="lower_pitch" type="hinge" axis="0 1 0"/>')
+    w('      <joint name="lower_roll" type="hinge" axis="1 0 0"/>')
+    zl = -L - beam
+    for side in (-g.l_w1, g.l_w2):
+        w(f'      <geom type="box" pos="{cx:.6g} {side:.6g} {zl:.6g}" '
+          f'size="{half_l + 0.1:.6g} {beam:.6g} {beam:.6g}" material="lower"/>')
+    for end in (-g.l_l1, g.l_l2):
+        w(f'      <geom type="box" pos="{end:.6g} {cy:.6g} {zl:.6g}" '
+          f'size="{beam:.6g} {half_w:.6g} {beam:.6g}" material="lower"/>')
+    for i, p in enumerate(link.lower_joints):
+        w(f'      <site name="cyl{i + 1}_lo" pos="{_v(p)}"/>')
+    for j, name in enumerate(ROD_NAMES):
+        lo = link.rod_lower[j]
+        # bracket from the lower frame up to the rod's lower bushing
+        h = lo[2] - zl
+        if h > 0.01:
+            w(f'      <geom type="box" pos="{lo[0]:.6g} {lo[1]:.6g} {zl + h / 2:.6g}" '
+              f'size="{beam / 2:.6g} {beam / 2:.6g} {h / 2:.6g}" material="lower"/>')
+    # rods as children of the lower frame (their dynamics couple to the driven body only
+    # through its huge inertia)
+    r_o, r_i = g.rod_outer_radius, g.rod_outer_radius - g.rod_wall
+    e_all = link.rod_direction
+    arm = numerics.rod_armature
+    for j, name in enumerate(ROD_NAMES):
+        lo, up, e, length = link.rod_lower[j], link.rod_upper[j], e_all[j], link.rod_length[j]
+        k, d = ((rates.k_lateral, rates.d_lateral) if j < 2
+                else (rates.k_longitudinal, rates.d_longitudinal))
+        a1, a2 = conical_axes(e)
+        mass = g.steel_density * math.pi * (r_o**2 - r_i**2) * length
+        w(f'      <body name="rod_{name}" pos="{_v(lo)}"{gc}>')
+        w(f'        <inertial pos="{_v(0.5 * (up - lo))}" mass="{mass:.9g}" '
+          f'fullinertia="{_v(_tube_inertia(mass, r_o, r_i, length, e))}"/>')
+        w(f'        <joint name="{name}_lo_twist" type="hinge" axis="{_v(e)}" '
+          f'armature="{arm:.6g}"/>')
+        for c, a in (("c1", a1), ("c2", a2)):
+            w(f'        <joint name="{name}_lo_{c}" type="hinge" axis="{_v(a)}" '
+              f'stiffness="{k:.9g}" damping="{d:.9g}" armature="{arm:.6g}"/>')
+        w(f'        <geom type="capsule" fromto="0 0 0 {_v(up - lo)}" size="{r_o:.6g}" '
+          'material="rod"/>')
+        w(f'        <geom type="cylinder" fromto="{_v(-0.03 * e)} {_v(0.03 * e)}" '
+          f'size="{1.6 * r_o:.6g}" material="bushing"/>')
+        me = numerics.end_mass
+        ie = me * r_o**2
+        w(f'        <body name="rod_{name}_end" pos="{_v(up - lo)}"{gc}>')
+        w(f'          <inertial pos="0 0 0" mass="{me:.9g}" diaginertia="{ie:.9g} {ie:.9g} '
+          f'{ie:.9g}"/>')
+        for c, a in (("c1", a1), ("c2", a2)):
+            w(f'          <joint name="{name}_up_{c}" type="hinge" axis="{_v(a)}" '
+              f'stiffness="{k:.9g}" damping="{d:.9g}" armature="{arm:.6g}"/>')
+        w(f'          <joint name="{name}_up_twist" type="hinge" axis="{_v(e)}" '
+          f'armature="{arm:.6g}"/>')
+        w(f'          <geom type="cylinder" fromto="{_v(-0.03 * e)} {_v(0.03 * e)}" '
+          f'size="{1.6 * r_o:.6g}" material="bushing"/>')
+        w('        </body>')
+        w('      </body>')
+    w('    </body>')
+    # ---- upper frame and cabin --------------------------------------------------------
+    w(f'    <body name="upper" pos="0 0 0"{gc}>')
+    w('      <freejoint name="upper"/>')
+    w(f'      <inertial pos="0 0 0" mass="{f.mass:.9g}" fullinertia="{f.I_xx:.9g} '
+      f'{f.I_yy:.9g} {f.I_zz:.9g} {f.I_xy:.9g} 0 0"/>')
+    for side in (-g.l_w1, g.l_w2):
+        w(f'      <geom type="box" pos="{cx:.6g} {side:.6g} {beam:.6g}" '
+          f'size="{half_l + 0.1:.6g} {beam:.6g} {beam:.6g}" material="upper"/>')
+    for end in (-g.l_l1, g.l_l2):
+        w(f'      <geom type="box" pos="{end:.6g} {cy:.6g} {beam:.6g}" '
+          f'size="{beam:.6g} {half_w:.6g} {beam:.6g}" material="upper"/>')
+    for i, p in enumerate(link.upper_joints):
+        w(f'      <site name="cyl{i + 1}_up" pos="{_v(p)}"/>')
+    for j, name in enumerate(ROD_NAMES):
+        a = link.rod_upper[j]
+        w(f'      <site name="anchor_{name}" pos="{_v(a)}"/>')
+        # a cross member of the upper frame carrying the rod's bushing, and its stub
+        w(f'      <geom type="box" pos="{a[0]:.6g} {cy:.6g} {beam:.6g}" '
+          f'size="{beam / 2:.6g} {half_w:.6g} {beam / 2:.6g}" material="upper"/>')
+        if abs(a[2] - beam) > 0.01:
+            w(f'      <geom type="capsule" fromto="{_v(a)} {a[0]:.6g} {a[1]:.6g} {beam:.6g}" '
+              f'size="{beam / 2:.6g}" material="upper"/>')
+    if params.cabin is not None:
+        c = params.cabin
+        w(f'      <body name="cabin" pos="0 0 {c.h_cab:.9g}"{gc}>')
+        w(f'        <inertial pos="0 0 0" mass="{c.mass:.9g}" diaginertia="{c.I_xx:.9g} '
+          f'{c.I_yy:.9g} {c.I_zz:.9g}"/>')
+        w(f'        <geom type="box" pos="0 0 {0.9 - c.h_cab:.6g}" size="0.8 0.7 0.9" '
+          'material="cabin"/>')
+        w(f'        <site name="seat" pos="{c.seat_x:.6g} {c.seat_y:.6g} '
+          f'{c.seat_z - c.h_cab:.6g}" size="0.04" rgba="0.9 0.1 0.1 1"/>')
+        w('      </body>')
+    w('    </body>')
+    w('  </worldbody>')
+    w('  <tendon>')
+    for i in range(4):
+        w(f'    <spatial name="cyl{i + 1}" width="0.035" rgba="0.15 0.35 0.8 1">'
+          f'<site site="cyl{i + 1}_lo"/><site site="cyl{i + 1}_up"/></spatial>')
+    w('  </tendon>')
+    w('  <equality>')
+    for name in ROD_NAMES:
+        w(f'    <weld name="close_{name}" body1="rod_{name}_end" body2="upper" '
+          f'solref="{solref}" solimp="{solimp}"/>')
+    for i in range(4):
+        w(f'    <tendon name="lock{i + 1}" tendon1="cyl{i + 1}" polycoef="{L:.9g} 0 0 0 0" '
+          f'active="false" solref="{solref}" solimp="{solimp}"/>')
+    w('  </equality>')
+    w('  <actuator>')
+    for i in range(4):
+        w(f'    <motor name="F{i + 1}" tendon="cyl{i + 1}" gear="1"/>')
+    w('  </actuator>')
+    w('  <sensor>')
+    for i in range(4):
+        w(f'    <tendonpos name="length{i + 1}" tendon="cyl{i + 1}"/>')
+    for i in range(4):
+        w(f'    <tendonvel name="rate{i + 1}" tendon="cyl{i + 1}"/>')
+    w('  </sensor>')
+    w('</mujoco>')
+    return "\n".join(out) + "\n"
+
+
+@dataclass
+class _Drive:
+    pos: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    vel: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    acc: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+class DetailedModel:
+    """The multibody suspension, stepped by an outer loop.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    numerics : Numerics, optional
+    gravity_compensated : bool
+        See :func:`mjcf`.
+    drive : {"feedforward", "overwrite"}
+        How the lower frame's prescribed motion enters each step: ``"feedforward"`` (set
+        qpos, qvel and apply the force giving the prescribed acceleration) or
+        ``"overwrite"`` (set qpos, qvel only; kept to measure its error).
+
+    Examples
+    --------
+    >>> from activecab.params import default
+    >>> m = DetailedModel(default("frame"), gravity_compensated=True)
+    >>> m.set_cylinder_forces([100.0, 100.0, 100.0, 100.0])
+    >>> m.step(0.01)
+    >>> bool(m.read()[State.V_BZ] > 0)       # pushing apart lifts the frame
+    True
+    """
+
+    def __init__(self, params: ParameterSet, numerics: Numerics = Numerics(),
+                 gravity_compensated: bool = False, drive: str = "feedforward"):
+        if drive not in DRIVES:
+            raise InputError("drive", drive, f"one of {DRIVES}")
+        self.params = params
+        self.numerics = numerics
+        self.drive = drive
+        self.linkage: Linkage = linkage_geometry(params)
+        self.xml = mjcf(params, numerics, gravity_compensated)
+        self.model = mujoco.MjModel.from_xml_string(self.xml)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
+               for n in ("lower_z", "lower_pitch", "lower_roll")]
+        self._lq = np.array([m.jnt_qposadr[j] for j in jid])
+        self._lv = np.array([m.jnt_dofadr[j] for j in jid])
+        up = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "upper")
+        self._uq, self._uv = m.jnt_qposadr[up], m.jnt_dofadr[up]
+        self._upper = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "upper")
+        self._lower = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "lower")
+        self._ends = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"rod_{n}_end")
+                      for n in ROD_NAMES]
+        self._locks = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY,
+                                                  f"lock{i + 1}") for i in range(4)])
+        self._sens_len = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "length1")
+        self._sens_rate = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "rate1")
+        # joint-space inertia of the lower frame's three driven joints: diag(m, I, I)
+        self._lower_inertia = np.full(3, numerics.lower_mass)
+        self._rv = np.zeros(3)
+        self.reset()
+
+    # ---- set-up ----------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to mid-stroke, everything at rest, forces zero, cylinders unlocked."""
+        mujoco.mj_resetData(self.model, self.data)
+        self._drive = _Drive()
+        self._F = np.zeros(4)
+        mujoco.mj_forward(self.model, self.data)
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def set_lower_frame(self, position, velocity, acceleration=(0.0, 0.0, 0.0)) -> None:
+        """Prescribe the lower frame's heave (m), roll and pitch (rad) and their rates.
+
+        Values hold at the current time; within :meth:`step` they are extrapolated with
+        constant acceleration. Columns in the order (heave, roll, pitch) of
+        :class:`~activecab.excitation.motion.LowerFrameMotion`.
+        """
+        self._drive = _Drive(np.asarray(position, float).copy(),
+                             np.asarray(velocity, float).copy(),
+                             np.asarray(acceleration, float).copy())
+
+    def set_cylinder_forces(self, F) -> None:
+        """Cylinder forces F_1..F_4 (N), positive pushing the frames apart (eq. 3.18)."""
+        F = np.asarray(F, float)
+        if F.shape != (4,) or not np.isfinite(F).all():
+            raise InputError("cylinder forces", F.tolist(), "four finite numbers (N)")
+        self._F = F.copy()
+
+    def lock_cylinders(self, locked: bool = True) -> None:
+        """Lock (valve closed) or release the cylinders at their present lengths."""
+        if locked:
+            mujoco.mj_forward(self.model, self.data)
+            self.model.eq_data[self._locks, 0] = self.data.ten_length[:4]
+        self.data.eq_active[self._locks] = 1 if locked else 0
+
+    # ---- stepping ----------------------------------------------------------------------
+    def _apply_drive(self, tau: float) -> None:
+        d, dr = self.data, self._drive
+        pos = dr.pos + dr.vel * tau + 0.5 * dr.acc * tau * tau
+        vel = dr.vel + dr.acc * tau
+        # joint order (z, pitch, roll) against (heave, roll, pitch)
+        order = [0, 2, 1]
+        d.qpos[self._lq] = pos[order]
+        d.qvel[self._lv] = vel[order]
+        d.qfrc_applied[self._lv] = (self._lower_inertia * dr.acc[order]
+                                    if self.drive == "feedforward" else 0.0)
+
+    def step(self, dt: float | None = None) -> None:
+        """Advance by ``dt`` (s), a whole number of MuJoCo steps (default: one)."""
+        h = self.model.opt.timestep
+        n = 1 if dt is None else int(round(dt / h))
+        if n < 1 or abs(n * h - (dt if dt is not None else h)) > 1e-9 * max(h, 1.0):
+            raise InputError("dt", dt, f"a positive multiple of the time step {h:g} s")
+        self.data.ctrl[:4] = self._F
+        t0 = self.data.time
+        for _ in range(n):
+            self._apply_drive(self.data.time - t0)
+            mujoco.mj_step(self.model, self.data)
+        self._drive = _Drive(self._drive.pos + self._drive.vel * n * h
+                             + 0.5 * self._drive.acc * (n * h) ** 2,
+                             self._drive.vel + self._drive.acc * n * h, self._drive.acc)
+        self._apply_drive(0.0)
+        mujoco.mj_forward(self.model, self.data)
+
+    # ---- reading -----------------------------------------------------------------------
+    def read(self) -> np.ndarray:
+        """The state in the 3-DOF model's terms (:class:`~activecab.mechanics.frame.State`).
+
+        z_e is the earth heave of O, v_bz its velocity along the body z axis, phi and
+        theta the z-y-x Euler roll and pitch of the upper frame, r and p its body roll and
+        pitch rates, phi_d = phi - phi_l and theta_d = theta - theta_l. What the 3-DOF
+        model has no room for (x, y, yaw) is in :meth:`extra`.
+        """
+        d = self.data
+        x = np.empty(State.SIZE)
+        R = np.empty(9)
+        mujoco.mju_quat2Mat(R, d.qpos[self._uq + 3:self._uq + 7])
+        R = R.reshape(3, 3)
+        phi, theta, _ = euler_zyx(R)
+        v_world = d.qvel[self._uv:self._uv + 3]
+        w_body = d.qvel[self._uv + 3:self._uv + 6]
+        x[State.Z_E] = d.qpos[self._uq + 2]
+        x[State.V_BZ] = (R.T @ v_world)[2]
+        x[State.PHI], x[State.THETA] = phi, theta
+        x[State.R], x[State.P] = w_body[0], w_body[1]
+        x[State.PHI_D] = phi - d.qpos[self._lq[2]]
+        x[State.THETA_D] = theta - d.qpos[self._lq[1]]
+        return x
+
+    def disturbance(self) -> np.ndarray:
+        """The lower frame's present motion as the 3-DOF disturbance (:class:`Dist`)."""
+        d = self.data
+        w = np.empty(Dist.SIZE)
+        w[Dist.Z_L], w[Dist.Z_L_DOT] = d.qpos[self._lq[0]], d.qvel[self._lv[0]]
+        w[Dist.PHI_L], w[Dist.PHI_L_DOT] = d.qpos[self._lq[2]], d.qvel[self._lv[2]]
+        w[Dist.THETA_L], w[Dist.THETA_L_DOT] = d.qpos[self._lq[1]], d.qvel[self._lv[1]]
+        return w
+
+    def strokes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Stroke sensors: cylinder displacement from mid-stroke (m) and rate (m/s)."""
+        s = self.data.sensordata
+        length = s[self._sens_len:self._sens_len + 4]
+        rate = s[self._sens_rate:self._sens_rate + 4]
+        return length - self.linkage.cylinder_length, rate.copy()
+
+    def relative_pose(self) -> np.ndarray:
+        """Upper frame relative to the lower: x, y, z (m) of O and roll, pitch, yaw (rad),
+        in the lower frame's axes."""
+        d = self.data
+        Rl = d.xmat[self._lower].reshape(3, 3)
+        Ru = d.xmat[self._upper].reshape(3, 3)
+        p = Rl.T @ (d.xpos[self._upper] - d.xpos[self._lower])
+        return np.concatenate([p, euler_zyx(Rl.T @ Ru)])
+
+    def cylinder_inclinations(self) -> np.ndarray:
+        """Angle (rad) of each cylinder's line to the lower frame's normal."""
+        d = self.data
+        Rl = d.xmat[self._lower].reshape(3, 3)
+        v = np.empty((4, 3))
+        for i in range(4):
+            top = d.site(f"cyl{i + 1}_up").xpos
+            bottom = d.site(f"cyl{i + 1}_lo").xpos
+            v[i] = Rl.T @ (top - bottom)
+        return np.arctan2(np.hypot(v[:, 0], v[:, 1]), v[:, 2])
+
+    def closure_error(self) -> tuple[float, float]:
+        """Largest loop-closure violation: position (m) and orientation (rad) over the
+        three welds of the rods' ends to the upper frame."""
+        d = self.data
+        Ru = d.xmat[self._upper].reshape(3, 3)
+        pos_err, ang_err = 0.0, 0.0
+        for j, b in enumerate(self._ends):
+            anchor = d.xpos[self._upper] + Ru @ self.linkage.rod_upper[j]
+            pos_err = max(pos_err, float(np.linalg.norm(d.xpos[b] - anchor)))
+            mujoco.mju_subQuat(self._rv, d.xquat[b], d.xquat[self._upper])  # 0 if closed
+            ang_err = max(ang_err, float(np.linalg.norm(self._rv)))
+        return pos_err, ang_err
+
+    def extra(self) -> dict:
+        """What the 3-DOF model neglects, now: x, y (m), yaw (rad), cylinder angles."""
+        rel = self.relative_pose()
+        return {"x": rel[0], "y": rel[1], "yaw": rel[5],
+                "cylinder_inclination": self.cylinder_inclinations()}

@@ -1,0 +1,179 @@
+"""The model comparison of thesis 3.10: the detailed multibody model against the 3-DOF one.
+
+:func:`compare_models` runs, on the ``frame`` configuration as the thesis does,
+
+- the sine cases of 3.10.3 (15 N m roll and pitch, 10 N heave, gravity compensated, at
+  0.5, 1, 2, 3 Hz) on both models: amplitude ratio and phase difference (figs. 3.8-3.10);
+- the valve-closed behaviour (figs. 3.6-3.7): cylinders locked, lower frame in a roll and
+  a heave sine, for the lower frame driven with the right acceleration and by overwriting
+  qpos/qvel alone;
+- the drive check (:func:`~activecab.mechanics.multibody.compare.drive_check`);
+- the time-step convergence: one case again at half the MuJoCo step;
+- the motions the 3-DOF model neglects, next to eqs. 3.1-3.4.
+
+It returns a :class:`ModelComparison`; :func:`summary` turns it into the JSON the CLI
+prints. Nothing here prints or writes files.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, replace
+
+from activecab import __version__
+from activecab.mechanics.multibody.compare import (THESIS_AMPLITUDES, THESIS_FREQUENCIES_HZ,
+                                                   DriveCheck, Neglected, SineResponse,
+                                                   ValveClosed, drive_check,
+                                                   neglected_motions, sine_response,
+                                                   valve_closed)
+from activecab.mechanics.multibody.linkage import BushingRates, bushing_rates
+from activecab.mechanics.multibody.model import Numerics
+from activecab.params import provenance
+from activecab.params.schema import ParameterSet
+
+__all__ = ["ModelComparison", "compare_models", "summary", "VALVE_CLOSED_CASES"]
+
+AXES = ("roll", "pitch", "heave")
+# lower-frame sines for the valve-closed runs (figs. 3.6-3.7 print no amplitude): a roll
+# of 5 deg and a heave of 50 mm at 1 Hz, inside the forwarder's measured range (chapter 6)
+VALVE_CLOSED_CASES = (("roll", math.radians(5.0), 1.0), ("heave", 0.05, 1.0))
+
+
+@dataclass(frozen=True)
+class ModelComparison:
+    """Everything :func:`compare_models` computed (SI units)."""
+
+    params: ParameterSet
+    numerics: Numerics
+    duration_s: float
+    cases: list[SineResponse]
+    valve: list[ValveClosed]
+    drive: DriveCheck
+    convergence: dict
+    neglected: Neglected
+    bushings: BushingRates
+    wall_s: float
+
+
+def compare_models(params: ParameterSet, numerics: Numerics = Numerics(),
+                   freqs=THESIS_FREQUENCIES_HZ, axes=AXES, duration: float = 16.0,
+                   convergence_case: tuple[str, float] = ("roll", 1.0)) -> ModelComparison:
+    """Run the comparison of 3.10 (see the module docstring).
+
+    Parameters
+    ----------
+    params : ParameterSet
+        Normally the ``frame`` configuration (3.10.3 compares the frame alone).
+    numerics : Numerics
+        The MuJoCo settings; the convergence case reruns with half the step.
+    freqs, axes : sequence
+        The cases; default the thesis' four frequencies on the three axes.
+    duration : float
+        Simulated time per case (s); the fit uses the last >= 4 s.
+    convergence_case : (axis, freq_hz)
+    """
+    t0 = time.perf_counter()
+    cases = [sine_response(params, a, f, duration=duration, numerics=numerics)
+             for a in axes for f in freqs]
+    valve = [valve_closed(params, a, amp, f, drive=d, numerics=numerics)
+             for a, amp, f in VALVE_CLOSED_CASES for d in ("feedforward", "overwrite")]
+    drive = drive_check(params, numerics=numerics)
+    axis, freq = convergence_case
+    base = next((c for c in cases if c.axis == axis and c.freq_hz == freq), None)
+    if base is None:
+        base = sine_response(params, axis, freq, duration=duration, numerics=numerics)
+    half = sine_response(params, axis, freq, duration=duration,
+                         numerics=replace(numerics, timestep=numerics.timestep / 2))
+    conv = {"axis": axis, "freq_hz": freq, "timestep_s": numerics.timestep,
+            "half_timestep_s": numerics.timestep / 2,
+            "amplitude": base.detailed.amplitude, "amplitude_half": half.detailed.amplitude,
+            "amplitude_change_rel": abs(half.detailed.amplitude / base.detailed.amplitude
+                                        - 1.0),
+            "phase_change_deg": abs(math.degrees(half.detailed.phase
+                                                 - base.detailed.phase)),
+            "closure_pos_m": base.closure_pos_m, "closure_pos_half_m": half.closure_pos_m}
+    return ModelComparison(params, numerics, duration, cases, valve, drive, conv,
+                           neglected_motions(params), bushing_rates(params),
+                           time.perf_counter() - t0)
+
+
+def _units(axis: str) -> str:
+    return "m" if axis == "heave" else "rad"
+
+
+def summary(result: ModelComparison) -> dict:
+    """The JSON-ready summary: cases, neglected motions, closure, time step, provenance."""
+    p = result.params
+    cases = [{"axis": c.axis, "freq_hz": c.freq_hz,
+              "input_amplitude": c.input_amplitude,
+              "input_unit": "N" if c.axis == "heave" else "N m",
+              "amplitude_simplified": c.simplified.amplitude,
+              "amplitude_detailed": c.detailed.amplitude,
+              "amplitude_unit": _units(c.axis),
+              "amplitude_ratio": c.amplitude_ratio, "phase_diff_deg": c.phase_diff_deg,
+              "max_longitudinal_mm": c.max_x_mm, "max_lateral_mm": c.max_y_mm,
+              "max_yaw_deg": c.max_yaw_deg,
+              "max_cylinder_inclination_deg": c.max_inclination_deg,
+              "fit_rms_residual_rel_detailed": c.detailed.rms_residual / c.detailed.amplitude,
+              "closure_max_position_m": c.closure_pos_m,
+              "closure_max_orientation_rad": c.closure_ang_rad}
+             for c in result.cases]
+    n = result.neglected
+    valve = [{"axis": v.axis, "freq_hz": v.freq_hz, "lower_amplitude": v.amplitude,
+              "unit": _units(v.axis), "drive": v.drive,
+              "max_follow_error": v.max_follow_error,
+              "max_follow_error_rel": v.max_follow_error_rel} for v in result.valve]
+    d = result.drive
+    b = result.bushings
+    speeds = [c.sim_s_per_wall_s for c in result.cases]
+    return {
+        "cases": cases,
+        "neglected": {"max_longitudinal_mm": n.max_longitudinal_mm,
+                      "max_lateral_mm": n.max_lateral_mm, "max_yaw_deg": n.max_yaw_deg,
+                      "max_cylinder_inclination_deg": n.max_cylinder_inclination_deg,
+                      "workspace": "all poses with every cylinder within +/- stroke/2, "
+                                   f"{n.grid_points} grid points",
+                      "at_roll_limit": n.at_roll_limit, "at_pitch_limit": n.at_pitch_limit,
+                      "at_heave_limits": n.at_heave_limits,
+                      "thesis_formulas_on_this_geometry": n.thesis_formulas,
+                      "thesis_printed": n.thesis_printed},
+        "valve_closed": valve,
+        "drive_check": {"lower_roll_amplitude_rad": d.amplitude_rad, "freq_hz": d.freq_hz,
+                        "upper_roll_simplified_rad": d.simplified_amplitude_rad,
+                        "upper_roll_detailed_rad": {k: {f"{ts:g}": a for ts, a in v.items()}
+                                                    for k, v in d.detailed_amplitude_rad.items()},
+                        "ratio_to_simplified": d.ratio_to_simplified},
+        "loop_closure": {"max_position_m": max(c.closure_pos_m for c in result.cases),
+                         "max_orientation_rad": max(c.closure_ang_rad for c in result.cases)},
+        "timestep": result.convergence,
+        "bushings": {"k_lateral_N_m_per_rad": b.k_lateral,
+                     "k_longitudinal_N_m_per_rad": b.k_longitudinal,
+                     "d_lateral_N_m_s_per_rad": b.d_lateral,
+                     "d_longitudinal_N_m_s_per_rad": b.d_longitudinal,
+                     "lumped_stiffness_z_phi_theta": b.stiffness,
+                     "lumped_damping_z_phi_theta": b.damping,
+                     "units": "row/col z (N/m), phi, theta (N m/rad); damping per s"},
+        "speed_sim_s_per_wall_s": {"min": min(speeds), "max": max(speeds),
+                                   "note": "stepping with 1 ms force updates and 5 ms "
+                                           "sampling of state, closure and extras"},
+        "wall_s": result.wall_s,
+        "provenance": {"params": p.name, "base": p.base, "overrides": provenance(p),
+                       "models": {"simplified": "3-DOF nonlinear model (3.15-3.36), RK4 "
+                                                "1 ms, gravity compensated by the static "
+                                                "forces",
+                                  "detailed": f"MuJoCo {_mujoco_version()} multibody "
+                                              "linkage, gravity compensated (gravcomp)"},
+                       "excitation": "synthetic: virtual-input sines of 3.10.3 "
+                                     f"({THESIS_AMPLITUDES}), faded in over 3 s, "
+                                     "allocated by A_eq^+ (4.2), lower frame at rest",
+                       "numerics": {k: v for k, v in result.numerics.__dict__.items()},
+                       "duration_s": result.duration_s,
+                       "activecab": __version__},
+    }
+
+
+def _mujoco_version() -> str:
+    import mujoco
+
+    return mujoco.__version__
