@@ -17,7 +17,7 @@ from activecab.errors import InputError
 
 __all__ = ["main", "COMMANDS"]
 
-COMMANDS = ("params", "model")
+COMMANDS = ("params", "model", "compare_models")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -248,6 +248,7 @@ class ValveClosed:
     drive: str
     max_follow_error: float         # max |upper - lower| in the axis (m or rad)
     max_follow_error_rel: float     # relative to the amplitude
+    base: float                     # the axis' value after settling on the locks
     t: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
@@ -290,7 +291,7 @@ def valve_closed(params: ParameterSet, axis: str, amplitude: float, freq_hz: flo
         model.step(h)
     lo, up = np.array(lo), np.array(up)
     err = float(np.abs(up - lo).max())
-    return ValveClosed(axis, freq_hz, amplitude, drive, err, err / amplitude,
+    return ValveClosed(axis, freq_hz, amplitude, drive, err, err / amplitude, base,
                        np.array(ts), lo, up)
 
 

@@ -26,8 +26,10 @@ this is its counterpart, generated from the parameter set (:func:`mjcf`):
 - **cylinders**: four spatial tendons from the lower to the upper joint (spherical ends:
   line-force elements along the actual, inclined joint-to-joint line), each driven by a
   motor actuator of gear +1: a positive force pushes the frames apart, as the cylinder
-  force of eq. 3.18. Their length and rate are the stroke sensors. A tendon equality
-  per cylinder, off by default, locks it at its current length (valve closed, 3.10.1).
+  force of eq. 3.18 (MuJoCo applies J^T F with J the gradient of the tendon length, so a
+  positive actuator force on a tendon extends it). Their length and rate are the stroke
+  sensors. A tendon equality per cylinder, off by default, locks it at its current
+  length (valve closed, 3.10.1); its polycoef[0] is an offset from the length at qpos0.
 
 :class:`DetailedModel` is the step-wise face an outer simulation loop drives:
 ``set_lower_frame``, ``set_cylinder_forces``, ``step``, ``read`` (the state in the 3-DOF
@@ -264,7 +266,7 @@ def mjcf(params: ParameterSet, numerics: Numerics = Numerics(),
         w(f'    <weld name="close_{name}" body1="rod_{name}_end" body2="upper" '
           f'solref="{solref}" solimp="{solimp}"/>')
     for i in range(4):
-        w(f'    <tendon name="lock{i + 1}" tendon1="cyl{i + 1}" polycoef="{L:.9g} 0 0 0 0" '
+        w(f'    <tendon name="lock{i + 1}" tendon1="cyl{i + 1}" polycoef="0 0 0 0 0" '
           f'active="false" solref="{solref}" solimp="{solimp}"/>')
     w('  </equality>')
     w('  <actuator>')
@@ -377,8 +379,17 @@ class DetailedModel:
         """Lock (valve closed) or release the cylinders at their present lengths."""
         if locked:
             mujoco.mj_forward(self.model, self.data)
-            self.model.eq_data[self._locks, 0] = self.data.ten_length[:4]
+            self.set_lock_lengths(self.data.ten_length[:4])
         self.data.eq_active[self._locks] = 1 if locked else 0
+
+    def set_lock_lengths(self, lengths) -> None:
+        """Joint-to-joint lengths (m) the locked cylinders hold.
+
+        A MuJoCo tendon equality holds L - L_0 = polycoef[0], L_0 the length at qpos0
+        (mid-stroke), so the offset is stored, not the length.
+        """
+        self.model.eq_data[self._locks, 0] = (np.asarray(lengths, float)
+                                              - self.model.tendon_length0[:4])
 
     # ---- stepping ----------------------------------------------------------------------
     def _apply_drive(self, tau: float) -> None:

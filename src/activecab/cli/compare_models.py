@@ -1,0 +1,96 @@
+"""``activecab compare-models``: the detailed multibody model against the 3-DOF model
+(thesis 3.10), on the ``frame`` configuration as the thesis compares them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from activecab.cli._common import add_params_options, dumps
+from activecab.errors import InputError
+from activecab.params import resolve
+
+
+def register(sub) -> None:
+    parser = sub.add_parser("compare-models", help="compare the MuJoCo multibody model "
+                            "with the 3-DOF model (3.10): sine cases, valve closed, "
+                            "neglected motions")
+    add_params_options(parser, config=False)
+    parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.add_argument("--out", metavar="DIR", default=None,
+                        help="write figures (and the rendered suspension) to DIR")
+    parser.add_argument("--duration", type=float, default=16.0,
+                        help="simulated seconds per sine case (default 16, >= 8)")
+    parser.add_argument("--no-render", action="store_true",
+                        help="with --out: skip the MuJoCo still and animation")
+    parser.set_defaults(run=_run)
+
+
+def _run(args) -> int:
+    if not args.duration >= 8.0:
+        raise InputError("--duration", args.duration, "a number of seconds >= 8 (the fit "
+                         "needs the last 4 s after a 3 s fade-in)")
+    params = resolve("frame", args.params)
+    from activecab.studies.compare_models import compare_models, summary
+
+    result = compare_models(params, duration=args.duration)
+    out = summary(result)
+    if args.out:
+        from activecab.report.files import write_text
+        from activecab.report.model_figures import comparison_figures
+
+        d = Path(args.out)
+        files = [str(p) for p in comparison_figures(result, d)]
+        out["render"] = _render(params, d, args.no_render, files)
+        files.append(str(write_text(d / "compare_models.json", dumps(out))))
+        out["files"] = files
+    if args.json:
+        print(dumps(out))
+        return 0
+    _print(out)
+    return 0
+
+
+def _render(params, d: Path, skip: bool, files: list) -> dict:
+    if skip:
+        return {"done": False, "reason": "--no-render"}
+    from activecab.mechanics.multibody.render import gl_status, write_animation, write_png
+
+    ok, why = gl_status()
+    if not ok:
+        return {"done": False, "reason": why}
+    files.append(str(write_png(params, d / "suspension.png")))
+    files.append(str(write_animation(params, d / "suspension.gif")))
+    return {"done": True, "backend": why}
+
+
+def _print(out: dict) -> None:
+    p = out["provenance"]
+    print(f"model comparison (thesis 3.10.3), parameter set {p['params']!r}, "
+          f"MuJoCo step {out['timestep']['timestep_s']:g} s")
+    print(f"{'axis':<6} {'f (Hz)':>6} {'A simplified':>13} {'A detailed':>11} "
+          f"{'ratio':>6} {'phase (deg)':>11}")
+    for c in out["cases"]:
+        print(f"{c['axis']:<6} {c['freq_hz']:>6g} {c['amplitude_simplified']:>11.4g} "
+              f"{c['amplitude_unit']:<1} {c['amplitude_detailed']:>9.4g} "
+              f"{c['amplitude_ratio']:>6.3f} {c['phase_diff_deg']:>11.2f}")
+    n = out["neglected"]
+    print(f"\nneglected by the 3-DOF model over the stroke workspace: longitudinal "
+          f"{n['max_longitudinal_mm']:.2f} mm, lateral {n['max_lateral_mm']:.2f} mm, yaw "
+          f"{n['max_yaw_deg']:.3f} deg, cylinder inclination "
+          f"{n['max_cylinder_inclination_deg']:.2f} deg")
+    print("thesis 3.1-3.4 printed: " + ", ".join(f"{k} {v:g}" for k, v in
+                                                  n["thesis_printed"].items()))
+    for v in out["valve_closed"]:
+        print(f"valve closed, {v['axis']} {v['freq_hz']:g} Hz, drive {v['drive']}: max "
+              f"|upper - lower| = {v['max_follow_error']:.3g} {v['unit']} "
+              f"({100 * v['max_follow_error_rel']:.3g} %)")
+    lc = out["loop_closure"]
+    ts = out["timestep"]
+    print(f"loop closure: max {lc['max_position_m']:.3g} m, "
+          f"{lc['max_orientation_rad']:.3g} rad; halving the step changes the "
+          f"{ts['axis']} {ts['freq_hz']:g} Hz amplitude by "
+          f"{100 * ts['amplitude_change_rel']:.3g} %")
+    sp = out["speed_sim_s_per_wall_s"]
+    print(f"speed: {sp['min']:.3g}-{sp['max']:.3g} simulated s per wall s")
+    for f in out.get("files", []):
+        print(f"wrote {f}")

@@ -1,0 +1,80 @@
+"""Figures of the model comparison (thesis figs. 3.6-3.10), written atomically."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from activecab.report.files import atomic_path  # noqa: E402
+
+__all__ = ["comparison_figures"]
+
+_LABEL = {"roll": ("roll phi", "deg", math.degrees(1.0)),
+          "pitch": ("pitch theta", "deg", math.degrees(1.0)),
+          "heave": ("heave z_e", "mm", 1e3)}
+
+
+def _save(fig, path: Path) -> Path:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def comparison_figures(result, out_dir: str | Path) -> list[Path]:
+    """Write ``comparison_<axis>.png`` (figs. 3.8-3.10) and ``valve_closed.png``
+    (figs. 3.6-3.7) for a :class:`~activecab.studies.compare_models.ModelComparison`."""
+    out = Path(out_dir)
+    paths = []
+    prov = (f"parameter set {result.params.name!r} (base {result.params.base}); "
+            "3-DOF model vs MuJoCo multibody model; synthetic sine inputs of 3.10.3")
+    for axis in ("roll", "pitch", "heave"):
+        cases = [c for c in result.cases if c.axis == axis]
+        if not cases:
+            continue
+        name, unit, scale = _LABEL[axis]
+        fig, axes = plt.subplots(len(cases), 1, figsize=(8, 2.2 * len(cases) + 0.8),
+                                 squeeze=False)
+        for ax, c in zip(axes[:, 0], cases):
+            keep = c.t >= c.t[-1] - max(4.0, 2.0 / c.freq_hz)
+            ax.plot(c.t[keep], scale * c.y_simplified[keep], label="3-DOF (simplified)")
+            ax.plot(c.t[keep], scale * c.y_detailed[keep], "--", label="multibody (detailed)")
+            ax.set_ylabel(f"{name} ({unit})")
+            ax.set_title(f"{c.freq_hz:g} Hz, {c.input_amplitude:g} "
+                         f"{'N' if axis == 'heave' else 'N m'}: amplitude ratio "
+                         f"{c.amplitude_ratio:.3f}, phase {c.phase_diff_deg:+.1f} deg",
+                         fontsize=9)
+            ax.grid(True, alpha=0.3)
+        axes[0, 0].legend(fontsize=8, loc="upper right")
+        axes[-1, 0].set_xlabel("time (s)")
+        fig.suptitle(f"{axis}: simplified vs detailed (thesis fig. "
+                     f"{ {'roll': '3.8', 'pitch': '3.9', 'heave': '3.10'}[axis] })\n{prov}",
+                     fontsize=8)
+        fig.tight_layout()
+        paths.append(_save(fig, out / f"comparison_{axis}.png"))
+    valve = [v for v in result.valve if v.drive == "feedforward"]
+    if valve:
+        fig, axes = plt.subplots(len(valve), 1, figsize=(8, 2.6 * len(valve) + 0.6),
+                                 squeeze=False)
+        for ax, v in zip(axes[:, 0], valve):
+            name, unit, scale = _LABEL[v.axis]
+            ax.plot(v.t, scale * v.lower, label="lower frame")
+            ax.plot(v.t, scale * v.upper, "--", label="upper frame")
+            ax.set_ylabel(f"{name} ({unit})")
+            ax.set_title(f"cylinders locked, lower frame {v.axis} sine {v.freq_hz:g} Hz: "
+                         f"max |upper - lower| = {scale * v.max_follow_error:.3g} {unit}",
+                         fontsize=9)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8)
+        axes[-1, 0].set_xlabel("time (s)")
+        fig.suptitle("valve closed: the upper frame follows the lower (figs. 3.6-3.7)\n"
+                     f"parameter set {result.params.name!r}; MuJoCo multibody model, "
+                     "gravity acting; synthetic lower-frame sines", fontsize=8)
+        fig.tight_layout()
+        paths.append(_save(fig, out / "valve_closed.png"))
+    return paths

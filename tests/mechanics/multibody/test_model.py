@@ -1,0 +1,133 @@
+"""The MuJoCo model: signs, prescribed lower frame, locked cylinders, loop closure,
+time-step convergence, and agreement with the 3-DOF model and the linkage kinematics."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from activecab.mechanics.frame import State, input_matrix
+from activecab.mechanics.multibody.compare import sine_response, valve_closed
+from activecab.mechanics.multibody.linkage import bushing_rates, solve_pose
+from activecab.mechanics.multibody.model import DetailedModel, Numerics
+from activecab.params import default
+
+
+@pytest.fixture(scope="module")
+def frame():
+    return default("frame")
+
+
+def test_positive_tendon_force_pushes_the_frames_apart(frame):
+    m = DetailedModel(frame, gravity_compensated=True)
+    m.set_cylinder_forces([50.0] * 4)
+    m.step(0.02)
+    x = m.read()
+    z, rate = m.strokes()
+    assert x[State.V_BZ] > 0 and x[State.Z_E] > 0
+    assert (z > 0).all() and (rate > 0).all()
+    # cylinder 2 (front right) alone: positive roll (right up) and pitch (front up)
+    m.reset()
+    m.set_cylinder_forces([0.0, 50.0, 0.0, 0.0])
+    m.step(0.02)
+    x = m.read()
+    assert x[State.R] > 0 and x[State.P] > 0 and x[State.PHI] > 0 and x[State.THETA] > 0
+
+
+def test_feedforward_drive_gives_the_prescribed_acceleration(frame):
+    acc = np.array([2.0, 1.5, -0.8])           # heave m/s^2, roll, pitch rad/s^2
+    for drive, expect in (("feedforward", acc), ("overwrite", np.zeros(3))):
+        m = DetailedModel(frame, drive=drive)
+        m.set_lower_frame([0.01, 0.02, -0.01], [0.1, 0.2, 0.1], acc)
+        m.step()
+        qacc = m.data.qacc[m._lv][[0, 2, 1]]
+        assert np.allclose(qacc, expect, atol=1e-5 * np.abs(acc).max())
+        w = m.disturbance()
+        h = m.model.opt.timestep
+        assert w[2] == pytest.approx(0.02 + 0.2 * h + 0.5 * 1.5 * h * h)
+
+
+@pytest.mark.parametrize("config, axis, amplitude, bound", [
+    ("frame", "roll", math.radians(5.0), 1e-4),
+    ("cabin", "roll", math.radians(5.0), 1e-3),
+    ("frame", "heave", 0.05, 1e-4),
+])
+def test_locked_cylinders_upper_follows_lower(config, axis, amplitude, bound):
+    """Valve closed (3.10.1-3.10.2): the upper frame moves with the lower frame."""
+    r = valve_closed(default(config), axis, amplitude, 1.0, duration=1.0, settle=0.2)
+    assert r.max_follow_error_rel < bound
+    assert abs(r.base) < 1e-3 * (1.0 if axis == "heave" else 0.1)   # locked at mid-stroke
+    assert np.abs(r.upper).max() == pytest.approx(amplitude, rel=0.02)
+
+
+def test_loop_closure_and_timestep_convergence(frame):
+    """A 15 N m roll sine for 2 s: the welds of the rods' ends hold to < 10 um and
+    < 1 mrad, and halving the MuJoCo step changes the roll by < 0.1 % of its peak."""
+    alloc = np.linalg.pinv(input_matrix(frame))[:, 1]
+    out = {}
+    for ts in (5e-4, 2.5e-4):
+        m = DetailedModel(frame, Numerics(timestep=ts), gravity_compensated=True)
+        phi, pos_err, ang_err = [], 0.0, 0.0
+        for k in range(1000):
+            m.set_cylinder_forces(15.0 * math.sin(2 * math.pi * 1.0 * k * 2e-3) * alloc)
+            m.step(2e-3)
+            phi.append(m.read()[State.PHI])
+            e = m.closure_error()
+            pos_err, ang_err = max(pos_err, e[0]), max(ang_err, e[1])
+        out[ts] = np.array(phi)
+        assert pos_err < 1e-5 and ang_err < 1e-3
+    peak = np.abs(out[5e-4]).max()
+    assert peak > 0.01
+    assert np.abs(out[5e-4] - out[2.5e-4]).max() < 1e-3 * peak
+
+
+def test_agrees_with_the_exact_linkage_kinematics(frame):
+    """Lock the cylinders and move the locks to the lengths of a pose: MuJoCo's linkage
+    settles to the x, y and yaw that the rod-length conditions give."""
+    pose = (0.04, math.radians(6.0), math.radians(-3.0))
+    m = DetailedModel(frame, gravity_compensated=True)
+    x, y, psi = solve_pose(m.linkage, *pose)
+    from activecab.mechanics.multibody.linkage import rotation_zyx
+    R = rotation_zyx(pose[1], pose[2], psi)
+    lengths = np.linalg.norm(m.linkage.upper_joints @ R.T + [x, y, pose[0]]
+                             - m.linkage.lower_joints, axis=1)
+    m.lock_cylinders(True)
+    start = m.strokes()[0] + m.linkage.cylinder_length
+    for k in range(1, 201):        # move the locks to the pose's lengths over 0.4 s
+        m.set_lock_lengths(start + min(1.0, k / 150) * (lengths - start))
+        m.step(2e-3)
+    rel = m.relative_pose()
+    assert rel[2] == pytest.approx(pose[0], abs=2e-5)
+    assert rel[3] == pytest.approx(pose[1], abs=1e-4)
+    assert rel[4] == pytest.approx(pose[2], abs=1e-4)
+    assert rel[0] == pytest.approx(x, abs=2e-5)
+    assert rel[1] == pytest.approx(y, abs=2e-5)
+    assert rel[5] == pytest.approx(psi, abs=1e-4)
+
+
+@pytest.mark.parametrize("axis", ["roll", "pitch"])
+def test_models_agree_at_low_frequency(frame, axis):
+    """3.10.3: at 0.5 Hz the two models give the same amplitude (within 5 %) and phase
+    (within 2 deg) in roll and pitch."""
+    r = sine_response(frame, axis, 0.5, duration=11.0)
+    assert r.amplitude_ratio == pytest.approx(1.0, abs=0.05)
+    assert abs(r.phase_diff_deg) < 2.0
+    assert r.closure_pos_m < 1e-5
+
+
+def test_heave_follows_the_lumped_bushing_stiffness(frame):
+    """The 3-DOF heave is a free mass, 1/(m w^2); the detailed heave feels the bushings
+    through the rods' swing: 1/|k_zz - m_eff w^2 + i d_zz w|, m_eff the frame plus a
+    third of each rod (hinged at one end) plus the rods' end bodies."""
+    w = 2 * math.pi * 0.5
+    r = sine_response(frame, "heave", 0.5, duration=11.0)
+    assert r.simplified.amplitude == pytest.approx(10.0 / (frame.mass * w * w), rel=1e-3)
+    b = bushing_rates(frame)
+    m = DetailedModel(frame)
+    rods = sum(m.model.body_mass[mujoco.mj_name2id(m.model, mujoco.mjtObj.mjOBJ_BODY,
+                                                   f"rod_{n}")]
+               for n in ("lateral_front", "lateral_rear", "longitudinal"))
+    m_eff = frame.mass + rods / 3 + 3 * m.numerics.end_mass
+    expect = 10.0 / abs(b.stiffness[0, 0] - m_eff * w * w + 1j * b.damping[0, 0] * w)
+    assert r.detailed.amplitude == pytest.approx(expect, rel=0.02)
