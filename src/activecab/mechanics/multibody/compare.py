@@ -261,9 +261,8 @@ def valve_closed(params: ParameterSet, axis: str, amplitude: float, freq_hz: flo
     """Lower frame in a sine on one axis, cylinders locked, gravity acting.
 
     The cylinders are locked at mid-stroke at t = 0 and the frame left ``settle`` s to
-    take its weight before the lower frame starts a sine that begins at rest
-    (displacement a (1 - cos w t) / 2 ... as a sine with matched start: position
-    a sin(w t), velocity and acceleration its derivatives).
+    take its weight; then the lower frame moves as a sin(w t) with its exact velocity
+    and acceleration (a jump in velocity at the start, which the locks carry).
     """
     model = DetailedModel(params, numerics, gravity_compensated=False, drive=drive)
     model.lock_cylinders(True)
@@ -381,26 +380,43 @@ class DriveCheck:
     ratio_to_simplified: dict         # drive -> ratio at the default step
 
 
+def _faded_sine(amplitude: float, w: float, ramp: float, t: float
+                ) -> tuple[float, float, float]:
+    """a s(t) sin(w t) and its first two derivatives, s a half-cosine fade over ramp."""
+    if t < ramp:
+        c = math.pi / ramp
+        s, s1, s2 = (0.5 * (1 - math.cos(c * t)), 0.5 * c * math.sin(c * t),
+                     0.5 * c * c * math.cos(c * t))
+    else:
+        s, s1, s2 = 1.0, 0.0, 0.0
+    sn, cs = math.sin(w * t), math.cos(w * t)
+    return (amplitude * s * sn, amplitude * (s1 * sn + s * w * cs),
+            amplitude * (s2 * sn + 2 * s1 * w * cs - s * w * w * sn))
+
+
 def drive_check(params: ParameterSet, freq_hz: float = 2.0,
-                amplitude: float = math.radians(5.0), duration: float = 8.0,
-                h: float = 1e-3, numerics: Numerics = Numerics()) -> DriveCheck:
+                amplitude: float = math.radians(5.0), duration: float = 12.0,
+                ramp: float = 3.0, h: float = 1e-3,
+                numerics: Numerics = Numerics()) -> DriveCheck:
     """Measure how the lower frame's driving method changes the response (see
-    :class:`DriveCheck`); the fit uses the last 2 s."""
+    :class:`DriveCheck`). The lower-frame sine is faded in over ``ramp`` s (position,
+    velocity and acceleration consistent); the fit uses the last >= 4 s."""
     w = 2 * math.pi * freq_hz
     n = int(round(duration / h))
     t = np.arange(n) * h
-    win = t >= duration - 2.0
+    period = 1.0 / freq_hz
+    win = t >= t[-1] + h - max(1, math.ceil(4.0 / period)) * period - 1e-9
     p = mechanics_array(params)
     f0 = static_forces(params)
 
     def dist(tk):
         d = np.zeros(Dist.SIZE)
-        d[Dist.PHI_L] = amplitude * math.sin(w * tk)
-        d[Dist.PHI_L_DOT] = amplitude * w * math.cos(w * tk)
+        d[Dist.PHI_L], d[Dist.PHI_L_DOT], _ = _faded_sine(amplitude, w, ramp, tk)
         return d
 
     sol = solve_ivp(lambda tk, x: frame_rhs(x, f0, dist(tk), p), (0, t[-1]),
-                    np.zeros(State.SIZE), t_eval=t, rtol=1e-9, atol=1e-12)
+                    np.zeros(State.SIZE), t_eval=t, rtol=1e-9, atol=1e-12,
+                    max_step=period / 20)
     simp = sine_fit(t[win], sol.y[State.PHI][win], freq_hz).amplitude
     det: dict = {}
     for drive in ("feedforward", "overwrite"):
@@ -410,19 +426,10 @@ def drive_check(params: ParameterSet, freq_hz: float = 2.0,
                                   gravity_compensated=True, drive=drive)
             y = np.empty(n)
             for k in range(n):
-                tk = t[k]
-                model.set_lower_frame([0.0, amplitude * math.sin(w * tk), 0.0],
-                                      [0.0, amplitude * w * math.cos(w * tk), 0.0],
-                                      [0.0, -amplitude * w * w * math.sin(w * tk), 0.0])
+                pos, vel, acc = _faded_sine(amplitude, w, ramp, t[k])
+                model.set_lower_frame([0.0, pos, 0.0], [0.0, vel, 0.0], [0.0, acc, 0.0])
                 y[k] = model.read()[State.PHI]
                 model.step(h)
             det[drive][ts] = sine_fit(t[win], y[win], freq_hz).amplitude
     return DriveCheck(freq_hz, amplitude, simp, det,
                       {d: det[d][numerics.timestep] / simp for d in det})
-
-
-def closure_and_speed(model: DetailedModel) -> dict:
-    """The MuJoCo model's size, for provenance."""
-    m = model.model
-    return {"nq": m.nq, "nv": m.nv, "neq": m.neq, "timestep_s": m.opt.timestep,
-            "integrator": mujoco.mjtIntegrator(m.opt.integrator).name}

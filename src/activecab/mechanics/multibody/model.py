@@ -74,7 +74,11 @@ class Numerics:
         solimp of the loop closures and locks: impedance 0.9999 at any violation, nearly
         hard (the default 0.9-0.95 lets the closures give by millimetres).
     rod_armature : float
-        Armature (kg m^2) on every rod hinge; without it a rod's spin is unstable.
+        Armature (kg m^2) on every rod hinge. Measured on the drive check (lower frame
+        rolling 5 deg at 2 Hz): with 0 the answer depends on the step (0.0171 rad at
+        0.5 ms, 0.0183 rad at 0.25 ms; 0.0252 rad with the overwrite drive); with 1e-3
+        it converges but the closures twist by 1.3 mrad; with 1e-2 it converges and they
+        hold to 0.25 mrad, at the cost of ~1 % more response through the rods.
     end_mass : float
         Mass (kg) of the small body at each rod's upper end that is welded to the frame.
     lower_mass : float
