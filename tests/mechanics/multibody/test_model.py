@@ -131,3 +131,25 @@ def test_heave_follows_the_lumped_bushing_stiffness(frame):
     m_eff = frame.mass + rods / 3 + 3 * m.numerics.end_mass
     expect = 10.0 / abs(b.stiffness[0, 0] - m_eff * w * w + 1j * b.damping[0, 0] * w)
     assert r.detailed.amplitude == pytest.approx(expect, rel=0.02)
+
+
+def test_place_upper_closes_the_loops(frame):
+    pose = (-0.03, math.radians(-8.0), math.radians(4.0))
+    m = DetailedModel(frame)
+    m.place_upper(*pose)
+    rel = m.relative_pose()
+    assert np.allclose(rel[2:5], pose, atol=1e-12)
+    pos_err, ang_err = m.closure_error()
+    # static bushing torques (8 deg) and the rods' weight on the welds: measured 12 um
+    assert pos_err < 3e-5 and ang_err < 1e-3
+    x = m.read()
+    assert x[State.PHI_D] == pytest.approx(pose[1], abs=1e-4)
+    z, _ = m.strokes()
+    from activecab.mechanics.kinematics import strokes_to_pose
+    xj, yj = frame.geometry.joints()
+    # the 3-DOF inverse kinematics (3.12-3.14) read the pose back from the strokes to
+    # within what the neglected x, y and yaw change in the cylinder lengths
+    zd, phi, theta = strokes_to_pose(z, xj, yj)
+    assert phi == pytest.approx(pose[1], abs=2e-3)
+    assert theta == pytest.approx(pose[2], abs=2e-3)
+    assert zd == pytest.approx(pose[0], abs=1e-3)

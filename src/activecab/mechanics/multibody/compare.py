@@ -18,7 +18,6 @@ import math
 import time
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 from numba import njit
 from scipy.integrate import solve_ivp

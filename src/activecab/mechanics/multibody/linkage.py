@@ -38,6 +38,7 @@ __all__ = [
     "euler_zyx",
     "solve_pose",
     "cylinder_inclinations",
+    "conical_axes",
     "BushingRates",
     "bushing_rates",
 ]

@@ -71,8 +71,10 @@ class Numerics:
         solref time constant of the loop closures and cylinder locks, in time steps
         (MuJoCo needs >= 2 for stability); damping ratio 1.
     solimp : tuple
-        solimp of the loop closures and locks: impedance 0.9999 at any violation, nearly
-        hard (the default 0.9-0.95 lets the closures give by millimetres).
+        solimp of the loop closures and locks: impedance 0.9999 (MuJoCo's maximum) at
+        any violation, nearly hard. With the 1 ms time constant the closures give by
+        ~1 um under the 3.10.3 inputs and ~12 um under the static bushing torques of an
+        8 deg roll plus the rods' weight; only a smaller time step tightens them.
     rod_armature : float
         Armature (kg m^2) on every rod hinge. Measured on the drive check (lower frame
         rolling 5 deg at 2 Hz): with 0 the answer depends on the step (0.0171 rad at
@@ -394,6 +396,27 @@ class DetailedModel:
         """
         self.model.eq_data[self._locks, 0] = (np.asarray(lengths, float)
                                               - self.model.tendon_length0[:4])
+
+    def place_upper(self, z_d: float, phi_d: float, theta_d: float,
+                    settle_steps: int = 400) -> None:
+        """Put the upper frame at rest at a relative heave (m), roll and pitch (rad) over
+        the lower frame at rest, with the x, y and yaw its rods impose
+        (:func:`~activecab.mechanics.multibody.linkage.solve_pose`); the rods are then
+        stepped, the frame held, until they have closed on it."""
+        from activecab.mechanics.multibody.linkage import rotation_zyx, solve_pose
+
+        x, y, psi = solve_pose(self.linkage, z_d, phi_d, theta_d)
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, rotation_zyx(phi_d, theta_d, psi).ravel())
+        d = self.data
+        q = np.concatenate([[x, y, z_d], quat])
+        for _ in range(settle_steps):
+            d.qpos[self._uq:self._uq + 7] = q
+            d.qvel[:] = 0.0
+            mujoco.mj_step(self.model, d)
+        d.qpos[self._uq:self._uq + 7] = q
+        d.qvel[:] = 0.0
+        mujoco.mj_forward(self.model, d)
 
     # ---- stepping ----------------------------------------------------------------------
     def _apply_drive(self, tau: float) -> None:

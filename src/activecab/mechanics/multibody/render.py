@@ -72,33 +72,11 @@ def write_png(params: ParameterSet, path: str | Path, width: int = 960, height: 
     """A still of the suspension, upper frame statically rolled and pitched (rad) and
     heaved (m) by ``pose`` = (z_d, phi_d, theta_d) relative to the level lower frame."""
     _require_gl()
-    from activecab.mechanics.multibody.linkage import rotation_zyx, solve_pose
-
     model = DetailedModel(params)
-    z, phi, theta = pose
-    x, y, psi = solve_pose(model.linkage, z, phi, theta)
-    R = rotation_zyx(phi, theta, psi)
-    quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, R.ravel())
-    d = model.data
-    d.qpos[model._uq:model._uq + 3] = (x, y, z)
-    d.qpos[model._uq + 3:model._uq + 7] = quat
-    _settle_rods(model)
+    model.place_upper(*pose)
     with mujoco.Renderer(model.model, height, width) as r:
         img = render_frame(model, r, "wide" if params.cabin is not None else "iso")
     return write_bytes(path, _png_bytes(img))
-
-
-def _settle_rods(model: DetailedModel, steps: int = 400) -> None:
-    """Let the rods find the upper frame after it was placed (upper frame held)."""
-    d = model.data
-    q = d.qpos[model._uq:model._uq + 7].copy()
-    for _ in range(steps):
-        d.qpos[model._uq:model._uq + 7] = q
-        d.qvel[:] = 0.0
-        mujoco.mj_step(model.model, d)
-    d.qpos[model._uq:model._uq + 7] = q
-    d.qvel[:] = 0.0
 
 
 def write_animation(params: ParameterSet, path: str | Path, duration: float = 2.0,
