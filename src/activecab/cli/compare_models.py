@@ -84,6 +84,16 @@ def _print(out: dict) -> None:
         print(f"valve closed, {v['axis']} {v['freq_hz']:g} Hz, drive {v['drive']}: max "
               f"|upper - lower| = {v['max_follow_error']:.3g} {v['unit']} "
               f"({100 * v['max_follow_error_rel']:.3g} %)")
+    dc = out["drive_check"]
+    r = dc["ratio_to_simplified"]
+    print(f"drive check, lower frame rolling {dc['lower_roll_amplitude_rad']:.3g} rad at "
+          f"{dc['freq_hz']:g} Hz through the bushings: upper roll detailed / simplified = "
+          f"{r['feedforward']:.3f} (prescribed acceleration), {r['overwrite']:.3f} "
+          "(qpos/qvel overwritten)")
+    b = out["bushings"]
+    print(f"bushings: conical {b['k_lateral_N_m_per_rad']:.4g} N m/rad (lateral rods), "
+          f"{b['k_longitudinal_N_m_per_rad']:.4g} N m/rad (longitudinal rod); heave rate "
+          f"{b['lumped_stiffness_z_phi_theta'][0][0]:.4g} N/m the 3-DOF model lacks")
     lc = out["loop_closure"]
     ts = out["timestep"]
     print(f"loop closure: max {lc['max_position_m']:.3g} m, "

@@ -132,8 +132,10 @@ def summary(result: ModelComparison) -> dict:
         "neglected": {"max_longitudinal_mm": n.max_longitudinal_mm,
                       "max_lateral_mm": n.max_lateral_mm, "max_yaw_deg": n.max_yaw_deg,
                       "max_cylinder_inclination_deg": n.max_cylinder_inclination_deg,
-                      "workspace": "all poses with every cylinder within +/- stroke/2, "
+                      "workspace": "all poses with every cylinder within +/- stroke/2 "
+                                   "(+1 mm), roll and pitch within their limits, "
                                    f"{n.grid_points} grid points",
+                      "worst_poses": n.worst_poses,
                       "at_roll_limit": n.at_roll_limit, "at_pitch_limit": n.at_pitch_limit,
                       "at_heave_limits": n.at_heave_limits,
                       "thesis_formulas_on_this_geometry": n.thesis_formulas,

@@ -65,9 +65,15 @@ def test_neglected_motions_within_the_thesis_bounds(frame):
     f = n.thesis_formulas
     assert f["L_cylinder_implied_by_3.3_m"] == pytest.approx(0.2358, abs=5e-4)
     assert f["L_cylinder_implied_by_3.4_m"] == pytest.approx(0.2570, abs=5e-4)
-    # the largest inclination is at the bottom of the stroke, not at the angle limits
-    assert n.max_cylinder_inclination_deg == pytest.approx(
-        max(n.at_heave_limits["bottom"]["cylinder_inclination_deg"]), rel=0.05)
+    # all rods lie on one side, so the frame shifts left at either roll limit: at
+    # -12 deg the right cylinders are short (0.15 m) and their joints' inward travel
+    # adds to the shift; that is the largest inclination, twice the 2.555 deg of 3.3
+    neg = max(n.at_roll_limit["negative"]["cylinder_inclination_deg"])
+    pos = max(n.at_roll_limit["positive"]["cylinder_inclination_deg"])
+    assert n.max_cylinder_inclination_deg == pytest.approx(neg, rel=1e-9)
+    assert neg > 2 * f["roll_cyl_max_deg (3.3)"] > pos
+    assert n.at_roll_limit["negative"]["y_mm"] == pytest.approx(
+        n.at_roll_limit["positive"]["y_mm"])
 
 
 def test_bushing_rates_reproduce_lumped_rates(frame):

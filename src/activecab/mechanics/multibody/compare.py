@@ -301,8 +301,9 @@ class Neglected:
     max_lateral_mm: float
     max_yaw_deg: float
     max_cylinder_inclination_deg: float
-    at_roll_limit: dict             # pure roll of max_roll, z_d = 0
-    at_pitch_limit: dict            # pure pitch of max_pitch
+    worst_poses: dict               # the pose (z_d mm, phi_d, theta_d deg) of each maximum
+    at_roll_limit: dict             # pure roll of +/- max_roll, z_d = 0 ("positive", ...)
+    at_pitch_limit: dict            # pure pitch of +/- max_pitch
     at_heave_limits: dict           # level, z_d = -/+ stroke/2
     thesis_formulas: dict           # eqs. 3.1-3.4 evaluated on this geometry
     thesis_printed: dict            # the numbers printed in 3.1-3.4
@@ -318,9 +319,15 @@ def _neglect_at(link, z, phi, theta) -> dict:
             "cylinder_inclination_pitch_plane_deg": np.degrees(inc[:, 2]).tolist()}
 
 
+# the angle limits of 3.1 need 100.0 and 100.03 mm of stroke with the rounded joint
+# distances (0.481 sin 12 deg, 0.957 sin 6 deg): the workspace admits 1 mm over the stroke
+_STROKE_TOL = 1e-3
+
+
 def neglected_motions(params: ParameterSet, n_grid: int = 9) -> Neglected:
-    """Sweep the stroke workspace (|z_i| <= stroke/2) on an n^3 grid of heave, roll
-    (+/- max_roll) and pitch (+/- max_pitch) and take the largest neglected motions."""
+    """Sweep the stroke workspace (|z_i| <= stroke/2, within 1 mm) on an n^3 grid of
+    heave, roll (+/- max_roll) and pitch (+/- max_pitch) and take the largest neglected
+    motions."""
     g = params.geometry
     link = linkage_geometry(params)
     x_j, y_j = g.joints()
@@ -329,18 +336,20 @@ def neglected_motions(params: ParameterSet, n_grid: int = 9) -> Neglected:
     phis = np.linspace(-g.max_roll, g.max_roll, n_grid)
     ths = np.linspace(-g.max_pitch, g.max_pitch, n_grid)
     strokes = np.empty(4)
-    mx = my = myaw = minc = 0.0
+    worst = {k: (0.0, (0.0, 0.0, 0.0)) for k in ("x", "y", "yaw", "inclination")}
     count = 0
     for z in zs:
         for phi in phis:
             for th in ths:
                 pose_to_strokes(z, phi, th, x_j, y_j, strokes)
-                if np.abs(strokes).max() > half + 1e-12:
+                if np.abs(strokes).max() > half + _STROKE_TOL:
                     continue
                 x, y, psi = solve_pose(link, z, phi, th)
                 inc = cylinder_inclinations(link, z, phi, th, x, y, psi)[:, 0].max()
-                mx, my = max(mx, abs(x)), max(my, abs(y))
-                myaw, minc = max(myaw, abs(psi)), max(minc, inc)
+                for key, val in (("x", abs(x)), ("y", abs(y)), ("yaw", abs(psi)),
+                                 ("inclination", inc)):
+                    if val > worst[key][0]:
+                        worst[key] = (val, (z, phi, th))
                 count += 1
     L = g.cylinder_length
     formulas = {
@@ -357,9 +366,15 @@ def neglected_motions(params: ParameterSet, n_grid: int = 9) -> Neglected:
     }
     printed = {"X_max_mm (3.1)": 6.2286, "Y_max_mm (3.2)": 14.6411,
                "roll_cyl_max_deg (3.3)": 2.555, "pitch_cyl_max_deg (3.4)": 1.1689}
-    return Neglected(1e3 * mx, 1e3 * my, math.degrees(myaw), math.degrees(minc),
-                     _neglect_at(link, 0.0, g.max_roll, 0.0),
-                     _neglect_at(link, 0.0, 0.0, g.max_pitch),
+    where = {k: {"z_d_mm": 1e3 * v[1][0], "phi_d_deg": math.degrees(v[1][1]),
+                 "theta_d_deg": math.degrees(v[1][2])} for k, v in worst.items()}
+    return Neglected(1e3 * worst["x"][0], 1e3 * worst["y"][0],
+                     math.degrees(worst["yaw"][0]), math.degrees(worst["inclination"][0]),
+                     where,
+                     {"positive": _neglect_at(link, 0.0, g.max_roll, 0.0),
+                      "negative": _neglect_at(link, 0.0, -g.max_roll, 0.0)},
+                     {"positive": _neglect_at(link, 0.0, 0.0, g.max_pitch),
+                      "negative": _neglect_at(link, 0.0, 0.0, -g.max_pitch)},
                      {"bottom": _neglect_at(link, -half, 0.0, 0.0),
                       "top": _neglect_at(link, half, 0.0, 0.0)},
                      formulas, printed, count)
