@@ -11,8 +11,12 @@ this is its counterpart, generated from the parameter set (:func:`mjcf`):
   the constant diagonal diag(m, I, I); at each step its qpos and qvel are set to the
   prescribed values and the generalized force diag(m, I, I) a is applied, so its
   acceleration is the prescribed a to a relative error of (suspension reaction) / m.
-  Overwriting qpos/qvel alone (``drive="overwrite"``) gives a zero acceleration inside the
-  step and the locked frame lags: :func:`activecab.studies.compare_models` measures both.
+  Overwriting qpos/qvel alone (``drive="overwrite"``) leaves a zero acceleration inside
+  the step: with the cylinders locked the upper frame still follows (the stiff locks
+  absorb the velocity jumps), but everything hanging on the lower frame (the rods) feels
+  no inertial drive, and the bushing-transmitted roll at 2 Hz comes out 3.3 % low at any
+  step (:func:`~activecab.mechanics.multibody.compare.drive_check` measures both).
+  A mocap body welded to the lower frame would be another soft constraint in the loop.
 - **upper frame** (+ cabin, CG h_cab above O): a free body with the parameter set's mass
   and inertia.
 - **rods**: two lateral rods and one longitudinal rod (steel tubes, mass and inertia from
