@@ -17,7 +17,8 @@ from activecab.errors import InputError
 
 __all__ = ["main", "COMMANDS"]
 
-COMMANDS = ("params", "model", "hydraulics", "design", "valve_closed", "sizing")
+COMMANDS = ("params", "model", "compare_models", "hydraulics", "design", "valve_closed",
+            "sizing")
 
 
 class _Parser(argparse.ArgumentParser):
