@@ -79,6 +79,14 @@ def a_eq(params: ParameterSet | None = None, phi_delta: float = 0.0,
     Reuses :func:`activecab.mechanics.frame.input_matrix` (the heave row of ones, as the
     thesis allocates axial forces; the outer loop divides U_z by c, see
     :mod:`activecab.control.outer`).
+
+    Parameters
+    ----------
+    params : ParameterSet, optional
+        Geometry (the joint coordinates give the lever arms); default ``default("cabin")``.
+    phi_delta, theta_delta : float
+        Angle differences between the upper and the lower frame (rad); the torque rows
+        carry c = cos(phi_delta) cos(theta_delta).
     """
     return input_matrix(_params(params), phi_delta, theta_delta, project_heave=False)
 
@@ -149,6 +157,13 @@ def closed_form_coefficients(params: ParameterSet | None = None, phi_delta: floa
 
     Checked against the pseudo-inverse in ``tests/control/test_allocation.py``.
 
+    Parameters
+    ----------
+    params : ParameterSet, optional
+        Geometry (the lever arms of A_eq); default ``default("cabin")``.
+    phi_delta, theta_delta : float
+        Angle differences between the frames (rad), as for :func:`a_eq`.
+
     Returns
     -------
     ndarray, shape (7,)
@@ -199,6 +214,15 @@ def closed_form(v, phi_delta: float = 0.0, theta_delta: float = 0.0,
     """The closed form 4.10-4.11 in plain Python (numpy), for reading and benchmarking.
 
     Same arithmetic as :func:`closed_form_kernel`.
+
+    Parameters
+    ----------
+    v : array_like, shape (3,)
+        Virtual input [U_z (N), U_phi (N m), U_theta (N m)].
+    phi_delta, theta_delta : float
+        Angle differences between the frames (rad).
+    params : ParameterSet, optional
+        Geometry (the lever arms of A_eq); default ``default("cabin")``.
     """
     c1, c2, c3, c4, c5, c6, c7 = closed_form_coefficients(params, phi_delta, theta_delta)
     u_z, u_phi, u_theta = (float(x) for x in v)
@@ -232,6 +256,18 @@ def pinv(v, phi_delta: float = 0.0, theta_delta: float = 0.0,
     F = W^-1 A^T (A W^-1 A^T)^-1 v. The thesis prints u = W B^T (B W B^T)^-1 v, which is
     the minimiser of u^T W^-1 u: with the objective of 4.4, W enters inverted (the same for
     W = I, the case of 4.2).
+
+    Parameters
+    ----------
+    v : array_like, shape (3,)
+        Virtual input [U_z (N), U_phi (N m), U_theta (N m)].
+    phi_delta, theta_delta : float
+        Angle differences between the frames (rad).
+    params : ParameterSet, optional
+        Geometry (the lever arms of A_eq); default ``default("cabin")``.
+    W : array_like (4,) or (4, 4), optional
+        Symmetric positive definite weighting of the force norm, or its diagonal; default
+        the identity (eq. 4.2).
     """
     A = a_eq(params, phi_delta, theta_delta)
     Winv = np.linalg.inv(_weights(W))
@@ -258,7 +294,24 @@ def _solve_qp(P, q, A=None, b=None, lb=None, ub=None, G=None, h=None,
 def qp(v, phi_delta: float = 0.0, theta_delta: float = 0.0,
        params: ParameterSet | None = None, W=None, f_min=None, f_max=None,
        solver: str = "quadprog") -> np.ndarray:
-    """Reference: min F^T W F s.t. A_eq F = v (and bounds, if given) by a QP solver."""
+    """Reference: min F^T W F s.t. A_eq F = v (and bounds, if given) by a QP solver.
+
+    Parameters
+    ----------
+    v : array_like, shape (3,)
+        Virtual input [U_z (N), U_phi (N m), U_theta (N m)].
+    phi_delta, theta_delta : float
+        Angle differences between the frames (rad).
+    params : ParameterSet, optional
+        Geometry (the lever arms of A_eq); default ``default("cabin")``.
+    W : array_like (4,) or (4, 4), optional
+        Weighting of the force norm (default identity, eq. 4.2).
+    f_min, f_max : float or array_like (4,), optional
+        Lower and upper force bounds (N), a scalar applying to all four cylinders; no bound
+        if omitted.
+    solver : str
+        qpsolvers back end (``"quadprog"``, ``"clarabel"``, ...).
+    """
     A = a_eq(params, phi_delta, theta_delta)
     P = 2.0 * _weights(W)
     lb = None if f_min is None else np.broadcast_to(np.asarray(f_min, float), (4,)).copy()

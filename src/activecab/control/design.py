@@ -97,7 +97,22 @@ class AxisDesign:
 
 def pid_gains(k: float, omega: float, zeta: float, ratio: float,
               integral_ratio: float = 1.0) -> tuple[float, ...]:
-    """(K_p, K_i, K_d, T_f) placing the poles of k/s^2 * PID at the pattern of step 2."""
+    """(K_p, K_i, K_d, T_f) placing the poles of k/s^2 * PID at the pattern of step 2.
+
+    Parameters
+    ----------
+    k : float
+        Gain of the design plant k / s^2: 1/m (1/kg) for heave, I_2 (1/(kg m^2)) for roll
+        and pitch.
+    omega : float
+        Pole radius w (rad/s).
+    zeta : float
+        Damping ratio of the complex pole pair (``pid_damping``).
+    ratio : float
+        N of the derivative-filter pole at -N w (``pid_filter_ratio``).
+    integral_ratio : float
+        a of the real pole at -a w (``pid_integral_ratio``).
+    """
     a = np.polymul(np.polymul([1.0, integral_ratio * omega],
                               [1.0, 2 * zeta * omega, omega**2]), [1.0, ratio * omega])
     a3, a2, a1, a0 = a[1:]
@@ -223,7 +238,17 @@ def design_all(params: ParameterSet) -> dict[str, AxisDesign]:
 
 
 def frequency_grid(ts: float, n: int = 2000, w_min: float = 0.01) -> np.ndarray:
-    """Log-spaced frequencies (rad/s) from ``w_min`` up to just below Nyquist."""
+    """Log-spaced frequencies (rad/s) from ``w_min`` up to just below Nyquist.
+
+    Parameters
+    ----------
+    ts : float
+        Sample time (s); the grid ends at 0.999 pi / ts (rad/s).
+    n : int
+        Number of frequencies.
+    w_min : float
+        Lowest frequency (rad/s).
+    """
     return np.logspace(math.log10(w_min), math.log10(0.999 * math.pi / ts), n)
 
 
@@ -240,6 +265,14 @@ def bandwidth(sys, dbdrop: float = -3.0) -> float:
 
     Works for discrete systems up to Nyquist (python-control 0.10's ``bandwidth`` needs a
     bracketing it does not always find for sampled loops); ``inf`` if it never drops.
+
+    Parameters
+    ----------
+    sys : control.TransferFunction
+        SISO system, discrete (searched up to Nyquist) or continuous (searched from 1e-3
+        to 1e4 rad/s).
+    dbdrop : float
+        Level relative to the DC gain (dB), negative: -3 for the -3 dB bandwidth.
     """
     dc = abs(complex(_response(sys, 0.0)))
     level = dc * 10 ** (dbdrop / 20)
@@ -259,7 +292,15 @@ def bandwidth(sys, dbdrop: float = -3.0) -> float:
 
 
 def sensitivity_response(design: AxisDesign, w=None):
-    """(w, |S|, |T|) of a design on a grid (rad/s)."""
+    """(w, |S|, |T|) of a design on a grid (rad/s).
+
+    Parameters
+    ----------
+    design : AxisDesign
+        The designed loop (:func:`design_axis`).
+    w : array_like, optional
+        Frequencies (rad/s); default :func:`frequency_grid` of the design's sample time.
+    """
     w = frequency_grid(design.plant_d.dt) if w is None else np.asarray(w, float)
     S = _response(design.S, w)
     T = _response(design.T, w)
@@ -370,6 +411,14 @@ def centring_feedback(params: ParameterSet, axis: str, mode: str | None = None):
     ``mode="frame"``: the four stroke PDs summed (4 K heave, K sum(y^2) roll, K sum(x^2)
     pitch); ``"cabin"``: the angular-difference PD (none on heave, whose loop controls the
     relative heave itself).
+
+    Parameters
+    ----------
+    params : ParameterSet
+        Geometry, inertia and the centring targets of ``params.control``.
+    axis : {"heave", "roll", "pitch"}
+    mode : {"frame", "cabin"}, optional
+        Centring strategy; default ``params.base``.
     """
     mode = params.base if mode is None else mode
     if mode == "frame":
@@ -390,6 +439,17 @@ def robustness(params: ParameterSet, design: AxisDesign, kind: str = "open_loop"
     bushings and, with the cabin, gravity's destabilising tipping stiffness, i.e. the loop
     with feedback linearisation switched off), the controller the sPID's feedback part
     plus the centring PD of :func:`centring_feedback`, both by backward Euler.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        Plant parameters; ``params.control.outer_ts`` is the sample time.
+    design : AxisDesign
+        The designed loop (:func:`design_axis`): its axis and its feedback part C_y.
+    kind : {"design", "with_bushings", "open_loop"}
+        Plant of :func:`activecab.mechanics.linear.axis_plant` to test the loop on.
+    mode : {"frame", "cabin"}, optional
+        Centring strategy of :func:`centring_feedback`; default ``params.base``.
 
     Returns
     -------

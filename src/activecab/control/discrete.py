@@ -91,6 +91,13 @@ class Sec(IntEnum):
 
 def backward_euler_poly(num, den, ts: float) -> tuple[np.ndarray, np.ndarray]:
     """Polynomials in z (highest power first, den monic) of N(s)/D(s) at s = (z - 1)/(T_s z).
+
+    Parameters
+    ----------
+    num, den : array_like
+        Coefficients of N(s) and D(s), highest power of s first.
+    ts : float
+        Sample time T_s (s).
     """
     num = np.atleast_1d(np.asarray(num, float))
     den = np.atleast_1d(np.asarray(den, float))
@@ -115,7 +122,15 @@ def backward_euler_poly(num, den, ts: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def backward_euler(num, den, ts: float) -> control.TransferFunction:
-    """Discretise N(s)/D(s) by s = (z - 1) / (T_s z); polynomials highest power first."""
+    """Discretise N(s)/D(s) by s = (z - 1) / (T_s z); polynomials highest power first.
+
+    Parameters
+    ----------
+    num, den : array_like
+        Coefficients of N(s) and D(s), highest power of s first.
+    ts : float
+        Sample time T_s (s), also the ``dt`` of the result.
+    """
     zn, zd = backward_euler_poly(num, den, ts)
     return control.tf(zn, zd, ts)
 
@@ -125,7 +140,25 @@ def backward_euler(num, den, ts: float) -> control.TransferFunction:
 # ---------------------------------------------------------------------------------------
 def pid_coefficients(kp: float, ki: float, kd: float, tf: float, ts: float,
                      b: float = 1.0, c: float = 1.0) -> np.ndarray:
-    """Coefficient array (:class:`Pid`) of a backward-Euler PID with filtered derivative."""
+    """Coefficient array (:class:`Pid`) of a backward-Euler PID with filtered derivative.
+
+    Parameters
+    ----------
+    kp : float
+        Proportional gain K_p (controller output per unit of error, e.g. N/m).
+    ki : float
+        Integral gain K_i (output per unit of error and second).
+    kd : float
+        Derivative gain K_d (output seconds per unit of error).
+    tf : float
+        Time constant T_f of the derivative filter (s), >= 0 (0: plain backward difference).
+    ts : float
+        Sample time T_s (s), > 0.
+    b : float
+        Set-point weight of the P part (1: the textbook PID).
+    c : float
+        Set-point weight of the D part (0: derivative on the measurement, no kick).
+    """
     if not ts > 0:
         raise InputError("ts", ts, "a sample time > 0 s")
     if not tf >= 0:
@@ -138,7 +171,20 @@ def pid_coefficients(kp: float, ki: float, kd: float, tf: float, ts: float,
 
 @njit(cache=True)
 def pid_reset(c, s, r, y):
-    """Reset a PID state to rest at reference ``r`` and measurement ``y`` (no kick)."""
+    """Reset a PID state to rest at reference ``r`` and measurement ``y`` (no kick).
+
+    Parameters
+    ----------
+    c : ndarray, shape (7,)
+        PID coefficients (:class:`Pid`, from :func:`pid_coefficients`).
+    s : ndarray, shape (3,)
+        PID state (:class:`PidState`), overwritten: the integral and derivative parts
+        zeroed, the previous derivative error set to c[Pid.C] r - y.
+    r : float
+        Reference.
+    y : float
+        Measurement.
+    """
     s[PidState.I] = 0.0
     s[PidState.D] = 0.0
     s[PidState.ED] = c[Pid.C] * r - y
@@ -149,6 +195,17 @@ def pid_step(c, s, r, y):
     """One backward-Euler PID update; returns the control output.
 
     I_k = I_{k-1} + K_i T_s e_k;  D_k = (T_f D_{k-1} + K_d (ed_k - ed_{k-1})) / (T_f + T_s).
+
+    Parameters
+    ----------
+    c : ndarray, shape (7,)
+        PID coefficients (:class:`Pid`, from :func:`pid_coefficients`).
+    s : ndarray, shape (3,)
+        PID state (:class:`PidState`), updated in place.
+    r : float
+        Reference at this sample.
+    y : float
+        Measurement at this sample.
     """
     ts = c[Pid.TS]
     e = r - y
@@ -172,17 +229,44 @@ def _pid_poly(c: np.ndarray, part: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def pid_continuous(c: np.ndarray, part: str = "feedback") -> control.TransferFunction:
-    """The continuous PID: ``part="feedback"`` (from -y) or ``"reference"`` (from r)."""
+    """The continuous PID: ``part="feedback"`` (from -y) or ``"reference"`` (from r).
+
+    Parameters
+    ----------
+    c : ndarray, shape (7,)
+        PID coefficients (:class:`Pid`, from :func:`pid_coefficients`).
+    part : {"feedback", "reference"}
+        ``"feedback"``: the controller from -y (P and D weights 1); ``"reference"``: from
+        r (set-point weights b and c).
+    """
     return control.tf(*_pid_poly(c, part))
 
 
 def pid_poly(c: np.ndarray, part: str = "feedback") -> tuple[np.ndarray, np.ndarray]:
-    """Numerator and (monic) denominator in z of :func:`pid_tf`."""
+    """Numerator and (monic) denominator in z of :func:`pid_tf`.
+
+    Parameters
+    ----------
+    c : ndarray, shape (7,)
+        PID coefficients (:class:`Pid`, from :func:`pid_coefficients`).
+    part : {"feedback", "reference"}
+        ``"feedback"``: the controller from -y (P and D weights 1); ``"reference"``: from
+        r (set-point weights b and c).
+    """
     return backward_euler_poly(*_pid_poly(c, part), float(c[Pid.TS]))
 
 
 def pid_tf(c: np.ndarray, part: str = "feedback") -> control.TransferFunction:
-    """The discrete PID (``dt = T_s``) as :func:`pid_step` realises it (backward Euler)."""
+    """The discrete PID (``dt = T_s``) as :func:`pid_step` realises it (backward Euler).
+
+    Parameters
+    ----------
+    c : ndarray, shape (7,)
+        PID coefficients (:class:`Pid`, from :func:`pid_coefficients`).
+    part : {"feedback", "reference"}
+        ``"feedback"``: the controller from -y (P and D weights 1); ``"reference"``: from
+        r (set-point weights b and c).
+    """
     return control.tf(*pid_poly(c, part), float(c[Pid.TS]))
 
 
@@ -190,7 +274,19 @@ def pid_tf(c: np.ndarray, part: str = "feedback") -> control.TransferFunction:
 # first-order sections and filters built from them
 # ---------------------------------------------------------------------------------------
 def section(tau: float, b1: float, b0: float, ts: float) -> np.ndarray:
-    """One section (b1 s + b0) / (tau s + 1) as a coefficient row (:class:`Sec`)."""
+    """One section (b1 s + b0) / (tau s + 1) as a coefficient row (:class:`Sec`).
+
+    Parameters
+    ----------
+    tau : float
+        Time constant of the denominator (s), >= 0.
+    b1 : float
+        Numerator coefficient of s; the high-frequency gain is b1 / tau.
+    b0 : float
+        Numerator constant: the DC gain.
+    ts : float
+        Sample time T_s (s), > 0.
+    """
     if not tau >= 0 or not ts > 0:
         raise InputError("tau, ts", (tau, ts), "tau >= 0 s and ts > 0 s")
     return np.array([tau, b1, b0, ts], float)
@@ -203,19 +299,47 @@ def _tau(f_hz: float, name: str) -> float:
 
 
 def lowpass(f_c: float, ts: float) -> np.ndarray:
-    """First-order low-pass 1 / (tau s + 1), corner ``f_c`` (Hz): a one-section chain."""
+    """First-order low-pass 1 / (tau s + 1), corner ``f_c`` (Hz): a one-section chain.
+
+    Parameters
+    ----------
+    f_c : float
+        Corner frequency (Hz), > 0: tau = 1 / (2 pi f_c).
+    ts : float
+        Sample time T_s (s).
+    """
     return section(_tau(f_c, "f_c"), 0.0, 1.0, ts)
 
 
 def highpass(f_c: float, ts: float) -> np.ndarray:
-    """First-order high-pass tau s / (tau s + 1), corner ``f_c`` (Hz)."""
+    """First-order high-pass tau s / (tau s + 1), corner ``f_c`` (Hz).
+
+    Parameters
+    ----------
+    f_c : float
+        Corner frequency (Hz), > 0: tau = 1 / (2 pi f_c).
+    ts : float
+        Sample time T_s (s).
+    """
     t = _tau(f_c, "f_c")
     return section(t, t, 0.0, ts)
 
 
 def bandpass(f_hp: float, f_lp: float, ts: float, order_hp: int = 1) -> np.ndarray:
     """Band-pass: ``order_hp`` first-order high-passes at ``f_hp`` then a low-pass at
-    ``f_lp`` (Hz)."""
+    ``f_lp`` (Hz).
+
+    Parameters
+    ----------
+    f_hp : float
+        Corner of the high-passes (Hz), > 0.
+    f_lp : float
+        Corner of the low-pass (Hz), above ``f_hp``.
+    ts : float
+        Sample time T_s (s).
+    order_hp : int
+        Number of first-order high-pass sections.
+    """
     if not f_lp > f_hp:
         raise InputError("f_lp", f_lp, f"a low-pass corner above f_hp = {f_hp:g} Hz")
     return np.concatenate([highpass(f_hp, ts)] * int(order_hp) + [lowpass(f_lp, ts)])
@@ -228,6 +352,16 @@ def heave_reference_filter(f_hp: float, f_lp: float, ts: float) -> np.ndarray:
     displacement a / s^2: B(s) / s^2 = tau_h^2 / ((tau_h s + 1)^2 (tau_l s + 1)), i.e. two
     leaky integrators (the first one's output is the band-passed velocity estimate of 4.3)
     and a low-pass; no pure integrator, so an accelerometer offset cannot drift.
+
+    Parameters
+    ----------
+    f_hp : float
+        High-pass corner of B(s) (Hz), > 0: tau_h = 1 / (2 pi f_hp), the time constant of
+        the two leaky integrators (``params.control.heave_hp_hz`` in the outer loop).
+    f_lp : float
+        Low-pass corner (Hz), above ``f_hp`` (``params.control.heave_lp_hz``).
+    ts : float
+        Sample time T_s (s).
     """
     th = _tau(f_hp, "f_hp")
     if not f_lp > f_hp:
@@ -245,7 +379,18 @@ def new_state(coef: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def chain_reset(coef, state, u):
-    """Set a chain to its steady state for a constant input ``u``."""
+    """Set a chain to its steady state for a constant input ``u``.
+
+    Parameters
+    ----------
+    coef : ndarray, shape (4 n,)
+        The n first-order sections (:class:`Sec`) one after the other, e.g. from
+        :func:`section`, :func:`lowpass` or :func:`bandpass`.
+    state : ndarray, shape (2 n,)
+        Per section its previous output and its previous input; overwritten.
+    u : float
+        The constant input.
+    """
     n = coef.size // 4
     for i in range(n):
         j = 4 * i
@@ -256,7 +401,18 @@ def chain_reset(coef, state, u):
 
 @njit(cache=True)
 def chain_step(coef, state, u):
-    """Advance a chain of first-order sections by one sample; returns its output."""
+    """Advance a chain of first-order sections by one sample; returns its output.
+
+    Parameters
+    ----------
+    coef : ndarray, shape (4 n,)
+        The n first-order sections (:class:`Sec`) one after the other, e.g. from
+        :func:`section`, :func:`lowpass` or :func:`bandpass`.
+    state : ndarray, shape (2 n,)
+        Per section its previous output and its previous input; updated in place.
+    u : float
+        Input at this sample.
+    """
     n = coef.size // 4
     for i in range(n):
         j = 4 * i

@@ -177,6 +177,9 @@ def controller_step(ctl, cs, x, w, a_l, z, p, F):
         Coefficients (:func:`controller_array`) and state (:class:`CState`).
     x : ndarray, shape (8,)
         Plant state; ``w`` the disturbance (only the relative heave z_e - z_l is read).
+    w : ndarray, shape (6,)
+        Lower-frame disturbance (:class:`activecab.mechanics.frame.Dist`) at this sample;
+        only its heave z_l is read.
     a_l : float
         Lower-frame heave acceleration (m/s^2).
     z : ndarray, shape (4,)
@@ -244,11 +247,14 @@ def run_closed_loop(x0, w, a_l, p, ctl, substeps, h, xs, Fs, zs):
     p, ctl : ndarray
         Mechanical parameters and controller coefficients.
     substeps : int
+        RK4 plant steps per outer sample.
     h : float
         Plant step (s); T_s = substeps h.
-    xs : ndarray, shape (N, 8); Fs, zs : ndarray, shape (N, 4)
-        Receive the state, the forces and the strokes at the outer samples (forces as
-        applied over the following interval).
+    xs : ndarray, shape (N, 8)
+        Receives the state at the outer samples.
+    Fs, zs : ndarray, shape (N, 4)
+        Receive the forces (N) and the strokes (m, from mid-stroke) at the outer samples
+        (forces as applied over the following interval).
     """
     n = xs.shape[0]
     x = x0.copy()

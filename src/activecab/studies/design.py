@@ -95,7 +95,22 @@ class DesignStudy:
 
 
 def sine_amplitude(t: np.ndarray, y: np.ndarray, f: float) -> tuple[float, float]:
-    """Least-squares amplitude and phase (deg) of the f-Hz component of y (with offset)."""
+    """Least-squares amplitude and phase (deg) of the f-Hz component of y (with offset).
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Sample times (s).
+    y : ndarray, shape (n,)
+        Samples of the signal (any unit).
+    f : float
+        Frequency of the fitted sine (Hz).
+
+    Returns
+    -------
+    amplitude, phase : float
+        A (unit of ``y``) and phi (deg) of the fit y = A sin(2 pi f t + phi) + offset.
+    """
     wt = 2 * np.pi * f * t
     M = np.column_stack([np.sin(wt), np.cos(wt), np.ones_like(t)])
     a, b, _ = np.linalg.lstsq(M, y, rcond=None)[0]
