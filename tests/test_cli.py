@@ -100,3 +100,9 @@ def test_argparse_errors_exit_2():
     proc = subprocess.run([sys.executable, "-m", "activecab.cli", "model", "--config", "bus"],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
+
+
+def test_outputs_are_ordinary_readable_files(tmp_path):
+    from activecab.report.files import write_text
+    path = write_text(tmp_path / "x.txt", "hello")
+    assert path.stat().st_mode & 0o777 == 0o644
