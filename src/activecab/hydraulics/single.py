@@ -37,6 +37,7 @@ from activecab.hydraulics.cylinder import (clamp_pressure, clamp_stroke, end_sto
                                            piston_force, pressure_rates)
 from activecab.hydraulics.orifice import leakage
 from activecab.hydraulics.valve import clamp_spool, valve_flows, valve_rhs
+from activecab.linalg import lu_factor, lu_solve
 from activecab.params.flat import Cyl, Hyd
 from activecab.params.schema import ParameterSet
 
@@ -166,46 +167,6 @@ def new_work() -> np.ndarray:
     return np.zeros((18, One.SIZE))
 
 
-@njit(cache=True)
-def _lu_solve(w, piv, b, n):
-    """Solve w z = b in place (b <- z) with an LU factorisation from :func:`_lu`."""
-    for i in range(n):
-        k = int(piv[i])
-        t = b[i]
-        b[i] = b[k]
-        b[k] = t
-    for i in range(n):
-        for j in range(i + 1, n):
-            b[j] -= w[j, i] * b[i]
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, n):
-            s -= w[i, j] * b[j]
-        b[i] = s / w[i, i]
-
-
-@njit(cache=True)
-def _lu(w, piv, n):
-    """LU factorisation with partial pivoting, in place."""
-    for i in range(n):
-        k = i
-        big = abs(w[i, i])
-        for r in range(i + 1, n):
-            if abs(w[r, i]) > big:
-                big = abs(w[r, i])
-                k = r
-        piv[i] = k
-        if k != i:
-            for j in range(n):
-                t = w[i, j]
-                w[i, j] = w[k, j]
-                w[k, j] = t
-        for r in range(i + 1, n):
-            w[r, i] /= w[i, i]
-            for j in range(i + 1, n):
-                w[r, j] -= w[r, i] * w[i, j]
-
-
 _GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
 
 
@@ -280,7 +241,7 @@ def _factor(y, u, dt, c, h, load, work):
         for j in range(n):
             w[i, j] = -gdt * jac[i, j]
         w[i, i] += 1.0
-    _lu(w, piv, n)
+    lu_factor(w, piv, n)
 
 
 @njit(cache=True)
@@ -290,13 +251,13 @@ def _ros2_stages(y, u, dt, c, h, load, work):
     w = work[11:17]
     for i in range(n):
         k1[i] = f0[i]
-    _lu_solve(w, piv, k1, n)
+    lu_solve(w, piv, k1, n)
     for i in range(n):
         yt[i] = y[i] + dt * k1[i]
     single_rhs(yt, u, c, h, load, ft)
     for i in range(n):
         k2[i] = ft[i] - 2.0 * k1[i]
-    _lu_solve(w, piv, k2, n)
+    lu_solve(w, piv, k2, n)
     for i in range(n):
         y[i] += dt * (1.5 * k1[i] + 0.5 * k2[i])
     y[One.X], y[One.V] = clamp_stroke(y[One.X], y[One.V], c)

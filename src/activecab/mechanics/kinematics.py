@@ -25,6 +25,7 @@ from numba import njit
 __all__ = [
     "pose_to_strokes",
     "stroke_rates",
+    "pose_from_strokes",
     "strokes_to_pose",
     "rigid_body_residual",
     "euler_rates",
@@ -76,8 +77,9 @@ def stroke_rates(phi_d, theta_d, z_d_dot, phi_d_dot, theta_d_dot, x, y, out):
     return out
 
 
-def strokes_to_pose(z, x, y):
-    """Relative heave, roll and pitch from the four cylinder displacements (3.12-3.14).
+@njit(cache=True)
+def pose_from_strokes(z, x, y):
+    """Relative heave, roll and pitch from four cylinder displacements (3.12-3.14).
 
     The exact inverse of :func:`pose_to_strokes` for a rigid upper frame, using all four
     cylinders (a least-squares fit where 3.10-3.11 do not hold exactly):
@@ -92,6 +94,32 @@ def strokes_to_pose(z, x, y):
 
     Parameters
     ----------
+    z : ndarray, shape (4,)
+        Cylinder displacements from mid-stroke (m).
+    x, y : ndarray, shape (4,)
+        Body coordinates of the upper joints (m).
+
+    Returns
+    -------
+    z_d, phi_d, theta_d : float
+    """
+    l_length = x[2] - x[0]
+    l_width = y[1] - y[0]
+    s_pitch = ((z[0] + z[1]) - (z[2] + z[3])) / (2.0 * l_length)
+    theta_d = math.asin(min(max(s_pitch, -1.0), 1.0))
+    s_roll = ((z[1] - z[0]) + (z[3] - z[2])) / (2.0 * l_width) / math.cos(theta_d)
+    phi_d = math.asin(min(max(s_roll, -1.0), 1.0))
+    z_d = (0.25 * (z[0] + z[1] + z[2] + z[3])
+           - 0.25 * (y[0] + y[1] + y[2] + y[3]) * math.sin(phi_d) * math.cos(theta_d)
+           + 0.25 * (x[0] + x[1] + x[2] + x[3]) * math.sin(theta_d))
+    return z_d, phi_d, theta_d
+
+
+def strokes_to_pose(z, x, y):
+    """:func:`pose_from_strokes` for one set (4,) or many (N, 4) of displacements.
+
+    Parameters
+    ----------
     z : array_like, shape (4,) or (N, 4)
         Cylinder displacements from mid-stroke (m).
     x, y : ndarray, shape (4,)
@@ -102,15 +130,11 @@ def strokes_to_pose(z, x, y):
     z_d, phi_d, theta_d : float or ndarray
     """
     z = np.asarray(z, dtype=float)
-    l_length = x[2] - x[0]
-    l_width = y[1] - y[0]
-    s_pitch = ((z[..., 0] + z[..., 1]) - (z[..., 2] + z[..., 3])) / (2.0 * l_length)
-    theta_d = np.arcsin(np.clip(s_pitch, -1.0, 1.0))
-    s_roll = ((z[..., 1] - z[..., 0]) + (z[..., 3] - z[..., 2])) / (2.0 * l_width)
-    phi_d = np.arcsin(np.clip(s_roll / np.cos(theta_d), -1.0, 1.0))
-    z_d = (z.mean(axis=-1) - y.mean() * np.sin(phi_d) * np.cos(theta_d)
-           + x.mean() * np.sin(theta_d))
-    return z_d, phi_d, theta_d
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    if z.ndim == 1:
+        return pose_from_strokes(z, x, y)
+    out = np.array([pose_from_strokes(np.ascontiguousarray(row), x, y) for row in z])
+    return out[:, 0], out[:, 1], out[:, 2]
 
 
 def rigid_body_residual(z):
