@@ -28,7 +28,22 @@ def _save(fig, path: Path) -> Path:
 
 def comparison_figures(result, out_dir: str | Path) -> list[Path]:
     """Write ``comparison_<axis>.png`` (figs. 3.8-3.10) and ``valve_closed.png``
-    (figs. 3.6-3.7) for a :class:`~activecab.studies.compare_models.ModelComparison`."""
+    (figs. 3.6-3.7) for a :class:`~activecab.studies.compare_models.ModelComparison`.
+
+    Parameters
+    ----------
+    result : ModelComparison
+        Its ``cases`` give one figure per axis that has any (the last max(4 s, 2 periods)
+        of each case); its ``valve`` runs with the ``"feedforward"`` drive give the
+        valve-closed figure. A figure with nothing to show is not written.
+    out_dir : str or Path
+        Folder for the PNG files, created if missing.
+
+    Returns
+    -------
+    list of Path
+        The files written, in the order roll, pitch, heave, valve closed.
+    """
     out = Path(out_dir)
     paths = []
     prov = (f"parameter set {result.params.name!r} (base {result.params.base}); "

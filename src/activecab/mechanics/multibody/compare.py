@@ -67,7 +67,17 @@ class SineFit:
 
 
 def sine_fit(t: np.ndarray, y: np.ndarray, freq_hz: float) -> SineFit:
-    """Least-squares fit of a sine at ``freq_hz`` plus offset and linear drift."""
+    """Least-squares fit of a sine at ``freq_hz`` plus offset and linear drift.
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Sample times (s); the drift term is taken about their mean.
+    y : ndarray, shape (n,)
+        Samples to fit, in any unit (the fitted amplitude, offset and residual carry it).
+    freq_hz : float
+        Frequency of the fitted sine (Hz); it is given, not estimated.
+    """
     w = 2 * math.pi * freq_hz
     A = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t), t - t.mean()])
     coef, *_ = np.linalg.lstsq(A, y, rcond=None)
@@ -82,6 +92,21 @@ def sine_forces(params: ParameterSet, axis: str, amplitude: float, freq_hz: floa
 
     The sine is faded in over ``ramp`` s by a half cosine so that the free transients
     stay small. Gravity is not included (both models are gravity compensated).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    axis : {"heave", "roll", "pitch"}
+        Virtual input the sine drives: heave force, roll or pitch torque; any other value
+        raises :class:`ValueError`.
+    amplitude : float
+        Amplitude of the virtual input after the fade-in, N (heave) or N m (roll, pitch).
+    freq_hz : float
+        Frequency of the sine (Hz).
+    t : ndarray, shape (n,)
+        Sample times (s), from 0 at the start of the fade-in.
+    ramp : float
+        Duration of the half-cosine fade-in (s), > 0.
     """
     if axis not in _AXIS_ROW:
         raise ValueError(f"axis must be one of {tuple(_AXIS_ROW)}")
@@ -119,6 +144,20 @@ def simulate_simplified(params: ParameterSet, F: np.ndarray, h: float, every: in
                         ) -> np.ndarray:
     """States (every ``every``-th step) of the 3-DOF model, gravity compensated by the
     static forces of :func:`~activecab.mechanics.frame.static_forces`, lower frame at rest.
+
+    Integrated by RK4 from the rest state (all zeros), one step per row of ``F``.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    F : ndarray, shape (n, 4)
+        Cylinder forces (N) on top of the static forces, row k held over step k (zero-order
+        hold), e.g. from :func:`sine_forces`.
+    h : float
+        Integration step and hold interval (s).
+    every : int
+        Keep the state of every ``every``-th step, from step 0: ``ceil(n / every)`` rows
+        of :class:`~activecab.mechanics.frame.State`, each taken before its step.
     """
     n_out = (F.shape[0] + every - 1) // every
     out = np.empty((n_out, State.SIZE))
@@ -143,7 +182,22 @@ class DetailedRun:
 
 def simulate_detailed(model: DetailedModel, F: np.ndarray, h: float, every: int
                       ) -> DetailedRun:
-    """Step a :class:`DetailedModel` with forces F[k] held over each interval ``h``."""
+    """Step a :class:`DetailedModel` with forces F[k] held over each interval ``h``.
+
+    Parameters
+    ----------
+    model : DetailedModel
+        The model to step, from its present state; it is advanced in place by
+        ``len(F) * h``. Gravity compensation and the lower frame are as set on it.
+    F : ndarray, shape (n, 4)
+        Cylinder forces (N), row k held over interval k
+        (:meth:`DetailedModel.set_cylinder_forces`).
+    h : float
+        Hold interval (s), a whole number of MuJoCo steps (:meth:`DetailedModel.step`).
+    every : int
+        Sample every ``every``-th interval, from interval 0, before its step:
+        ``ceil(n / every)`` samples.
+    """
     k_out = (F.shape[0] + every - 1) // every
     st = np.empty((k_out, State.SIZE))
     ex = np.empty((k_out, 4))
@@ -262,6 +316,30 @@ def valve_closed(params: ParameterSet, axis: str, amplitude: float, freq_hz: flo
     The cylinders are locked at mid-stroke at t = 0 and the frame left ``settle`` s to
     take its weight; then the lower frame moves as a sin(w t) with its exact velocity
     and acceleration (a jump in velocity at the start, which the locks carry).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    axis : {"heave", "roll", "pitch"}
+        Axis of the lower frame's sine, and of the follow error.
+    amplitude : float
+        Amplitude ``a`` of the lower frame's sine, m (heave) or rad (roll, pitch), non-zero
+        (the follow error is also given relative to it).
+    freq_hz : float
+        Frequency of the sine (Hz); w = 2 pi ``freq_hz``.
+    duration : float
+        Time the lower frame moves (s), after the settling.
+    drive : {"feedforward", "overwrite"}
+        How the lower frame's motion enters the model (:class:`DetailedModel`).
+    h : float
+        Interval at which the lower frame's motion is set (s), a multiple of the MuJoCo
+        step.
+    numerics : Numerics
+    sample_dt : float
+        Output sample interval (s), a multiple of ``h``.
+    settle : float
+        Time (s) the locked frame is left at rest under gravity before the lower frame
+        moves; the upper frame's position after it is the reference ``base``.
     """
     model = DetailedModel(params, numerics, gravity_compensated=False, drive=drive)
     model.lock_cylinders(True)
@@ -414,7 +492,26 @@ def drive_check(params: ParameterSet, freq_hz: float = 2.0,
                 numerics: Numerics = Numerics()) -> DriveCheck:
     """Measure how the lower frame's driving method changes the response (see
     :class:`DriveCheck`). The lower-frame sine is faded in over ``ramp`` s (position,
-    velocity and acceleration consistent); the fit uses the last >= 4 s."""
+    velocity and acceleration consistent); the fit uses the last >= 4 s.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    freq_hz : float
+        Frequency of the lower frame's roll sine (Hz).
+    amplitude : float
+        Amplitude of the lower frame's roll (rad); default 5 deg.
+    duration : float
+        Simulated time (s), including the fade-in.
+    ramp : float
+        Duration of the half-cosine fade-in (s), > 0.
+    h : float
+        Interval at which the lower frame's motion is set and the roll sampled (s), a
+        multiple of ``numerics.timestep``.
+    numerics : Numerics
+        Settings of the detailed model; it is also run with half of
+        ``numerics.timestep``.
+    """
     w = 2 * math.pi * freq_hz
     n = int(round(duration / h))
     t = np.arange(n) * h

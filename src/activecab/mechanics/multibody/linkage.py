@@ -99,7 +99,18 @@ def linkage_geometry(params: ParameterSet) -> Linkage:
 
 
 def rotation_zyx(phi: float, theta: float, psi: float = 0.0) -> np.ndarray:
-    """R = Rz(psi) Ry(theta) Rx(phi)."""
+    """R = Rz(psi) Ry(theta) Rx(phi).
+
+    Parameters
+    ----------
+    phi, theta, psi : float
+        z-y-x Euler angles (rad): roll about x, pitch about y, yaw about z (default 0).
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        Maps body-frame vectors to the reference frame.
+    """
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     cp, sp = math.cos(psi), math.sin(psi)
@@ -131,6 +142,20 @@ def solve_pose(link: Linkage, z_d: float, phi_d: float, theta_d: float
     Solves |R(phi_d, theta_d, psi) u_j + (x, y, z_d) - l_j| = rod length_j for the three
     rods j, from the mid-stroke guess (0, 0, 0), where u_j and l_j are the rod's upper
     and lower bushings. x, y are the displacement of O relative to the lower frame.
+
+    Parameters
+    ----------
+    link : Linkage
+        From :func:`linkage_geometry`.
+    z_d : float
+        Relative heave of O over its mid-stroke position (m).
+    phi_d, theta_d : float
+        Relative roll and pitch of the upper frame (rad).
+
+    Raises
+    ------
+    InputError
+        When the rods cannot reach the pose (residual above 1e-10 m).
     """
     sol, info, ier, msg = fsolve(_rod_residual, np.zeros(3), args=(link, z_d, phi_d,
                                  theta_d), xtol=1e-12, full_output=True)
@@ -145,6 +170,20 @@ def cylinder_inclinations(link: Linkage, z_d: float, phi_d: float, theta_d: floa
 
     Returns shape (4, 3): the total angle, and its components in the lower frame's y-z
     plane ("roll" of the cylinder, 3.3) and x-z plane ("pitch", 3.4).
+
+    Parameters
+    ----------
+    link : Linkage
+        From :func:`linkage_geometry`.
+    z_d : float
+        Relative heave of O over its mid-stroke position (m).
+    phi_d, theta_d : float
+        Relative roll and pitch of the upper frame (rad).
+    x, y : float
+        Longitudinal and lateral displacement of O relative to the lower frame (m);
+        default 0, usually those :func:`solve_pose` gives for the pose.
+    psi : float
+        Relative yaw (rad); default 0.
     """
     R = rotation_zyx(phi_d, theta_d, psi)
     top = link.upper_joints @ R.T + np.array([x, y, z_d])

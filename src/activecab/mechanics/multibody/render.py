@@ -52,7 +52,17 @@ def _require_gl() -> None:
 
 def render_frame(model: DetailedModel, renderer: mujoco.Renderer,
                  camera: str = "iso") -> np.ndarray:
-    """One RGB image (H, W, 3) of the model's present state."""
+    """One RGB image (H, W, 3) of the model's present state.
+
+    Parameters
+    ----------
+    model : DetailedModel
+        Rendered as it stands (its derived quantities are recomputed first).
+    renderer : mujoco.Renderer
+        Made for ``model.model``; its height and width give H and W.
+    camera : str
+        Name of a camera of the model: ``"iso"`` (close) or ``"wide"`` (room for a cabin).
+    """
     mujoco.mj_forward(model.model, model.data)
     renderer.update_scene(model.data, camera=camera)
     return renderer.render().copy()
@@ -70,7 +80,25 @@ def write_png(params: ParameterSet, path: str | Path, width: int = 960, height: 
               pose: tuple[float, float, float] = (0.0, math.radians(6.0), math.radians(3.0))
               ) -> Path:
     """A still of the suspension, upper frame statically rolled and pitched (rad) and
-    heaved (m) by ``pose`` = (z_d, phi_d, theta_d) relative to the level lower frame."""
+    heaved (m) by ``pose`` = (z_d, phi_d, theta_d) relative to the level lower frame.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        With a cabin the ``"wide"`` camera is used, else ``"iso"``.
+    path : str or Path
+        PNG file to write (atomically); returned as a Path.
+    width, height : int
+        Image size (pixels).
+    pose : tuple of float
+        (z_d, phi_d, theta_d): relative heave (m), roll and pitch (rad); default no heave,
+        6 deg of roll and 3 deg of pitch.
+
+    Raises
+    ------
+    RuntimeError
+        When off-screen rendering is unavailable (:func:`gl_status`).
+    """
     _require_gl()
     model = DetailedModel(params)
     model.place_upper(*pose)
@@ -84,7 +112,28 @@ def write_animation(params: ParameterSet, path: str | Path, duration: float = 2.
                     numerics: Numerics = Numerics()) -> Path:
     """A GIF of a simulated run: the lower frame in :data:`ANIMATION_MOTION`, the
     cylinders holding the static forces (a passive, force-controlled suspension), gravity
-    acting."""
+    acting.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    path : str or Path
+        GIF file to write (atomically); returned as a Path.
+    duration : float
+        Simulated time (s), stepped at 1 ms.
+    fps : int
+        Frames per second, of simulated time and of playback: a frame is taken every
+        round(1000 / ``fps``) steps of 1 ms, so at most 1000.
+    width, height : int
+        Frame size (pixels), from the ``"iso"`` camera.
+    numerics : Numerics
+        Settings of the detailed model; its time step must divide 1 ms.
+
+    Raises
+    ------
+    RuntimeError
+        When off-screen rendering is unavailable (:func:`gl_status`).
+    """
     _require_gl()
     from PIL import Image
 
