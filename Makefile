@@ -17,7 +17,8 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/activecab valve-closed --config cabin --out $(OUT)
+	$(BIN)/activecab simulate --out $(OUT)
+	@echo "report: $(OUT)/report.html"
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 -q

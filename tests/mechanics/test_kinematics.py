@@ -96,3 +96,20 @@ def test_euler_rates_of_eq_3_9():
     assert z_dot == pytest.approx(math.cos(phi) * math.cos(theta))
     assert phi_dot == pytest.approx(0.5 + math.sin(phi) * math.tan(theta) * 0.3)
     assert theta_dot == pytest.approx(math.cos(phi) * 0.3)
+
+
+@given(phi=st.floats(-0.3, 0.3), theta=st.floats(-0.3, 0.3),
+       rates=st.lists(st.floats(-1, 1), min_size=6, max_size=6))
+def test_euler_accelerations_are_the_derivative_of_eq_3_9(phi, theta, rates):
+    from activecab.mechanics.kinematics import euler_accelerations
+    v, r, p, vd, rd, pd = rates
+    h = 1e-6
+
+    def rates_at(s):
+        ph, th = phi + s * euler_rates(phi, theta, v, r, p)[1], theta + s * euler_rates(
+            phi, theta, v, r, p)[2]
+        return np.array(euler_rates(ph, th, v + s * vd, r + s * rd, p + s * pd))
+
+    numeric = (rates_at(h) - rates_at(-h)) / (2 * h)
+    assert np.allclose(euler_accelerations(phi, theta, v, r, p, vd, rd, pd), numeric,
+                       atol=1e-6)

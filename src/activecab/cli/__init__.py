@@ -17,8 +17,8 @@ from activecab.errors import InputError
 
 __all__ = ["main", "COMMANDS"]
 
-COMMANDS = ("params", "model", "compare_models", "hydraulics", "design", "valve_closed",
-            "sizing")
+COMMANDS = ("simulate", "params", "model", "hydraulics", "design", "valve_closed",
+            "compare_models", "sizing")
 
 
 class _Parser(argparse.ArgumentParser):

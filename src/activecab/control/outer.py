@@ -56,7 +56,8 @@ from activecab.params.flat import Mech, mechanics_array
 from activecab.params.schema import ParameterSet
 from activecab.simulation.integrators import rk4_frame_step
 
-__all__ = ["Ctl", "CState", "controller_array", "controller_state", "controller_step",
+__all__ = ["Ctl", "CState", "controller_array", "controller_state", "controller_reset",
+           "controller_step",
            "run_closed_loop", "ClosedLoopRun", "simulate"]
 
 
@@ -139,8 +140,22 @@ def controller_state() -> np.ndarray:
 
 
 @njit(cache=True)
-def _reset(ctl, cs, x, w, p, z):
-    """Put the controller at rest on state x and disturbance w (z: strokes)."""
+def controller_reset(ctl, cs, x, w, p, z):
+    """Put the controller at rest on the plant state ``x`` (filters and PIDs settled).
+
+    Parameters
+    ----------
+    ctl, cs : ndarray
+        Coefficients (:func:`controller_array`) and state, reset in place.
+    x : ndarray, shape (8,)
+        Plant state (:class:`~activecab.mechanics.frame.State`).
+    w : ndarray, shape (6,)
+        Disturbance (only the lower frame's heave is read).
+    p : ndarray
+        Mechanical parameters.
+    z : ndarray, shape (4,)
+        Cylinder displacements from mid-stroke (m).
+    """
     phi_l = x[State.PHI] - x[State.PHI_D]
     theta_l = x[State.THETA] - x[State.THETA_D]
     pid_reset(ctl[Ctl.PID_HEAVE:Ctl.PID_HEAVE + Pid.SIZE],
@@ -263,7 +278,7 @@ def run_closed_loop(x0, w, a_l, p, ctl, substeps, h, xs, Fs, zs):
     z = np.zeros(4)
     work = np.zeros((5, x.size))
     cylinder_displacements(x, w[0], p, z)
-    _reset(ctl, cs, x, w[0], p, z)
+    controller_reset(ctl, cs, x, w[0], p, z)
     for k in range(n):
         j = 2 * substeps * k
         cylinder_displacements(x, w[j], p, z)

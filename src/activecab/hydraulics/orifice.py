@@ -82,11 +82,16 @@ def orifice_flows(xv, pa, pb, h):
     xp = xv if xv > 0.0 else 0.0
     xn = -xv if xv < 0.0 else 0.0
     p_tr = h[Hyd.P_TR]
-    q_pa = h[Hyd.R_VA] * xp * sqrt_reg(ps - pa, p_tr)
-    q_at = h[Hyd.R_VA] * xn * sqrt_reg(pa - pt, p_tr)
-    q_pb = h[Hyd.R_VB] * xn * sqrt_reg(ps - pb, p_tr)
-    q_bt = h[Hyd.R_VB] * xp * sqrt_reg(pb - pt, p_tr)
-    return q_pa - q_at, q_pb - q_bt, q_pa, q_pb
+    # only the two landings the spool opens carry flow (zero-lapped spool)
+    if xv > 0.0:
+        q_pa = h[Hyd.R_VA] * xp * sqrt_reg(ps - pa, p_tr)
+        q_bt = h[Hyd.R_VB] * xp * sqrt_reg(pb - pt, p_tr)
+        return q_pa, -q_bt, q_pa, 0.0
+    if xv < 0.0:
+        q_at = h[Hyd.R_VA] * xn * sqrt_reg(pa - pt, p_tr)
+        q_pb = h[Hyd.R_VB] * xn * sqrt_reg(ps - pb, p_tr)
+        return -q_at, q_pb, 0.0, q_pb
+    return 0.0, 0.0, 0.0, 0.0
 
 
 @njit(cache=True)

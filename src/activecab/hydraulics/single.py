@@ -41,7 +41,8 @@ from activecab.linalg import lu_factor, lu_solve
 from activecab.params.flat import Cyl, Hyd
 from activecab.params.schema import ParameterSet
 
-__all__ = ["One", "Load", "Log", "load_array", "actuator_rhs", "single_rhs", "ros2_step",
+__all__ = ["One", "Load", "Log", "load_array", "actuator_rhs", "actuator_rhs_flows", "single_rhs",
+           "ros2_step",
            "new_work", "log_sample", "track_peaks", "simulate_open_loop", "static_pressures",
            "rest_state"]
 
@@ -105,7 +106,7 @@ def actuator_rhs(x, xdot, pa, pb, xv, xvd, u, c, h):
     The hydraulic half of every plant: the one-cylinder model below adds a mass, the
     integrated simulation adds the frame (the piston kinematics come from the frame's
     strokes and stroke rates, the force :func:`~activecab.hydraulics.cylinder.piston_force`
-    goes back to it).
+    goes back to it). :func:`actuator_rhs_flows` also returns the port flows.
 
     Parameters
     ----------
@@ -122,11 +123,35 @@ def actuator_rhs(x, xdot, pa, pb, xv, xvd, u, c, h):
     h : ndarray
         Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
     """
-    q_a, q_b, _, _ = valve_flows(xv, pa, pb, h)
+    dpa, dpb, dxv, dxvd, _, _, _, _ = actuator_rhs_flows(x, xdot, pa, pb, xv, xvd, u, c, h)
+    return dpa, dpb, dxv, dxvd
+
+
+@njit(cache=True)
+def actuator_rhs_flows(x, xdot, pa, pb, xv, xvd, u, c, h):
+    """:func:`actuator_rhs` and the port flows (q_a, q_b, q_pa, q_pb) of
+    :func:`~activecab.hydraulics.valve.valve_flows`, from one evaluation.
+
+    Parameters
+    ----------
+    x, xdot : float
+        Piston position (m) and velocity (m/s).
+    pa, pb : float
+        Chamber pressures (Pa, absolute).
+    xv, xvd : float
+        Spool displacement (m) and velocity (m/s).
+    u : float
+        Valve command (V).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
+    q_a, q_b, q_pa, q_pb = valve_flows(xv, pa, pb, h)
     q_c = leakage(pa, pb, h)
     dpa, dpb = pressure_rates(x, xdot, pa, pb, q_a, q_b, q_c, c)
     dxv, dxvd = valve_rhs(xv, xvd, u, h)
-    return dpa, dpb, dxv, dxvd
+    return dpa, dpb, dxv, dxvd, q_a, q_b, q_pa, q_pb
 
 
 @njit(cache=True)

@@ -29,6 +29,7 @@ __all__ = [
     "strokes_to_pose",
     "rigid_body_residual",
     "euler_rates",
+    "euler_accelerations",
     "body_rates",
 ]
 
@@ -192,3 +193,32 @@ def body_rates(phi, theta, phi_dot, theta_dot):
     p = theta_dot / math.cos(phi)
     r = phi_dot - math.sin(phi) * math.tan(theta) * p
     return r, p
+
+
+def euler_accelerations(phi, theta, v_bz, r, p, v_dot, r_dot, p_dot):
+    """Second time derivatives of (z_e, phi, theta): the time derivative of eq. 3.9.
+
+    Parameters
+    ----------
+    phi, theta : array_like
+        Roll and pitch (rad).
+    v_bz, r, p : array_like
+        Body heave velocity (m/s) and body roll and pitch rates (rad/s).
+    v_dot, r_dot, p_dot : array_like
+        Their time derivatives.
+
+    Returns
+    -------
+    z_e_ddot, phi_ddot, theta_ddot : ndarray
+    """
+    phi, theta = np.asarray(phi, float), np.asarray(theta, float)
+    c_phi, s_phi = np.cos(phi), np.sin(phi)
+    c_th, t_th = np.cos(theta), np.tan(theta)
+    phi_dot = r + s_phi * t_th * p
+    theta_dot = c_phi * p
+    z_dd = v_dot * c_phi * c_th - v_bz * (s_phi * c_th * phi_dot + c_phi * np.sin(theta)
+                                          * theta_dot)
+    phi_dd = r_dot + p_dot * s_phi * t_th + p * (c_phi * t_th * phi_dot
+                                                 + s_phi / c_th**2 * theta_dot)
+    theta_dd = p_dot * c_phi - p * s_phi * phi_dot
+    return z_dd, phi_dd, theta_dd

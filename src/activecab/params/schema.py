@@ -302,6 +302,11 @@ class Control(_Section):
                                   gt=0)
     heave_lp_hz: float = quantity(8.0, "Hz", "estimate", "4.3: band-pass low-pass corner "
                                   "(above what the outer loop can act on)", gt=0)
+    warp_bandwidth_hz: float = quantity(15.0, "Hz", "estimate", "crossover of the warp "
+                                        "force loop (activecab.control.warp; not in the "
+                                        "thesis), as the force loops' 15 Hz", gt=0)
+    warp_integral_hz: float = quantity(2.0, "Hz", "estimate", "integral corner of the warp "
+                                       "force loop", ge=0)
     imc_lambda_default: float = quantity(
         0.00679, "s", "derived", "IMC time constant of the default force loop: solved "
         "(activecab.control.force.lambda_for_bandwidth) so that the sampled loop with the "

@@ -28,8 +28,7 @@ from numba import njit
 
 from activecab.hydraulics.cylinder import piston_force
 from activecab.hydraulics.locked import valve_closed_force
-from activecab.hydraulics.single import actuator_rhs
-from activecab.hydraulics.valve import valve_flows
+from activecab.hydraulics.single import actuator_rhs_flows
 from activecab.mechanics.frame import (State, cylinder_displacements, cylinder_velocities,
                                        frame_derivatives)
 from activecab.mechanics.passive import passive_forces
@@ -59,7 +58,7 @@ class Plant(IntEnum):
 
 
 class Aux(IntEnum):
-    """Layout of the per-cylinder auxiliary outputs of :func:`plant_derivatives`."""
+    """Rows of the (7, 4) auxiliary outputs of :func:`plant_derivatives`, one column a cylinder."""
 
     X = 0         # cylinder position from fully retracted (m)
     XDOT = 1      # extension rate (m/s)
@@ -117,16 +116,16 @@ def plant_derivatives(y, u, w, mode, pm, pc, ph, pb, dy, aux):
         preload_1..4, P_A0_1..4, P_B0_1..4] (see :func:`activecab.simulation.kernel`).
     dy : ndarray, shape (24,)
         Receives the derivative.
-    aux : ndarray, shape (4, 7)
-        Receives the per-cylinder outputs (:class:`Aux`).
+    aux : ndarray, shape (7, 4)
+        Receives the per-cylinder outputs (:class:`Aux`), one column per cylinder.
     """
-    z = aux[:, Aux.X]
-    zd = aux[:, Aux.XDOT]
+    z = aux[Aux.X]
+    zd = aux[Aux.XDOT]
     frame = y[:State.SIZE]
     cylinder_displacements(frame, w, pm, z)
     cylinder_velocities(frame, w, pm, zd)
     mid = 0.5 * pc[Cyl.STROKE]
-    F = aux[:, Aux.FORCE]
+    F = aux[Aux.FORCE]
     if mode == 2:
         passive_forces(z, zd, pb[2], pb[3], pb[4:8], F)
     for i in range(4):
@@ -136,17 +135,15 @@ def plant_derivatives(y, u, w, mode, pm, pc, ph, pb, dy, aux):
         if mode == 0:
             pa, pbb, xv, xvd = y[o], y[o + 1], y[o + 2], y[o + 3]
             F[i] = piston_force(pa, pbb, xdot, pc)
-            dpa, dpb, dxv, dxvd = actuator_rhs(x, xdot, pa, pbb, xv, xvd, u[i], pc, ph)
-            dy[o], dy[o + 1], dy[o + 2], dy[o + 3] = dpa, dpb, dxv, dxvd
-            q_a, q_b, q_pa, q_pb = valve_flows(xv, pa, pbb, ph)
-            aux[i, Aux.Q_A], aux[i, Aux.Q_B] = q_a, q_b
-            aux[i, Aux.Q_PA], aux[i, Aux.Q_PB] = q_pa, q_pb
+            (dy[o], dy[o + 1], dy[o + 2], dy[o + 3], aux[Aux.Q_A, i], aux[Aux.Q_B, i],
+             aux[Aux.Q_PA, i], aux[Aux.Q_PB, i]) = actuator_rhs_flows(x, xdot, pa, pbb, xv,
+                                                                      xvd, u[i], pc, ph)
         else:
             if mode == 1:
                 F[i] = valve_closed_force(x, xdot, mid, pb[8 + i], pb[12 + i], pc)
             dy[o] = dy[o + 1] = dy[o + 2] = dy[o + 3] = 0.0
-            aux[i, Aux.Q_A] = aux[i, Aux.Q_B] = aux[i, Aux.Q_PA] = aux[i, Aux.Q_PB] = 0.0
+            aux[Aux.Q_A, i] = aux[Aux.Q_B, i] = aux[Aux.Q_PA, i] = aux[Aux.Q_PB, i] = 0.0
         F[i] += _stop_force(x, xdot, pc, pb[0], pb[1])
-        aux[i, Aux.X] = x
+        z[i] = x  # the row now holds the position from fully retracted
     frame_derivatives(frame, F, w, pm, dy[:State.SIZE])
     return dy

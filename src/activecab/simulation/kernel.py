@@ -1,0 +1,389 @@
+"""The compiled multi-rate loop of the cascade (thesis chapters 4-6).
+
+One call of :func:`run_segment` advances the integrated plant
+(:func:`~activecab.simulation.plant.plant_derivatives`) through a run of force-loop
+samples:
+
+- every ``inner_per_outer`` force-loop samples (50 Hz): the outer-loop sensors are read,
+  roll and pitch are estimated, and the outer loops with the allocation
+  (:func:`activecab.control.outer.controller_step`) set the four force references, held
+  until the next outer sample (zero-order hold); or a caller's controller supplies them;
+- every force-loop sample (500 Hz): the pressure sensors give the cylinder forces, and the
+  modal force loops (:mod:`activecab.control.modal`: the IMC law of 5.6,
+  :func:`activecab.control.force.imc_step`, per heave, roll and pitch pattern, a PI loop
+  on the warp) the valve commands, held (and optionally delayed by ``delay`` samples,
+  thesis 9.2 item 3);
+- between samples the plant is integrated with ``n_sub`` steps of the two-stage
+  Rosenbrock method ROS2 (Verwer et al. 1999): L-stable, second order with any Jacobian,
+  so the finite-difference Jacobian is refreshed only every ``jac_every`` force-loop
+  samples. The oil columns and the pressure-flow feedback of nearly full or empty
+  chambers make the plant stiff (eigenvalues to about 2.5e4 1/s), beyond an explicit
+  method's reach at affordable steps.
+
+All state lives in the arrays passed in, so segments chain exactly: the command line runs
+a long simulation as a sequence of segments (showing progress), and the step-wise API
+runs one outer sample at a time with a Python controller. Nothing is allocated in the
+loop.
+"""
+
+from __future__ import annotations
+
+import math
+from enum import IntEnum
+
+import numpy as np
+from numba import njit
+
+from activecab.control.force import imc_step
+from activecab.control.outer import controller_step
+from activecab.linalg import lu_factor, lu_solve
+from activecab.mechanics.frame import Dist, State, cylinder_displacements
+from activecab.mechanics.kinematics import pose_from_strokes
+from activecab.params.flat import Cyl, Mech
+from activecab.simulation.plant import Aux, Plant, plant_derivatives
+from activecab.simulation.sensors import sensors_measure
+
+__all__ = ["Log", "Opt", "Work", "run_segment", "OUTER_CHANNELS", "INNER_CHANNELS"]
+
+_GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
+_N = int(Plant.SIZE)
+_NW = int(Dist.SIZE)
+_NS = int(State.SIZE)
+_NAUX = int(Aux.SIZE)
+_MODES = np.array([[1.0, 1.0, 1.0, 1.0], [-1.0, 1.0, -1.0, 1.0],
+                   [1.0, 1.0, -1.0, -1.0], [1.0, -1.0, -1.0, 1.0]])  # control.modal.MODES
+
+
+class Log(IntEnum):
+    """Columns of the log, one row every ``log_every`` force-loop samples."""
+
+    T = 0            # time (s)
+    FRAME = 1        # the eight frame states (mechanics.frame.State)
+    DFRAME = 9       # their time derivatives (accelerations in V_BZ, R, P)
+    W = 17           # lower-frame disturbance (mechanics.frame.Dist)
+    A_L = 23         # lower-frame heave acceleration (m/s^2)
+    X = 24           # four cylinder positions from fully retracted (m)
+    F = 28           # four cylinder forces on the frame (N)
+    F_REF = 32       # four force references (N)
+    U = 36           # four valve commands as applied (V)
+    PA = 40          # four piston-side pressures (Pa)
+    PB = 44          # four rod-side pressures (Pa)
+    Q_A = 48         # four flows into A (m^3/s, + extending)
+    Q_SUP = 52       # four supply flows P->A + P->B (m^3/s)
+    SIZE = 56
+
+
+class Opt(IntEnum):
+    """Integer options of :func:`run_segment`."""
+
+    MODE = 0              # plant mode (simulation.plant.Mode)
+    INNER_PER_OUTER = 1   # force-loop samples per outer sample
+    N_SUB = 2             # ROS2 steps per force-loop sample
+    JAC_EVERY = 3         # force-loop samples between Jacobian refreshes
+    DELAY = 4             # force-loop samples of computation delay
+    LOG_EVERY = 5         # force-loop samples between log rows
+    BUILTIN_OUTER = 6     # 1: the built-in outer loops; 0: references from f_ref_in
+    SENSORS = 7           # 1: sensor models; 0: true values
+    SIZE = 8
+
+
+class Work(IntEnum):
+    """Layout of the float work array carried between segments."""
+
+    U = 0                 # 4 commands held
+    F_REF = 4             # 4 references held
+    PHI_HAT = 8           # roll and pitch estimates
+    THETA_HAT = 9
+    UBUF = 10             # delay ring buffer, 4 x 11
+    MEAS = 54             # the last outer-loop measurements (OUTER_CHANNELS)
+    XMEAS = 63            # the state estimate built from them (mechanics.frame.State)
+    WARP_I = 71           # integral of the warp force error (N s)
+    KP_W = 72             # warp loop gains (V/N, V/(N s)), set by the caller
+    KI_W = 73
+    SIZE = 74
+
+
+OUTER_CHANNELS = 9   # gyro r, p; inclinometer phi, theta; four positions; accelerometer
+INNER_CHANNELS = 8   # pressures P_A, P_B of the four cylinders
+
+
+@njit(cache=True)
+def _disturbance(t, w_grid, a_grid, dt_w, w):
+    """Lower-frame disturbance at time t (linear interpolation); t < 0: frozen at rest."""
+    n = w_grid.shape[0]
+    if t <= 0.0:
+        for j in range(Dist.SIZE):
+            w[j] = w_grid[0, j]
+        w[Dist.Z_L_DOT] = w[Dist.PHI_L_DOT] = w[Dist.THETA_L_DOT] = 0.0
+        return 0.0
+    s = t / dt_w
+    i = int(s)
+    if i >= n - 1:
+        for j in range(Dist.SIZE):
+            w[j] = w_grid[n - 1, j]
+        return a_grid[n - 1]
+    f = s - i
+    for j in range(Dist.SIZE):
+        w[j] = w_grid[i, j] + f * (w_grid[i + 1, j] - w_grid[i, j])
+    return a_grid[i] + f * (a_grid[i + 1] - a_grid[i])
+
+
+@njit(cache=True)
+def _jacobian(y, u, w, mode, pm, pc, ph, pb, f0, yt, ft, aux, jac):
+    for j in range(_N):
+        if j < State.SIZE:
+            scale = 1e-2
+        else:
+            k = (j - Plant.CYL) % 4
+            scale = 1e7 if k < 2 else (1e-3 if k == 2 else 1.0)
+        eps = 1e-7 * max(abs(y[j]), scale)
+        for i in range(_N):
+            yt[i] = y[i]
+        yt[j] += eps
+        plant_derivatives(yt, u, w, mode, pm, pc, ph, pb, ft, aux)
+        for i in range(_N):
+            jac[i, j] = (ft[i] - f0[i]) / eps
+
+
+@njit(cache=True)
+def _project(y, pc, ph):
+    floor = pc[Cyl.P_FLOOR]
+    xmax = ph[2]  # Hyd.X_VMAX
+    for i in range(4):
+        o = Plant.CYL + 4 * i
+        y[o] = max(y[o], floor)
+        y[o + 1] = max(y[o + 1], floor)
+        if y[o + 2] > xmax:
+            y[o + 2] = xmax
+            y[o + 3] = min(y[o + 3], 0.0)
+        elif y[o + 2] < -xmax:
+            y[o + 2] = -xmax
+            y[o + 3] = max(y[o + 3], 0.0)
+
+
+@njit(cache=True)
+def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inner,
+                ctl, cs, imc, imc_s, bank_o, st_o, bank_i, st_i, incl_alpha, f_ref_in,
+                work, mat, piv, log, n_log):
+    """Advance the cascade over force-loop samples ``k0 <= k < k1``; returns rows logged.
+
+    Parameters
+    ----------
+    k0, k1 : int
+        Force-loop sample range; sample k is at time ``t0 + k ts_inner``.
+    t0 : float
+        Time of sample 0 (s); negative during the settling phase, when the lower frame is
+        held at rest at its first sample.
+    y : ndarray, shape (24,)
+        Plant state, advanced in place.
+    opt : ndarray of int64
+        Options (:class:`Opt`).
+    pm, pc, ph, pb : ndarray
+        Mechanical, cylinder, valve and baseline parameters (see
+        :func:`~activecab.simulation.plant.plant_derivatives`).
+    w_grid : ndarray, shape (M, 6)
+        Lower-frame disturbance sampled every ``dt_w`` from t = 0.
+    a_grid : ndarray, shape (M,)
+        Lower-frame heave acceleration (m/s^2) on the same grid.
+    dt_w : float
+        Sample time of the disturbance (s).
+    ts_inner : float
+        Force-loop sample time (s).
+    ctl, cs : ndarray
+        Outer-loop coefficients and state (:mod:`activecab.control.outer`).
+    imc : ndarray, shape (3, L)
+        Packed IMC designs of the heave, roll and pitch modes
+        (:func:`activecab.control.modal.modal_designs`).
+    imc_s : ndarray, shape (3, n)
+        Their states.
+    bank_o, st_o : ndarray
+        Outer-loop sensor bank (:data:`OUTER_CHANNELS` channels) and filter states.
+    bank_i, st_i : ndarray
+        Pressure sensor bank (:data:`INNER_CHANNELS` channels) and filter states.
+    incl_alpha : float
+        Weight of the integrated gyro in the complementary roll/pitch estimate
+        (tau / (tau + T_s)).
+    f_ref_in : ndarray, shape (4,)
+        Force references from a caller's controller (used when ``BUILTIN_OUTER`` is 0).
+    work : ndarray
+        Held commands, references, estimates and the delay buffer (:class:`Work`).
+    mat, piv : ndarray
+        Iteration matrix (24, 24) and pivots, kept between refreshes.
+    log : ndarray, shape (R, Log.SIZE)
+        Receives the log rows, from row ``n_log`` on.
+    n_log : int
+        Rows already in ``log``.
+    """
+    mode = opt[Opt.MODE]
+    ipo = opt[Opt.INNER_PER_OUTER]
+    n_sub = opt[Opt.N_SUB]
+    jac_every = opt[Opt.JAC_EVERY]
+    delay = opt[Opt.DELAY]
+    log_every = opt[Opt.LOG_EVERY]
+    builtin = opt[Opt.BUILTIN_OUTER] == 1
+    sensing = opt[Opt.SENSORS] == 1
+    h = ts_inner / n_sub
+    ts_outer = ts_inner * ipo
+    mid = 0.5 * pc[Cyl.STROKE]
+    a_area = pc[Cyl.A_A]
+    b_area = pc[Cyl.A_B]
+    xj = pm[Mech.X1:Mech.X1 + 4]
+    yj = pm[Mech.Y1:Mech.Y1 + 4]
+
+    w = np.empty(_NW)
+    w1 = np.empty(_NW)
+    zero_w = np.zeros(_NW)
+    f0 = np.empty(_N)
+    f1 = np.empty(_N)
+    k1v = np.empty(_N)
+    k2v = np.empty(_N)
+    yt = np.empty(_N)
+    ft = np.empty(_N)
+    jac = np.empty((_N, _N))
+    aux = np.empty((_NAUX, 4))
+    aux_log = np.empty((_NAUX, 4))
+    z = np.empty(4)
+    zm = np.empty(4)
+    truth_o = np.empty(OUTER_CHANNELS)
+    meas_o = np.empty(OUTER_CHANNELS)
+    truth_i = np.empty(INNER_CHANNELS)
+    meas_i = np.empty(INNER_CHANNELS)
+    x_meas = np.zeros(_NS)
+    f_out = np.empty(4)
+    cmd_i = np.empty(4)
+    u = work[Work.U:Work.U + 4]
+    f_ref = work[Work.F_REF:Work.F_REF + 4]
+
+    for k in range(k0, k1):
+        t = t0 + k * ts_inner
+        a_l = _disturbance(t, w_grid, a_grid, dt_w, w)
+        frame = y[:State.SIZE]
+        if mode == 0:
+            if k % ipo == 0:
+                cylinder_displacements(frame, w, pm, z)
+                truth_o[0] = frame[State.R]
+                truth_o[1] = frame[State.P]
+                truth_o[2] = frame[State.PHI]
+                truth_o[3] = frame[State.THETA]
+                for i in range(4):
+                    truth_o[4 + i] = mid + z[i]
+                truth_o[8] = a_l + pm[Mech.G]
+                if sensing:
+                    sensors_measure(bank_o, truth_o, st_o, meas_o)
+                    work[Work.PHI_HAT] = (incl_alpha * (work[Work.PHI_HAT] + meas_o[0] * ts_outer)
+                                          + (1.0 - incl_alpha) * meas_o[2])
+                    work[Work.THETA_HAT] = (incl_alpha * (work[Work.THETA_HAT]
+                                                          + meas_o[1] * ts_outer)
+                                            + (1.0 - incl_alpha) * meas_o[3])
+                else:
+                    for i in range(OUTER_CHANNELS):
+                        meas_o[i] = truth_o[i]
+                    work[Work.PHI_HAT] = meas_o[2]
+                    work[Work.THETA_HAT] = meas_o[3]
+                for i in range(4):
+                    zm[i] = meas_o[4 + i] - mid
+                z_d, phi_d, theta_d = pose_from_strokes(zm, xj, yj)
+                x_meas[State.Z_E] = z_d
+                x_meas[State.PHI] = work[Work.PHI_HAT]
+                x_meas[State.THETA] = work[Work.THETA_HAT]
+                x_meas[State.R] = meas_o[0]
+                x_meas[State.P] = meas_o[1]
+                x_meas[State.PHI_D] = phi_d
+                x_meas[State.THETA_D] = theta_d
+                for i in range(OUTER_CHANNELS):
+                    work[Work.MEAS + i] = meas_o[i]
+                for i in range(State.SIZE):
+                    work[Work.XMEAS + i] = x_meas[i]
+                if builtin:
+                    controller_step(ctl, cs, x_meas, zero_w, meas_o[8] - pm[Mech.G], zm, pm,
+                                    f_out)
+                    for i in range(4):
+                        f_ref[i] = f_out[i]
+                else:
+                    for i in range(4):
+                        f_ref[i] = f_ref_in[i]
+            for i in range(4):
+                o = Plant.CYL + 4 * i
+                truth_i[2 * i] = y[o]
+                truth_i[2 * i + 1] = y[o + 1]
+            if sensing:
+                sensors_measure(bank_i, truth_i, st_i, meas_i)
+            else:
+                for i in range(INNER_CHANNELS):
+                    meas_i[i] = truth_i[i]
+            slot = k % (delay + 1)
+            # modal force control (control.modal): per mode j the error and force along
+            # the pattern MODES[j]; IMC for heave, roll, pitch; PI for the warp
+            for i in range(4):
+                f_out[i] = meas_i[2 * i] * a_area - meas_i[2 * i + 1] * b_area
+            for i in range(4):
+                cmd_i[i] = 0.0
+            u_max = imc[0, 3]  # Imc.U_MAX
+            for j in range(4):
+                e_j = 0.0
+                y_j = 0.0
+                for i in range(4):
+                    e_j += _MODES[j, i] * (f_ref[i] - f_out[i])
+                    y_j += _MODES[j, i] * f_out[i]
+                e_j *= 0.25
+                y_j *= 0.25
+                if j < 3:
+                    u_j = imc_step(imc[j], imc_s[j], y_j + e_j, y_j)
+                else:
+                    work[Work.WARP_I] += e_j * ts_inner
+                    u_j = work[Work.KP_W] * e_j + work[Work.KI_W] * work[Work.WARP_I]
+                for i in range(4):
+                    cmd_i[i] += _MODES[j, i] * u_j
+            for i in range(4):
+                work[Work.UBUF + 4 * slot + i] = min(max(cmd_i[i], -u_max), u_max)
+            read = (k - delay) % (delay + 1)
+            for i in range(4):
+                u[i] = work[Work.UBUF + 4 * read + i]
+
+        logging = t >= -1e-12 and (k % log_every) == 0
+        for j in range(n_sub):
+            tj = t + j * h
+            _disturbance(tj, w_grid, a_grid, dt_w, w)
+            plant_derivatives(y, u, w, mode, pm, pc, ph, pb, f0, aux)
+            if j == 0 and logging and n_log < log.shape[0]:
+                row = log[n_log]
+                row[Log.T] = t
+                for i in range(State.SIZE):
+                    row[Log.FRAME + i] = y[i]
+                    row[Log.DFRAME + i] = f0[i]
+                for i in range(Dist.SIZE):
+                    row[Log.W + i] = w[i]
+                row[Log.A_L] = a_l if t > 0.0 else 0.0
+                for i in range(4):
+                    o = Plant.CYL + 4 * i
+                    row[Log.X + i] = aux[Aux.X, i]
+                    row[Log.F + i] = aux[Aux.FORCE, i]
+                    row[Log.F_REF + i] = f_ref[i]
+                    row[Log.U + i] = u[i]
+                    row[Log.PA + i] = y[o]
+                    row[Log.PB + i] = y[o + 1]
+                    row[Log.Q_A + i] = aux[Aux.Q_A, i]
+                    row[Log.Q_SUP + i] = aux[Aux.Q_PA, i] + aux[Aux.Q_PB, i]
+                n_log += 1
+            if j == 0 and (k % jac_every) == 0:
+                _jacobian(y, u, w, mode, pm, pc, ph, pb, f0, yt, ft, aux_log, jac)
+                g = _GAMMA * h
+                for r in range(_N):
+                    for c in range(_N):
+                        mat[r, c] = -g * jac[r, c]
+                    mat[r, r] += 1.0
+                lu_factor(mat, piv, _N)
+            for i in range(_N):
+                k1v[i] = f0[i]
+            lu_solve(mat, piv, k1v, _N)
+            for i in range(_N):
+                yt[i] = y[i] + h * k1v[i]
+            _disturbance(tj + h, w_grid, a_grid, dt_w, w1)
+            plant_derivatives(yt, u, w1, mode, pm, pc, ph, pb, f1, aux_log)
+            for i in range(_N):
+                k2v[i] = f1[i] - 2.0 * k1v[i]
+            lu_solve(mat, piv, k2v, _N)
+            for i in range(_N):
+                y[i] += h * (1.5 * k1v[i] + 0.5 * k2v[i])
+            _project(y, pc, ph)
+    return n_log

@@ -1,0 +1,117 @@
+"""The main job (thesis chapter 6): the variants on one excitation, and their results.
+
+:func:`run_main_job` builds the excitation of a scenario (synthetic and seeded, or a
+measured file), runs the requested controllers on it (``locked``, ``passive``,
+``active``) and returns their time series and ``summary.json`` content; it prints and
+writes nothing (:mod:`activecab.cli.simulate` does).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+from activecab import excitation
+from activecab.errors import InputError
+from activecab.excitation.motion import LowerFrameMotion
+from activecab.params.schema import ParameterSet
+from activecab.simulation.cascade import CONTROLLERS, MODEL, Cascade, Settings
+from activecab.simulation.results import TimeSeries
+from activecab.simulation.scenario import Scenario
+from activecab.simulation.summary import summarize
+
+__all__ = ["MainJob", "build_excitation", "run_main_job"]
+
+
+@dataclass
+class MainJob:
+    """Runs of several controllers on one excitation.
+
+    Attributes
+    ----------
+    motion : LowerFrameMotion
+    runs : dict of str to TimeSeries
+    summary : dict
+        The content of ``summary.json``.
+    """
+
+    motion: LowerFrameMotion
+    runs: dict[str, TimeSeries]
+    summary: dict
+
+
+def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None = None,
+                     duration: float | None = None, speed: float | None = None,
+                     seed: int | None = None) -> LowerFrameMotion:
+    """The lower frame's motion of a scenario, with command-line overrides.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    scenario : Scenario
+    csv : str, optional
+        A measured file; overrides the scenario's excitation.
+    duration, speed : float, optional
+        Override the scenario's (s, m/s).
+    seed : int, optional
+        Overrides the scenario's terrain seed.
+    """
+    csv = csv or scenario.excitation
+    duration = scenario.duration if duration is None else duration
+    if not 0 < duration <= 7200:
+        raise InputError("--duration", duration, "seconds, > 0 and <= 7200")
+    if csv is not None:
+        return excitation.build(params, csv=csv, duration=duration if duration else None)
+    speed = scenario.speed if speed is None else speed
+    if speed is not None and not 0 < speed <= 10:
+        raise InputError("--speed", speed, "m/s, > 0 and <= 10")
+    return excitation.build(params, duration=duration, speed=speed,
+                            seed=scenario.seed if seed is None else seed)
+
+
+def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CONTROLLERS,
+                 seed: int = 0, settings: Settings | None = None,
+                 progress: Callable[[str, float, float], None] | None = None,
+                 params_source: str | None = None) -> MainJob:
+    """Run each controller on the motion and summarise.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    motion : LowerFrameMotion
+    controllers : sequence of str
+        Any of ``locked``, ``passive``, ``active``.
+    seed : int
+        Sensor-noise seed.
+    settings : Settings, optional
+    progress : callable, optional
+        ``progress(controller, t, t_end)``.
+    params_source : str, optional
+        File the parameters came from, for the provenance.
+    """
+    runs, per = {}, {}
+    wall0 = time.perf_counter()
+    sim_wall = 0.0
+    for ctrl in controllers:
+        cascade = Cascade(params, motion, ctrl, seed, settings)
+        cascade.run(progress=None if progress is None else
+                    (lambda t, t_end, c=ctrl: progress(c, t, t_end)))
+        sim_wall += cascade.wall_time_s
+        runs[ctrl] = cascade.result()
+        per[ctrl] = summarize(runs[ctrl], params, ctrl)
+        per[ctrl]["wall_time_s"] = cascade.wall_time_s
+    meta = dict(motion.meta)
+    simulated = len(controllers) * (motion.t[-1] + (settings or Settings()).settle_s)
+    summary = {
+        "excitation": {"kind": meta.get("kind"), "seed": meta.get("seed"),
+                       "speed": meta.get("speed_m_s"), "duration": float(motion.t[-1]),
+                       "label": motion.label, "file": meta.get("file")},
+        "params": {"name": params.name, "base": params.base, "file": params_source},
+        "model": MODEL,
+        "sensor_seed": seed,
+        **per,
+        "wall_time_s": time.perf_counter() - wall0,
+        "sim_seconds_per_wall_second": simulated / sim_wall if sim_wall > 0 else None,
+    }
+    return MainJob(motion=motion, runs=runs, summary=summary)
