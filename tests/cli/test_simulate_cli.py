@@ -1,0 +1,94 @@
+"""``activecab simulate`` end to end: files, summary keys, provenance, refusals."""
+
+import json
+
+import numpy as np
+import pytest
+
+from activecab.cli import main
+from activecab.simulation.results import read_netcdf
+
+KEYS = ["comfort.aw_x", "comfort.aw_y", "comfort.aw_z", "comfort.aw_roll",
+        "comfort.aw_pitch", "comfort.vtv", "comfort.vdv_z", "comfort.a8",
+        "band_rms.z_1_3hz", "stroke.max_abs_mm", "flow.mean_total_lpm", "flow.peak_total_lpm"]
+
+
+def get(d, dotted):
+    for part in dotted.split("."):
+        d = d[part]
+    return d
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sim")
+    code = main(["simulate", "--duration", "8", "--seed", "3", "--out", str(out)])
+    return code, out
+
+
+def test_writes_summary_series_flows_and_report(run):
+    code, out = run
+    assert code == 0
+    names = {p.name for p in out.iterdir()}
+    assert {"summary.json", "report.html", "locked.nc", "passive.nc", "active.nc",
+            "flows.csv"} <= names
+    assert not [n for n in names if ".tmp" in n]
+    html = (out / "report.html").read_text()
+    assert html.count("data:image/png;base64,") >= 7 and "seed 3" in html
+
+
+def test_summary_has_the_keys_and_provenance(run):
+    _, out = run
+    s = json.loads((out / "summary.json").read_text())
+    for ctrl in ("locked", "passive", "active"):
+        for key in KEYS:
+            value = get(s[ctrl], key)
+            assert value is not None, (ctrl, key)
+        assert len(s[ctrl]["stroke"]["max_abs_mm"]) == 4
+    assert s["excitation"]["kind"] == "synthetic" and s["excitation"]["seed"] == 3
+    assert s["excitation"]["duration"] == pytest.approx(8.0)
+    assert s["params"]["name"] == "cabin"
+    assert s["wall_time_s"] > 0 and s["sim_seconds_per_wall_second"] > 1
+
+
+def test_series_keep_units_and_provenance(run):
+    _, out = run
+    ts = read_netcdf(out / "active.nc")
+    assert ts.series["x_cyl"].unit == "m" and ts["x_cyl"].shape[1] == 4
+    assert ts.attrs["controller"] == "active" and "seed 3" in ts.attrs["excitation"]
+    assert np.all(np.isfinite(ts["phi"]))
+
+
+def test_sizing_reads_the_simulation_folder(run, capsys):
+    _, out = run
+    capsys.readouterr()
+    assert main(["sizing", "--from", str(out), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    s = json.loads((out / "summary.json").read_text())
+    assert data["flows"]["total"]["supply_mean_l_min"] == pytest.approx(
+        s["active"]["flow"]["mean_total_lpm"], rel=0.02)
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--duration", "-3"], "--duration = -3.0"),
+    (["--speed", "0", "--duration", "2"], "--speed = 0.0"),
+    (["--scenario", "nowhere.toml"], "--scenario = 'nowhere.toml'"),
+    (["--excitation", "missing.csv", "--duration", "2"], "missing.csv"),
+])
+def test_bad_input_one_line_exit_2(argv, needle, capsys, tmp_path):
+    code = main(["simulate", *argv, "--out", str(tmp_path)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and needle in err[-1] and "Traceback" not in "\n".join(err)
+
+
+def test_scenario_file(tmp_path, capsys):
+    scen = tmp_path / "short.toml"
+    scen.write_text("[scenario]\nduration = 3.0\nspeed = 0.8\nseed = 7\n")
+    code = main(["simulate", "--scenario", str(scen), "--controller", "locked",
+                 "--no-report", "--json", "--out", str(tmp_path / "o")])
+    s = json.loads(capsys.readouterr().out)
+    assert code == 0 and s["excitation"]["seed"] == 7 and s["excitation"]["speed"] == 0.8
+    assert set(s) >= {"locked"} and "active" not in s
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[scenario]\nduration = 'long'\n")
+    assert main(["simulate", "--scenario", str(bad), "--out", str(tmp_path)]) == 2
