@@ -12,7 +12,7 @@ from activecab.errors import InputError
 from activecab.report import simulation_figures as sf
 from activecab.report.html import figure_html, table_html, write_report
 from activecab.report.files import write_text
-from activecab.simulation.cascade import CONTROLLERS
+from activecab.simulation.cascade import CONTROLLERS, Settings
 from activecab.simulation.scenario import SCENARIOS, load_scenario
 from activecab.simulation.summary import comfort_of
 from activecab.studies.main_job import build_excitation, run_main_job
@@ -34,6 +34,9 @@ def register(sub) -> None:
     parser.add_argument("--controller", choices=(*CONTROLLERS, "all"), default="all")
     parser.add_argument("--out", metavar="DIR", default="out/simulate")
     parser.add_argument("--no-report", action="store_true", help="skip report.html")
+    parser.add_argument("--fast", action="store_true",
+                        help="one ROS2 step per force-loop sample and a Jacobian every 50 ms "
+                             "(about twice as fast; comfort values within a few per cent)")
     parser.add_argument("--json", action="store_true", help="print summary.json")
     parser.set_defaults(run=_run)
 
@@ -74,8 +77,9 @@ def _run(args) -> int:
     order = [c for c in ("locked", "passive", "active") if c in controllers]
     print(f"simulating {', '.join(order)} on {motion.label} ({motion.t[-1]:.0f} s), "
           f"parameter set {params.name!r}", file=sys.stderr)
-    job = run_main_job(params, motion, order, seed=seed, progress=_Progress(),
-                       params_source=args.params)
+    settings = Settings(n_sub=1, jac_every=25) if args.fast else Settings()
+    job = run_main_job(params, motion, order, seed=seed, settings=settings,
+                       progress=_Progress(), params_source=args.params)
     write_text(out / "summary.json", dumps(job.summary) + "\n")
     for ctrl, ts in job.runs.items():
         ts.write_netcdf(out / f"{ctrl}.nc")

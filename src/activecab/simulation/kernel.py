@@ -16,7 +16,8 @@ samples:
 - between samples the plant is integrated with ``n_sub`` steps of the two-stage
   Rosenbrock method ROS2 (Verwer et al. 1999): L-stable, second order with any Jacobian,
   so the finite-difference Jacobian is refreshed only every ``jac_every`` force-loop
-  samples. The oil columns and the pressure-flow feedback of nearly full or empty
+  samples (and every step while a cylinder is within 2 mm of an end stop, where the
+  contact switches the stiffness). The oil columns and the pressure-flow feedback of nearly full or empty
   chambers make the plant stiff (eigenvalues to about 2.5e4 1/s), beyond an explicit
   method's reach at affordable steps.
 
@@ -341,6 +342,12 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
                 u[i] = work[Work.UBUF + 4 * read + i]
 
         logging = t >= -1e-12 and (k % log_every) == 0
+        # near an end stop the contact switches the plant's stiffness: fresh Jacobians
+        cylinder_displacements(frame, w, pm, z)
+        near_stop = False
+        for i in range(4):
+            if abs(z[i]) > mid - 0.002:
+                near_stop = True
         for j in range(n_sub):
             tj = t + j * h
             _disturbance(tj, w_grid, a_grid, dt_w, w)
@@ -365,7 +372,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
                     row[Log.Q_A + i] = aux[Aux.Q_A, i]
                     row[Log.Q_SUP + i] = aux[Aux.Q_PA, i] + aux[Aux.Q_PB, i]
                 n_log += 1
-            if j == 0 and (k % jac_every) == 0:
+            if (j == 0 and (k % jac_every) == 0) or near_stop:
                 _jacobian(y, u, w, mode, pm, pc, ph, pb, f0, yt, ft, aux_log, jac)
                 g = _GAMMA * h
                 for r in range(_N):
