@@ -32,9 +32,11 @@ def lu_solve(w, piv, b, n):
         t = b[i]
         b[i] = b[k]
         b[k] = t
-    for i in range(n):
-        for j in range(i + 1, n):
-            b[j] -= w[j, i] * b[i]
+    for i in range(1, n):  # forward substitution, row by row (contiguous rows)
+        s = b[i]
+        for j in range(i):
+            s -= w[i, j] * b[j]
+        b[i] = s
     for i in range(n - 1, -1, -1):
         s = b[i]
         for j in range(i + 1, n):
