@@ -19,9 +19,8 @@ def main(duration: float = 600.0) -> None:
     t0 = time.perf_counter()
     motion = excitation.build(p, duration=duration, seed=0)
     t_exc = time.perf_counter() - t0
-    for label, settings in (("default (2 ROS2 steps per 2 ms, Jacobian every 20 ms)",
-                             Settings()),
-                            ("coarse (1 step per 2 ms, Jacobian every 50 ms)",
+    for label, settings in (("default (ROS2 at 1 ms, Jacobian every 20 ms)", Settings()),
+                            ("--fast (ROS2 at 2 ms, Jacobian every 50 ms)",
                              Settings(n_sub=1, jac_every=25))):
         t1 = time.perf_counter()
         cascade = Cascade(p, motion, "active", settings=settings).run()

@@ -54,3 +54,25 @@ def test_transfer_function_dc_gain_and_corner():
     assert float(np.real(g(0))) == pytest.approx(P.hydraulics.K_v)
     g1 = valve_tf(P, order=1, unit_gain=True)
     assert abs(complex(g1(2j * math.pi * 70.0))) == pytest.approx(1 / math.sqrt(2), rel=1e-9)
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_exact_spool_step_matches_the_ode(order):
+    """valve_advance over 1 ms equals a fine RK4 integration of valve_rhs."""
+    from activecab.hydraulics.valve import valve_advance, valve_rhs, valve_step_matrices
+    from activecab.params import from_mapping
+    from activecab.params.flat import hydraulics_array
+    h = hydraulics_array(from_mapping({"hydraulics": {"valve_order": order}}))
+    dt, u = 1e-3, 3.0
+    step = valve_step_matrices(h, dt)
+    xv, xvd = 1e-3, (0.2 if order == 2 else 0.0)
+    exact = valve_advance(xv, xvd, u, step, h)
+    y = np.array([xv, xvd])
+    n = 2000
+    for _ in range(n):
+        def f(s):
+            return np.array(valve_rhs(s[0], s[1], u, h))
+        k1 = f(y); k2 = f(y + dt / n / 2 * k1); k3 = f(y + dt / n / 2 * k2); k4 = f(y + dt / n * k3)
+        y = y + dt / n / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    assert exact[0] == pytest.approx(y[0], rel=1e-9, abs=1e-12)
+    assert exact[1] == pytest.approx(y[1], rel=1e-7, abs=1e-9)

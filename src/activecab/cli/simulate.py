@@ -35,8 +35,9 @@ def register(sub) -> None:
     parser.add_argument("--out", metavar="DIR", default="out/simulate")
     parser.add_argument("--no-report", action="store_true", help="skip report.html")
     parser.add_argument("--fast", action="store_true",
-                        help="one ROS2 step per force-loop sample and a Jacobian every 50 ms "
-                             "(about twice as fast; comfort values within a few per cent)")
+                        help="2 ms integration steps and a Jacobian every 50 ms instead of "
+                             "1 ms and 20 ms: about 1.5 times faster, seat a_w within "
+                             "about 10 %% instead of 6 %% of a fine step")
     parser.add_argument("--json", action="store_true", help="print summary.json")
     parser.set_defaults(run=_run)
 

@@ -41,7 +41,8 @@ from activecab.linalg import lu_factor, lu_solve
 from activecab.params.flat import Cyl, Hyd
 from activecab.params.schema import ParameterSet
 
-__all__ = ["One", "Load", "Log", "load_array", "actuator_rhs", "actuator_rhs_flows", "single_rhs",
+__all__ = ["One", "Load", "Log", "load_array", "actuator_rhs", "actuator_rhs_flows",
+           "chamber_rhs_flows", "single_rhs",
            "ros2_step",
            "new_work", "log_sample", "track_peaks", "simulate_open_loop", "static_pressures",
            "rest_state"]
@@ -147,11 +148,39 @@ def actuator_rhs_flows(x, xdot, pa, pb, xv, xvd, u, c, h):
     h : ndarray
         Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
     """
+    dpa, dpb, q_a, q_b, q_pa, q_pb = chamber_rhs_flows(x, xdot, pa, pb, xv, c, h)
+    dxv, dxvd = valve_rhs(xv, xvd, u, h)
+    return dpa, dpb, dxv, dxvd, q_a, q_b, q_pa, q_pb
+
+
+@njit(cache=True)
+def chamber_rhs_flows(x, xdot, pa, pb, xv, c, h):
+    """Chamber pressure derivatives (P_A', P_B') and the port flows at spool position ``xv``.
+
+    The actuator without its spool dynamics (eqs. 5.2-5.4, 5.7): for a plant that moves
+    the spool exactly (:func:`activecab.hydraulics.valve.valve_advance`).
+
+    Parameters
+    ----------
+    x, xdot : float
+        Piston position (m) and velocity (m/s).
+    pa, pb : float
+        Chamber pressures (Pa, absolute).
+    xv : float
+        Spool displacement (m).
+    c : ndarray
+        Cylinder parameters (:class:`~activecab.params.flat.Cyl`).
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+
+    Returns
+    -------
+    dpa, dpb, q_a, q_b, q_pa, q_pb : float
+    """
     q_a, q_b, q_pa, q_pb = valve_flows(xv, pa, pb, h)
     q_c = leakage(pa, pb, h)
     dpa, dpb = pressure_rates(x, xdot, pa, pb, q_a, q_b, q_c, c)
-    dxv, dxvd = valve_rhs(xv, xvd, u, h)
-    return dpa, dpb, dxv, dxvd, q_a, q_b, q_pa, q_pb
+    return dpa, dpb, q_a, q_b, q_pa, q_pb
 
 
 @njit(cache=True)

@@ -18,14 +18,17 @@ from __future__ import annotations
 import math
 
 import control
+import numpy as np
 from numba import njit
+from scipy.linalg import expm
 
 from activecab.hydraulics.orifice import orifice_flows
 from activecab.hydraulics.real_valve import real_valve_flows
 from activecab.params.flat import Hyd
 from activecab.params.schema import ParameterSet
 
-__all__ = ["saturate", "valve_rhs", "clamp_spool", "valve_tf", "valve_flows"]
+__all__ = ["saturate", "valve_rhs", "clamp_spool", "valve_tf", "valve_flows",
+           "valve_step_matrices", "valve_advance"]
 
 
 @njit(cache=True)
@@ -139,3 +142,60 @@ def valve_flows(xv, pa, pb, h):
     if h[Hyd.LAW] == 0.0:
         return orifice_flows(xv, pa, pb, h)
     return real_valve_flows(xv, pa, pb, h)
+
+
+def valve_step_matrices(h, dt: float) -> np.ndarray:
+    """The exact zero-order-hold step of the spool model 5.6 over ``dt``, as a flat array.
+
+    The spool is linear between its limits, so over a step with the command held its state
+    s = (x_v, x_v') moves exactly as s(dt) = Phi s(0) + Gamma K u; :func:`valve_advance`
+    applies it. Integrated this way, the spool (the plant's fastest linear dynamics, about
+    440 rad/s) costs the integrator of the integrated plant neither states nor step size.
+
+    Parameters
+    ----------
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    dt : float
+        Step (s).
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        Phi (row-major 2x2) and Gamma (2,).
+    """
+    if h[Hyd.ORDER] == 1.0:
+        a = np.array([[-1.0 / h[Hyd.TAU_V], 0.0], [0.0, 0.0]])
+        b = np.array([1.0 / h[Hyd.TAU_V], 0.0])
+    else:
+        w, z = h[Hyd.OMEGA_V], h[Hyd.ZETA_V]
+        a = np.array([[0.0, 1.0], [-w * w, -2.0 * z * w]])
+        b = np.array([0.0, w * w])
+    m = np.zeros((3, 3))
+    m[:2, :2], m[:2, 2] = a * dt, b * dt
+    e = expm(m)
+    return np.concatenate([e[:2, :2].ravel(), e[:2, 2]])
+
+
+@njit(cache=True)
+def valve_advance(xv, xvd, u, step, h):
+    """The spool state after one step of :func:`valve_step_matrices` with ``u`` held.
+
+    The command is saturated (:func:`saturate`) and the result projected onto the spool's
+    travel (:func:`clamp_spool`).
+
+    Parameters
+    ----------
+    xv, xvd : float
+        Spool displacement (m) and velocity (m/s) at the start of the step.
+    u : float
+        Valve command (V), held.
+    step : ndarray, shape (6,)
+        From :func:`valve_step_matrices`.
+    h : ndarray
+        Valve and supply parameters (:class:`~activecab.params.flat.Hyd`).
+    """
+    target = h[Hyd.K_V] * saturate(u, h)
+    x1 = step[0] * xv + step[1] * xvd + step[4] * target
+    v1 = step[2] * xv + step[3] * xvd + step[5] * target
+    return clamp_spool(x1, v1, h)

@@ -38,6 +38,7 @@ from activecab.excitation.motion import LowerFrameMotion
 from activecab.hydraulics.linear import operating_point
 from activecab.hydraulics.locked import holding_pressures
 from activecab.hydraulics.single import static_pressures
+from activecab.hydraulics.valve import valve_step_matrices
 from activecab.mechanics.frame import Dist, State, cylinder_displacements, static_forces
 from activecab.mechanics.passive import passive_elements
 from activecab.params.flat import cylinder_array, hydraulics_array, mechanics_array
@@ -65,8 +66,11 @@ class Settings:
     Attributes
     ----------
     n_sub : int
-        ROS2 steps per force-loop sample (the default 2 gives 1 ms steps; the
-        convergence test bounds the error against 4).
+        ROS2 steps per force-loop sample (the default 2 gives 1 ms steps; the spools move
+        exactly in between). The zero-lapped spool switches landings at x_v = 0 many
+        times a second, which slows the convergence in the step: against 0.25 ms steps,
+        1 ms steps keep the seat's a_w,z within about 3 % and the small a_w,x within about
+        6 %, 2 ms steps (``--fast``) within about 7 % and 10 %.
     jac_every : int
         Force-loop samples between Jacobian refreshes.
     log_every : int
@@ -200,7 +204,6 @@ class Cascade:
                     static_pressures(p, f0[i] / p.hydraulics.A_A)
             else:
                 y[cylinder_index(i, Plant.PA)], y[cylinder_index(i, Plant.PB)] = pa0[i], pb0[i]
-            y[cylinder_index(i, Plant.XV)] = p.hydraulics.K_v * op.u
 
         opt = np.zeros(Opt.SIZE, dtype=np.int64)
         opt[Opt.MODE] = int(mode)
@@ -230,13 +233,15 @@ class Cascade:
                             + z), p.environment.g])
         st_o, st_i = np.empty(OUTER_CHANNELS), np.empty(INNER_CHANNELS)
         sensors_init(bank_o, truth_o, st_o)
-        sensors_init(bank_i, y[Plant.CYL:].reshape(4, 4)[:, :2].ravel().copy(), st_i)
+        sensors_init(bank_i, y[Plant.CYL:].copy(), st_i)
         work = np.zeros(Work.SIZE)
         work[Work.U:Work.U + 4] = op.u
         work[Work.UBUF:Work.UBUF + 44] = op.u
         work[Work.F_REF:Work.F_REF + 4] = f0
         work[Work.PHI_HAT], work[Work.THETA_HAT] = y[State.PHI], y[State.THETA]
         work[Work.KP_W], work[Work.KI_W] = warp_gains(p)
+        work[Work.SPOOL:Work.SPOOL + 8:2] = p.hydraulics.K_v * op.u
+        self._vstep = valve_step_matrices(ph, self.ts / s.n_sub)
         self.arrays = _Arrays(y=y, opt=opt, pm=pm, pc=pc, ph=ph, pb=pb, w=w, a=a,
                               ctl=ctl_arr, cs=cs, imc=imc, imc_s=imc_s,
                               bank_o=bank_o, st_o=st_o, bank_i=bank_i, st_i=st_i, work=work,
@@ -263,7 +268,8 @@ class Cascade:
         a = self.arrays
         t0 = time.perf_counter()
         self.n_log = run_segment(self.k, k_end, -self.n_settle * self.ts, a.y, a.opt, a.pm,
-                                 a.pc, a.ph, a.pb, a.w, a.a, self.motion.dt, self.ts, a.ctl,
+                                 a.pc, a.ph, a.pb, self._vstep, a.w, a.a, self.motion.dt,
+                                 self.ts, a.ctl,
                                  a.cs, a.imc, a.imc_s, a.bank_o, a.st_o, a.bank_i, a.st_i,
                                  self._alpha, a.f_ref_in, a.work, a.mat, a.piv, self.log,
                                  self.n_log)

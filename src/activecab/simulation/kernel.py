@@ -13,7 +13,8 @@ samples:
   :func:`activecab.control.force.imc_step`, per heave, roll and pitch pattern, a PI loop
   on the warp) the valve commands, held (and optionally delayed by ``delay`` samples,
   thesis 9.2 item 3);
-- between samples the plant is integrated with ``n_sub`` steps of the two-stage
+- between samples the spools move exactly (:func:`activecab.hydraulics.valve.valve_advance`)
+  and the rest of the plant is integrated with ``n_sub`` steps of the two-stage
   Rosenbrock method ROS2 (Verwer et al. 1999): L-stable, second order with any Jacobian,
   so the finite-difference Jacobian is refreshed only every ``jac_every`` force-loop
   samples (and every step while a cylinder is within 2 mm of an end stop, where the
@@ -37,6 +38,8 @@ from numba import njit
 
 from activecab.control.force import imc_step
 from activecab.control.outer import controller_step
+from activecab.hydraulics.cylinder import working_volumes
+from activecab.hydraulics.valve import valve_advance
 from activecab.linalg import lu_factor, lu_solve
 from activecab.mechanics.frame import Dist, State, cylinder_displacements
 from activecab.mechanics.kinematics import pose_from_strokes
@@ -101,7 +104,8 @@ class Work(IntEnum):
     WARP_I = 71           # integral of the warp force error (N s)
     KP_W = 72             # warp loop gains (V/N, V/(N s)), set by the caller
     KI_W = 73
-    SIZE = 74
+    SPOOL = 74            # spool displacement and velocity of the four valves, 2 each
+    SIZE = 82
 
 
 OUTER_CHANNELS = 9   # gyro r, p; inclinometer phi, theta; four positions; accelerometer
@@ -130,40 +134,27 @@ def _disturbance(t, w_grid, a_grid, dt_w, w):
 
 
 @njit(cache=True)
-def _jacobian(y, u, w, mode, pm, pc, ph, pb, f0, yt, ft, aux, jac):
+def _jacobian(y, xv, w, mode, pm, pc, ph, pb, f0, yt, ft, aux, jac):
     for j in range(_N):
-        if j < State.SIZE:
-            scale = 1e-2
-        else:
-            k = (j - Plant.CYL) % 4
-            scale = 1e7 if k < 2 else (1e-3 if k == 2 else 1.0)
+        scale = 1e-2 if j < State.SIZE else 1e7
         eps = 1e-7 * max(abs(y[j]), scale)
         for i in range(_N):
             yt[i] = y[i]
         yt[j] += eps
-        plant_derivatives(yt, u, w, mode, pm, pc, ph, pb, ft, aux)
+        plant_derivatives(yt, xv, w, mode, pm, pc, ph, pb, ft, aux)
         for i in range(_N):
             jac[i, j] = (ft[i] - f0[i]) / eps
 
 
 @njit(cache=True)
-def _project(y, pc, ph):
+def _project(y, pc):
     floor = pc[Cyl.P_FLOOR]
-    xmax = ph[2]  # Hyd.X_VMAX
-    for i in range(4):
-        o = Plant.CYL + 4 * i
-        y[o] = max(y[o], floor)
-        y[o + 1] = max(y[o + 1], floor)
-        if y[o + 2] > xmax:
-            y[o + 2] = xmax
-            y[o + 3] = min(y[o + 3], 0.0)
-        elif y[o + 2] < -xmax:
-            y[o + 2] = -xmax
-            y[o + 3] = max(y[o + 3], 0.0)
+    for i in range(Plant.CYL, _N):
+        y[i] = max(y[i], floor)
 
 
 @njit(cache=True)
-def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inner,
+def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w, ts_inner,
                 ctl, cs, imc, imc_s, bank_o, st_o, bank_i, st_i, incl_alpha, f_ref_in,
                 work, mat, piv, log, n_log):
     """Advance the cascade over force-loop samples ``k0 <= k < k1``; returns rows logged.
@@ -175,13 +166,16 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
     t0 : float
         Time of sample 0 (s); negative during the settling phase, when the lower frame is
         held at rest at its first sample.
-    y : ndarray, shape (24,)
-        Plant state, advanced in place.
+    y : ndarray, shape (16,)
+        Plant state (:class:`~activecab.simulation.plant.Plant`), advanced in place.
     opt : ndarray of int64
         Options (:class:`Opt`).
     pm, pc, ph, pb : ndarray
         Mechanical, cylinder, valve and baseline parameters (see
         :func:`~activecab.simulation.plant.plant_derivatives`).
+    vstep : ndarray, shape (6,)
+        Exact spool step over one ROS2 step
+        (:func:`activecab.hydraulics.valve.valve_step_matrices`).
     w_grid : ndarray, shape (M, 6)
         Lower-frame disturbance sampled every ``dt_w`` from t = 0.
     a_grid : ndarray, shape (M,)
@@ -209,7 +203,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
     work : ndarray
         Held commands, references, estimates and the delay buffer (:class:`Work`).
     mat, piv : ndarray
-        Iteration matrix (24, 24) and pivots, kept between refreshes.
+        Iteration matrix (16, 16) and pivots, kept between refreshes.
     log : ndarray, shape (R, Log.SIZE)
         Receives the log rows, from row ``n_log`` on.
     n_log : int
@@ -254,6 +248,9 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
     cmd_i = np.empty(4)
     u = work[Work.U:Work.U + 4]
     f_ref = work[Work.F_REF:Work.F_REF + 4]
+    xv0 = np.empty(4)
+    xv1 = np.empty(4)
+    xvd1 = np.empty(4)
 
     for k in range(k0, k1):
         t = t0 + k * ts_inner
@@ -304,7 +301,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
                     for i in range(4):
                         f_ref[i] = f_ref_in[i]
             for i in range(4):
-                o = Plant.CYL + 4 * i
+                o = Plant.CYL + 2 * i
                 truth_i[2 * i] = y[o]
                 truth_i[2 * i + 1] = y[o + 1]
             if sensing:
@@ -350,8 +347,12 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
                 near_stop = True
         for j in range(n_sub):
             tj = t + j * h
+            for i in range(4):
+                xv0[i] = work[Work.SPOOL + 2 * i]
+                xv1[i], xvd1[i] = valve_advance(xv0[i], work[Work.SPOOL + 2 * i + 1], u[i],
+                                                vstep, ph)
             _disturbance(tj, w_grid, a_grid, dt_w, w)
-            plant_derivatives(y, u, w, mode, pm, pc, ph, pb, f0, aux)
+            plant_derivatives(y, xv0, w, mode, pm, pc, ph, pb, f0, aux)
             if j == 0 and logging and n_log < log.shape[0]:
                 row = log[n_log]
                 row[Log.T] = t
@@ -362,7 +363,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
                     row[Log.W + i] = w[i]
                 row[Log.A_L] = a_l if t > 0.0 else 0.0
                 for i in range(4):
-                    o = Plant.CYL + 4 * i
+                    o = Plant.CYL + 2 * i
                     row[Log.X + i] = aux[Aux.X, i]
                     row[Log.F + i] = aux[Aux.FORCE, i]
                     row[Log.F_REF + i] = f_ref[i]
@@ -373,7 +374,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
                     row[Log.Q_SUP + i] = aux[Aux.Q_PA, i] + aux[Aux.Q_PB, i]
                 n_log += 1
             if (j == 0 and (k % jac_every) == 0) or near_stop:
-                _jacobian(y, u, w, mode, pm, pc, ph, pb, f0, yt, ft, aux_log, jac)
+                _jacobian(y, xv0, w, mode, pm, pc, ph, pb, f0, yt, ft, aux_log, jac)
                 g = _GAMMA * h
                 for r in range(_N):
                     for c in range(_N):
@@ -382,15 +383,31 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, w_grid, a_grid, dt_w, ts_inn
                 lu_factor(mat, piv, _N)
             for i in range(_N):
                 k1v[i] = f0[i]
+            if mode == 0:
+                # the spools move during the step: ROS2's time-derivative term
+                # gamma h df/dt, df/dt = (d f / d x_v) x_v' (the cylinder's own rows)
+                # the port flows are linear in x_v on either side of zero, so
+                # d P_A' / d x_v = beta / V_A q_a / x_v (and likewise for B)
+                g = _GAMMA * h
+                for i in range(4):
+                    o = Plant.CYL + 2 * i
+                    if abs(xv0[i]) > 1e-12:
+                        v_a, v_b = working_volumes(aux[Aux.X, i], pc)
+                        rate = g * work[Work.SPOOL + 2 * i + 1] / xv0[i] * pc[Cyl.BETA]
+                        k1v[o] += rate * aux[Aux.Q_A, i] / v_a
+                        k1v[o + 1] += rate * aux[Aux.Q_B, i] / v_b
             lu_solve(mat, piv, k1v, _N)
             for i in range(_N):
                 yt[i] = y[i] + h * k1v[i]
             _disturbance(tj + h, w_grid, a_grid, dt_w, w1)
-            plant_derivatives(yt, u, w1, mode, pm, pc, ph, pb, f1, aux_log)
+            plant_derivatives(yt, xv1, w1, mode, pm, pc, ph, pb, f1, aux_log)
             for i in range(_N):
                 k2v[i] = f1[i] - 2.0 * k1v[i]
             lu_solve(mat, piv, k2v, _N)
             for i in range(_N):
                 y[i] += h * (1.5 * k1v[i] + 0.5 * k2v[i])
-            _project(y, pc, ph)
+            _project(y, pc)
+            for i in range(4):
+                work[Work.SPOOL + 2 * i] = xv1[i]
+                work[Work.SPOOL + 2 * i + 1] = xvd1[i]
     return n_log

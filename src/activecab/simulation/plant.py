@@ -1,14 +1,16 @@
 """The integrated plant: the 3-DOF frame on four hydraulic actuators (thesis chapter 6).
 
 The state (:class:`Plant`) is the frame's eight states of eq. 3.15 followed, per cylinder,
-by the chamber pressures P_A, P_B and the spool displacement and velocity x_v, x_v'. The
+by the chamber pressures P_A, P_B. The spools are linear between their limits and are
+moved exactly between samples (:func:`activecab.hydraulics.valve.valve_advance`), so
+their displacements enter here as inputs. The
 cylinder positions and rates are not states: they follow from the frame's pose relative to
 the lower frame (:func:`~activecab.mechanics.frame.cylinder_displacements`), so the
 kinematic loop closes exactly. The physics is composed, never rewritten:
 
 - frame: :func:`activecab.mechanics.frame.frame_derivatives`;
-- each actuator: :func:`activecab.hydraulics.single.actuator_rhs` (valve 5.6, orifice
-  5.2-5.4, pressure build-up 5.7) and the force of eq. 5.5
+- each actuator: :func:`activecab.hydraulics.single.chamber_rhs_flows` (orifice 5.2-5.4,
+  pressure build-up 5.7) and the force of eq. 5.5
   (:func:`activecab.hydraulics.cylinder.piston_force`);
 - end stops: at 0 and at the full stroke a stiff, damped stop (``hydraulics.stop_*``)
   holds the frame; the thesis' velocity reset of fig. 5.6 has no meaning when the piston
@@ -28,7 +30,7 @@ from numba import njit
 
 from activecab.hydraulics.cylinder import piston_force
 from activecab.hydraulics.locked import valve_closed_force
-from activecab.hydraulics.single import actuator_rhs_flows
+from activecab.hydraulics.single import chamber_rhs_flows
 from activecab.mechanics.frame import (State, cylinder_displacements, cylinder_velocities,
                                        frame_derivatives)
 from activecab.mechanics.passive import passive_forces
@@ -46,15 +48,13 @@ class Mode(IntEnum):
 
 
 class Plant(IntEnum):
-    """Layout of the plant state: the frame, then four actuators of four states each."""
+    """Layout of the plant state: the frame, then two chamber pressures per cylinder."""
 
     FRAME = 0
-    CYL = State.SIZE      # cylinder i starts at CYL + 4 i
+    CYL = State.SIZE      # cylinder i starts at CYL + 2 i
     PA = 0                # offsets within a cylinder block
     PB = 1
-    XV = 2
-    XVD = 3
-    SIZE = State.SIZE + 16
+    SIZE = State.SIZE + 8
 
 
 class Aux(IntEnum):
@@ -78,9 +78,9 @@ def cylinder_index(i: int, field: int) -> int:
     i : int
         Cylinder, 0 (front-left) to 3 (rear-right).
     field : int
-        ``Plant.PA``, ``Plant.PB``, ``Plant.XV`` or ``Plant.XVD``.
+        ``Plant.PA`` or ``Plant.PB``.
     """
-    return Plant.CYL + 4 * i + field
+    return Plant.CYL + 2 * i + field
 
 
 @njit(cache=True)
@@ -96,15 +96,15 @@ def _stop_force(x, xdot, c, k_stop, d_stop):
 
 
 @njit(cache=True)
-def plant_derivatives(y, u, w, mode, pm, pc, ph, pb, dy, aux):
+def plant_derivatives(y, xv, w, mode, pm, pc, ph, pb, dy, aux):
     """Right-hand side of the integrated plant, written into ``dy``; ``aux`` per cylinder.
 
     Parameters
     ----------
-    y : ndarray, shape (24,)
+    y : ndarray, shape (16,)
         Plant state (:class:`Plant`).
-    u : ndarray, shape (4,)
-        Valve commands (V), held by the force loops.
+    xv : ndarray, shape (4,)
+        Spool displacements (m).
     w : ndarray, shape (6,)
         Lower-frame disturbance (:class:`~activecab.mechanics.frame.Dist`).
     mode : int
@@ -114,7 +114,7 @@ def plant_derivatives(y, u, w, mode, pm, pc, ph, pb, dy, aux):
     pb : ndarray
         Baseline and end-stop parameters: [k_stop, d_stop, k_passive, c_passive,
         preload_1..4, P_A0_1..4, P_B0_1..4] (see :func:`activecab.simulation.kernel`).
-    dy : ndarray, shape (24,)
+    dy : ndarray, shape (16,)
         Receives the derivative.
     aux : ndarray, shape (7, 4)
         Receives the per-cylinder outputs (:class:`Aux`), one column per cylinder.
@@ -131,17 +131,16 @@ def plant_derivatives(y, u, w, mode, pm, pc, ph, pb, dy, aux):
     for i in range(4):
         x = mid + z[i]
         xdot = zd[i]
-        o = Plant.CYL + 4 * i
+        o = Plant.CYL + 2 * i
         if mode == 0:
-            pa, pbb, xv, xvd = y[o], y[o + 1], y[o + 2], y[o + 3]
+            pa, pbb = y[o], y[o + 1]
             F[i] = piston_force(pa, pbb, xdot, pc)
-            (dy[o], dy[o + 1], dy[o + 2], dy[o + 3], aux[Aux.Q_A, i], aux[Aux.Q_B, i],
-             aux[Aux.Q_PA, i], aux[Aux.Q_PB, i]) = actuator_rhs_flows(x, xdot, pa, pbb, xv,
-                                                                      xvd, u[i], pc, ph)
+            (dy[o], dy[o + 1], aux[Aux.Q_A, i], aux[Aux.Q_B, i], aux[Aux.Q_PA, i],
+             aux[Aux.Q_PB, i]) = chamber_rhs_flows(x, xdot, pa, pbb, xv[i], pc, ph)
         else:
             if mode == 1:
                 F[i] = valve_closed_force(x, xdot, mid, pb[8 + i], pb[12 + i], pc)
-            dy[o] = dy[o + 1] = dy[o + 2] = dy[o + 3] = 0.0
+            dy[o] = dy[o + 1] = 0.0
             aux[Aux.Q_A, i] = aux[Aux.Q_B, i] = aux[Aux.Q_PA, i] = aux[Aux.Q_PB, i] = 0.0
         F[i] += _stop_force(x, xdot, pc, pb[0], pb[1])
         z[i] = x  # the row now holds the position from fully retracted
