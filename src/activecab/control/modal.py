@@ -81,7 +81,8 @@ def force_rate_gain(params: ParameterSet) -> float:
     """dF/dt per volt of valve command of a cylinder held still at mid-stroke (N/(s V)).
 
     Evaluated at the static load by a central difference of the actuator model
-    (:func:`activecab.hydraulics.single.actuator_rhs`) in the command.
+    (:func:`activecab.hydraulics.single.actuator_rhs`) in the command, 5 % of U_max either
+    side of the holding command: the mean of the extending and the retracting landings.
     """
     c, h = cylinder_array(params), hydraulics_array(params)
     hy = params.hydraulics
