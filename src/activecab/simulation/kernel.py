@@ -47,7 +47,8 @@ from activecab.params.flat import Cyl, Mech
 from activecab.simulation.plant import Aux, Plant, plant_derivatives
 from activecab.simulation.sensors import sensors_measure
 
-__all__ = ["Log", "Opt", "Work", "run_segment", "OUTER_CHANNELS", "INNER_CHANNELS"]
+__all__ = ["Log", "Opt", "Work", "run_segment", "controller_tick", "OUTER_CHANNELS",
+           "INNER_CHANNELS"]
 
 _GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
 _N = int(Plant.SIZE)
@@ -153,6 +154,139 @@ def _project(y, pc):
         y[i] = max(y[i], floor)
 
 
+_SCRATCH = 48
+
+
+@njit(cache=True)
+def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, imc_s, bank_o,
+                    st_o, bank_i, st_i, incl_alpha, f_ref_in, work, scratch):
+    """The controllers at force-loop sample ``k``: the new valve commands in ``work``.
+
+    Every ``INNER_PER_OUTER`` samples the outer-loop sensors are read, roll and pitch
+    estimated (complementary filter of gyro and inclinometer), and the outer loops with the
+    allocation (or the caller's references ``f_ref_in``) set the force references; every
+    sample the pressure sensors give the forces and the modal force loops
+    (:mod:`activecab.control.modal`) the commands, through the delay buffer. Any plant
+    can call it: the compiled loop here and the multibody loop of
+    :mod:`activecab.simulation.detailed`.
+
+    Parameters
+    ----------
+    k : int
+        Force-loop sample.
+    truth_o : ndarray, shape (9,)
+        True values of the outer channels: body rates r, p (rad/s), angles phi, theta
+        (rad), four cylinder positions (m), the lower frame's vertical specific force
+        (m/s^2).
+    truth_i : ndarray, shape (8,)
+        True chamber pressures P_A, P_B of the four cylinders (Pa).
+    opt : ndarray of int64
+        Options (:class:`Opt`).
+    pm, pc : ndarray
+        Mechanical and cylinder parameters.
+    ts_inner : float
+        Force-loop sample time (s).
+    ctl, cs : ndarray
+        Outer-loop coefficients and state.
+    imc, imc_s : ndarray
+        Modal IMC designs and states.
+    bank_o, st_o, bank_i, st_i : ndarray
+        Sensor banks and their filter states.
+    incl_alpha : float
+        Complementary-filter weight of the integrated gyro.
+    f_ref_in : ndarray, shape (4,)
+        References of a caller's controller.
+    work : ndarray
+        Work array (:class:`Work`); receives the commands in ``Work.U``.
+    scratch : ndarray, shape (48,)
+        Scratch space.
+    """
+    ipo = opt[Opt.INNER_PER_OUTER]
+    delay = opt[Opt.DELAY]
+    sensing = opt[Opt.SENSORS] == 1
+    meas_o = scratch[0:9]
+    x_meas = scratch[9:17]
+    zm = scratch[17:21]
+    f_out = scratch[21:25]
+    meas_i = scratch[25:33]
+    cmd_i = scratch[33:37]
+    zero_w = scratch[37:43]
+    u = work[Work.U:Work.U + 4]
+    f_ref = work[Work.F_REF:Work.F_REF + 4]
+    mid = 0.5 * pc[Cyl.STROKE]
+    if k % ipo == 0:
+        ts_outer = ts_inner * ipo
+        if sensing:
+            sensors_measure(bank_o, truth_o, st_o, meas_o)
+            work[Work.PHI_HAT] = (incl_alpha * (work[Work.PHI_HAT] + meas_o[0] * ts_outer)
+                                  + (1.0 - incl_alpha) * meas_o[2])
+            work[Work.THETA_HAT] = (incl_alpha * (work[Work.THETA_HAT] + meas_o[1] * ts_outer)
+                                    + (1.0 - incl_alpha) * meas_o[3])
+        else:
+            for i in range(OUTER_CHANNELS):
+                meas_o[i] = truth_o[i]
+            work[Work.PHI_HAT] = meas_o[2]
+            work[Work.THETA_HAT] = meas_o[3]
+        for i in range(4):
+            zm[i] = meas_o[4 + i] - mid
+        z_d, phi_d, theta_d = pose_from_strokes(zm, pm[Mech.X1:Mech.X1 + 4],
+                                                pm[Mech.Y1:Mech.Y1 + 4])
+        for i in range(_NS):
+            x_meas[i] = 0.0
+        x_meas[State.Z_E] = z_d
+        x_meas[State.PHI] = work[Work.PHI_HAT]
+        x_meas[State.THETA] = work[Work.THETA_HAT]
+        x_meas[State.R] = meas_o[0]
+        x_meas[State.P] = meas_o[1]
+        x_meas[State.PHI_D] = phi_d
+        x_meas[State.THETA_D] = theta_d
+        for i in range(OUTER_CHANNELS):
+            work[Work.MEAS + i] = meas_o[i]
+        for i in range(_NS):
+            work[Work.XMEAS + i] = x_meas[i]
+        if opt[Opt.BUILTIN_OUTER] == 1:
+            for i in range(_NW):
+                zero_w[i] = 0.0
+            controller_step(ctl, cs, x_meas, zero_w, meas_o[8] - pm[Mech.G], zm, pm, f_out)
+            for i in range(4):
+                f_ref[i] = f_out[i]
+        else:
+            for i in range(4):
+                f_ref[i] = f_ref_in[i]
+    if sensing:
+        sensors_measure(bank_i, truth_i, st_i, meas_i)
+    else:
+        for i in range(INNER_CHANNELS):
+            meas_i[i] = truth_i[i]
+    slot = k % (delay + 1)
+    # modal force control (control.modal): per mode j the error and force along the
+    # pattern MODES[j]; IMC for heave, roll, pitch; PI for the warp
+    for i in range(4):
+        f_out[i] = meas_i[2 * i] * pc[Cyl.A_A] - meas_i[2 * i + 1] * pc[Cyl.A_B]
+        cmd_i[i] = 0.0
+    u_max = imc[0, 3]  # Imc.U_MAX
+    for j in range(4):
+        e_j = 0.0
+        y_j = 0.0
+        for i in range(4):
+            e_j += _MODES[j, i] * (f_ref[i] - f_out[i])
+            y_j += _MODES[j, i] * f_out[i]
+        e_j *= 0.25
+        y_j *= 0.25
+        if j < 3:
+            u_j = imc_step(imc[j], imc_s[j], y_j + e_j, y_j)
+        else:
+            work[Work.WARP_I] += e_j * ts_inner
+            u_j = work[Work.KP_W] * e_j + work[Work.KI_W] * work[Work.WARP_I]
+        for i in range(4):
+            cmd_i[i] += _MODES[j, i] * u_j
+    for i in range(4):
+        work[Work.UBUF + 4 * slot + i] = min(max(cmd_i[i], -u_max), u_max)
+    read = (k - delay) % (delay + 1)
+    for i in range(4):
+        u[i] = work[Work.UBUF + 4 * read + i]
+
+
 @njit(cache=True)
 def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w, ts_inner,
                 ctl, cs, imc, imc_s, bank_o, st_o, bank_i, st_i, incl_alpha, f_ref_in,
@@ -210,24 +344,14 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
         Rows already in ``log``.
     """
     mode = opt[Opt.MODE]
-    ipo = opt[Opt.INNER_PER_OUTER]
     n_sub = opt[Opt.N_SUB]
     jac_every = opt[Opt.JAC_EVERY]
-    delay = opt[Opt.DELAY]
     log_every = opt[Opt.LOG_EVERY]
-    builtin = opt[Opt.BUILTIN_OUTER] == 1
-    sensing = opt[Opt.SENSORS] == 1
     h = ts_inner / n_sub
-    ts_outer = ts_inner * ipo
     mid = 0.5 * pc[Cyl.STROKE]
-    a_area = pc[Cyl.A_A]
-    b_area = pc[Cyl.A_B]
-    xj = pm[Mech.X1:Mech.X1 + 4]
-    yj = pm[Mech.Y1:Mech.Y1 + 4]
 
     w = np.empty(_NW)
     w1 = np.empty(_NW)
-    zero_w = np.zeros(_NW)
     f0 = np.empty(_N)
     f1 = np.empty(_N)
     k1v = np.empty(_N)
@@ -240,12 +364,8 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
     z = np.empty(4)
     zm = np.empty(4)
     truth_o = np.empty(OUTER_CHANNELS)
-    meas_o = np.empty(OUTER_CHANNELS)
     truth_i = np.empty(INNER_CHANNELS)
-    meas_i = np.empty(INNER_CHANNELS)
-    x_meas = np.zeros(_NS)
-    f_out = np.empty(4)
-    cmd_i = np.empty(4)
+    scratch = np.zeros(_SCRATCH)
     u = work[Work.U:Work.U + 4]
     f_ref = work[Work.F_REF:Work.F_REF + 4]
     xv0 = np.empty(4)
@@ -257,86 +377,18 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
         a_l = _disturbance(t, w_grid, a_grid, dt_w, w)
         frame = y[:State.SIZE]
         if mode == 0:
-            if k % ipo == 0:
-                cylinder_displacements(frame, w, pm, z)
-                truth_o[0] = frame[State.R]
-                truth_o[1] = frame[State.P]
-                truth_o[2] = frame[State.PHI]
-                truth_o[3] = frame[State.THETA]
-                for i in range(4):
-                    truth_o[4 + i] = mid + z[i]
-                truth_o[8] = a_l + pm[Mech.G]
-                if sensing:
-                    sensors_measure(bank_o, truth_o, st_o, meas_o)
-                    work[Work.PHI_HAT] = (incl_alpha * (work[Work.PHI_HAT] + meas_o[0] * ts_outer)
-                                          + (1.0 - incl_alpha) * meas_o[2])
-                    work[Work.THETA_HAT] = (incl_alpha * (work[Work.THETA_HAT]
-                                                          + meas_o[1] * ts_outer)
-                                            + (1.0 - incl_alpha) * meas_o[3])
-                else:
-                    for i in range(OUTER_CHANNELS):
-                        meas_o[i] = truth_o[i]
-                    work[Work.PHI_HAT] = meas_o[2]
-                    work[Work.THETA_HAT] = meas_o[3]
-                for i in range(4):
-                    zm[i] = meas_o[4 + i] - mid
-                z_d, phi_d, theta_d = pose_from_strokes(zm, xj, yj)
-                x_meas[State.Z_E] = z_d
-                x_meas[State.PHI] = work[Work.PHI_HAT]
-                x_meas[State.THETA] = work[Work.THETA_HAT]
-                x_meas[State.R] = meas_o[0]
-                x_meas[State.P] = meas_o[1]
-                x_meas[State.PHI_D] = phi_d
-                x_meas[State.THETA_D] = theta_d
-                for i in range(OUTER_CHANNELS):
-                    work[Work.MEAS + i] = meas_o[i]
-                for i in range(State.SIZE):
-                    work[Work.XMEAS + i] = x_meas[i]
-                if builtin:
-                    controller_step(ctl, cs, x_meas, zero_w, meas_o[8] - pm[Mech.G], zm, pm,
-                                    f_out)
-                    for i in range(4):
-                        f_ref[i] = f_out[i]
-                else:
-                    for i in range(4):
-                        f_ref[i] = f_ref_in[i]
+            cylinder_displacements(frame, w, pm, z)
+            truth_o[0] = frame[State.R]
+            truth_o[1] = frame[State.P]
+            truth_o[2] = frame[State.PHI]
+            truth_o[3] = frame[State.THETA]
             for i in range(4):
-                o = Plant.CYL + 2 * i
-                truth_i[2 * i] = y[o]
-                truth_i[2 * i + 1] = y[o + 1]
-            if sensing:
-                sensors_measure(bank_i, truth_i, st_i, meas_i)
-            else:
-                for i in range(INNER_CHANNELS):
-                    meas_i[i] = truth_i[i]
-            slot = k % (delay + 1)
-            # modal force control (control.modal): per mode j the error and force along
-            # the pattern MODES[j]; IMC for heave, roll, pitch; PI for the warp
-            for i in range(4):
-                f_out[i] = meas_i[2 * i] * a_area - meas_i[2 * i + 1] * b_area
-            for i in range(4):
-                cmd_i[i] = 0.0
-            u_max = imc[0, 3]  # Imc.U_MAX
-            for j in range(4):
-                e_j = 0.0
-                y_j = 0.0
-                for i in range(4):
-                    e_j += _MODES[j, i] * (f_ref[i] - f_out[i])
-                    y_j += _MODES[j, i] * f_out[i]
-                e_j *= 0.25
-                y_j *= 0.25
-                if j < 3:
-                    u_j = imc_step(imc[j], imc_s[j], y_j + e_j, y_j)
-                else:
-                    work[Work.WARP_I] += e_j * ts_inner
-                    u_j = work[Work.KP_W] * e_j + work[Work.KI_W] * work[Work.WARP_I]
-                for i in range(4):
-                    cmd_i[i] += _MODES[j, i] * u_j
-            for i in range(4):
-                work[Work.UBUF + 4 * slot + i] = min(max(cmd_i[i], -u_max), u_max)
-            read = (k - delay) % (delay + 1)
-            for i in range(4):
-                u[i] = work[Work.UBUF + 4 * read + i]
+                truth_o[4 + i] = mid + z[i]
+            truth_o[8] = a_l + pm[Mech.G]
+            for i in range(INNER_CHANNELS):
+                truth_i[i] = y[Plant.CYL + i]
+            controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, imc_s,
+                            bank_o, st_o, bank_i, st_i, incl_alpha, f_ref_in, work, scratch)
 
         logging = t >= -1e-12 and (k % log_every) == 0
         # near an end stop the contact switches the plant's stiffness: fresh Jacobians
