@@ -92,3 +92,14 @@ def test_scenario_file(tmp_path, capsys):
     bad = tmp_path / "bad.toml"
     bad.write_text("[scenario]\nduration = 'long'\n")
     assert main(["simulate", "--scenario", str(bad), "--out", str(tmp_path)]) == 2
+
+
+def test_both_plants_in_one_summary_and_report(tmp_path, capsys):
+    code = main(["simulate", "--plant", "both", "--controller", "active", "--duration", "2",
+                 "--out", str(tmp_path)])
+    assert code == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["plant"] == "simplified" and "MuJoCo" in s["detailed"]["model"]
+    assert get(s["detailed"]["active"], "comfort.aw_z") > 0
+    assert (tmp_path / "active_detailed.nc").exists()
+    assert "The two plants on the same excitation" in (tmp_path / "report.html").read_text()

@@ -32,6 +32,11 @@ def register(sub) -> None:
     parser.add_argument("--seed", type=int, default=None,
                         help="seed of the synthetic terrain and of the sensor noise")
     parser.add_argument("--controller", choices=(*CONTROLLERS, "all"), default="all")
+    parser.add_argument("--plant", choices=("simplified", "detailed", "both"),
+                        default="simplified",
+                        help="the 3-DOF model, the MuJoCo linkage (slower), or both on the "
+                             "same excitation (the detailed runs under 'detailed' in "
+                             "summary.json and in the report)")
     parser.add_argument("--out", metavar="DIR", default="out/simulate")
     parser.add_argument("--no-report", action="store_true", help="skip report.html")
     parser.add_argument("--fast", action="store_true",
@@ -79,15 +84,26 @@ def _run(args) -> int:
     print(f"simulating {', '.join(order)} on {motion.label} ({motion.t[-1]:.0f} s), "
           f"parameter set {params.name!r}", file=sys.stderr)
     settings = Settings(n_sub=1, jac_every=25) if args.fast else Settings()
+    first = "detailed" if args.plant == "detailed" else "simplified"
     job = run_main_job(params, motion, order, seed=seed, settings=settings,
-                       progress=_Progress(), params_source=args.params)
+                       progress=_Progress(), params_source=args.params, plant=first)
+    detailed = None
+    if args.plant == "both":
+        print("and on the detailed (MuJoCo) plant", file=sys.stderr)
+        detailed = run_main_job(params, motion, order, seed=seed, settings=settings,
+                                progress=_Progress(), params_source=args.params,
+                                plant="detailed")
+        job.summary["detailed"] = {c: detailed.summary[c] for c in order}
+        job.summary["detailed"]["model"] = detailed.summary["model"]
+        for ctrl, ts in detailed.runs.items():
+            ts.write_netcdf(out / f"{ctrl}_detailed.nc")
     write_text(out / "summary.json", dumps(job.summary) + "\n")
     for ctrl, ts in job.runs.items():
         ts.write_netcdf(out / f"{ctrl}.nc")
     if "active" in job.runs:
         _write_flows(out, job.runs["active"], job.summary)
     if not args.no_report:
-        _report(out / "report.html", job, params)
+        _report(out / "report.html", job, params, detailed)
     if args.json:
         print(dumps(job.summary))
     else:
@@ -127,7 +143,7 @@ def _print_table(job) -> None:
           f"(total {s['wall_time_s']:.1f} s); directive: action 0.5, limit 1.15 m/s^2")
 
 
-def _report(path: Path, job, params) -> None:
+def _report(path: Path, job, params, detailed=None) -> None:
     runs = job.runs
     s = job.summary
     results = {c: comfort_of(ts, params) for c, ts in runs.items()}
@@ -162,6 +178,18 @@ def _report(path: Path, job, params) -> None:
                      ("Flows (active)", figure_html(
                           sf.flow_figure(a, tuple(s["active"]["flow"]["pump_lpm"])), "fig. 6.6")),
                      ("Force tracking (active)", figure_html(sf.force_figure(a), "fig. 6.5"))]
+    if detailed is not None:
+        both = {**{f"{c} (3-DOF)": ts for c, ts in runs.items()},
+                **{f"{c} (MuJoCo)": ts for c, ts in detailed.runs.items()}}
+        res = {name: comfort_of(ts, params) for name, ts in both.items()}
+        h2, r2 = comparison_rows(res)
+        sections += [("The two plants on the same excitation",
+                      table_html(h2, r2, "3-DOF model against the MuJoCo linkage, same "
+                                 "controllers and hydraulics")
+                      + figure_html(sf.transmissibility_figure(
+                          {"active": runs["active"], "active (MuJoCo)":
+                           detailed.runs["active"]} if "active" in runs else both),
+                          "Transmissibility on both plants"))]
     exc = s["excitation"]
     write_report(path, "activecab: closed-loop simulation",
                  {"parameter set": f"{params.name} (base {params.base})",

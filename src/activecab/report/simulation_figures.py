@@ -13,7 +13,7 @@ from activecab.simulation.summary import LPM, lower_motion, upper_motion
 __all__ = ["motion_figure", "lowpass_figure", "psd_figure", "transmissibility_figure",
            "stroke_figure", "flow_figure", "force_figure"]
 
-COLORS = {"locked": "0.55", "passive": "C2", "active": "C0"}
+COLORS = {"locked": "0.55", "passive": "C2", "active": "C0", "active (MuJoCo)": "C3"}
 AXES = (("heave", "m/s^2", 1.0), ("roll", "deg/s^2", np.degrees(1.0)),
         ("pitch", "deg/s^2", np.degrees(1.0)))
 

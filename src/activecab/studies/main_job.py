@@ -21,7 +21,7 @@ from activecab.simulation.results import TimeSeries
 from activecab.simulation.scenario import Scenario
 from activecab.simulation.summary import summarize
 
-__all__ = ["MainJob", "build_excitation", "run_main_job"]
+__all__ = ["MainJob", "PLANTS", "build_excitation", "run_main_job"]
 
 
 @dataclass
@@ -70,10 +70,13 @@ def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None =
                             seed=scenario.seed if seed is None else seed)
 
 
+PLANTS = ("simplified", "detailed")
+
+
 def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CONTROLLERS,
                  seed: int = 0, settings: Settings | None = None,
                  progress: Callable[[str, float, float], None] | None = None,
-                 params_source: str | None = None) -> MainJob:
+                 params_source: str | None = None, plant: str = "simplified") -> MainJob:
     """Run each controller on the motion and summarise.
 
     Parameters
@@ -89,12 +92,22 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         ``progress(controller, t, t_end)``.
     params_source : str, optional
         File the parameters came from, for the provenance.
+    plant : {"simplified", "detailed"}
+        The 3-DOF model (:class:`~activecab.simulation.cascade.Cascade`) or the MuJoCo
+        linkage (:class:`~activecab.simulation.detailed.DetailedCascade`).
     """
+    if plant not in PLANTS:
+        raise InputError("--plant", plant, f"one of {', '.join(PLANTS)}")
+    if plant == "detailed":
+        from activecab.simulation.detailed import MODEL_DETAILED, DetailedCascade
+        make, model = DetailedCascade, MODEL_DETAILED
+    else:
+        make, model = Cascade, MODEL
     runs, per = {}, {}
     wall0 = time.perf_counter()
     sim_wall = 0.0
     for ctrl in controllers:
-        cascade = Cascade(params, motion, ctrl, seed, settings)
+        cascade = make(params, motion, ctrl, seed, settings)
         cascade.run(progress=None if progress is None else
                     (lambda t, t_end, c=ctrl: progress(c, t, t_end)))
         sim_wall += cascade.wall_time_s
@@ -108,7 +121,8 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
                        "speed": meta.get("speed_m_s"), "duration": float(motion.t[-1]),
                        "label": motion.label, "file": meta.get("file")},
         "params": {"name": params.name, "base": params.base, "file": params_source},
-        "model": MODEL,
+        "model": model,
+        "plant": plant,
         "sensor_seed": seed,
         **per,
         "wall_time_s": time.perf_counter() - wall0,
