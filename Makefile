@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= out/demo
 
-.PHONY: demo test install bench clean
+.PHONY: demo test install bench compare render-deps clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -22,6 +22,19 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 -q
+
+# The multibody comparison (thesis 3.10.3) with its rendered picture and animation: the
+# headless EGL libraries come from Debian's packages (skipped with a note where apt-get is
+# not available; the command then reports that it cannot render and writes the rest).
+render-deps:
+	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	  dpkg -s libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 libopengl0 >/dev/null 2>&1 || \
+	  { apt-get update -qq && apt-get install -y -qq libegl1 libegl-mesa0 libgl1-mesa-dri \
+	    libgbm1 libopengl0 >/dev/null; }; \
+	else echo "render-deps: no root apt-get here; install libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 libopengl0 for pictures"; fi
+
+compare: $(STAMP) render-deps
+	$(BIN)/activecab compare-models --out out/compare
 
 bench: $(STAMP)
 	@for b in benchmarks/*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
