@@ -1,0 +1,401 @@
+"""Running a sweep on Dask: one task per point, results kept as they arrive.
+
+:func:`run_sweep` submits every point of a :class:`~activecab.sweep.spec.SweepSpec` not yet
+in ``DIR/points.jsonl`` to a Dask cluster (:func:`cluster_client`: a
+``distributed.LocalCluster`` of single-threaded worker processes, one per core, or an
+existing scheduler), appends one JSON line per finished point to ``DIR/points.jsonl``
+(flushed at once, so an interrupted sweep loses nothing), and at the end writes the table
+``DIR/results.parquet`` (a row per point, in the points' order). A point is keyed by a
+stable hash (:func:`point_key`) of everything that decides its result, so ``resume``
+skips exactly the points already done.
+
+A point whose inputs are impossible (:class:`~activecab.errors.InputError`) or whose run
+diverges (:class:`FloatingPointError`) is recorded with its error; the others go on.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import time
+import tomllib
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Iterator
+
+from activecab.errors import InputError
+from activecab.report.files import atomic_path
+from activecab.sweep.spec import SweepSpec, output_value, points
+
+__all__ = ["Task", "SweepResult", "tasks", "point_key", "run_point", "run_sweep",
+           "cluster_client", "read_points", "write_table", "RECORDED_ERRORS"]
+
+RECORDED_ERRORS = (InputError, FloatingPointError, ZeroDivisionError, OverflowError)
+
+
+@dataclass(frozen=True)
+class Task:
+    """Everything a worker needs to run one point (plain data, pickles cheaply).
+
+    Attributes
+    ----------
+    index : int
+        Position in the sweep.
+    inputs : dict
+        The swept values by dotted name.
+    fixed : dict
+        The shared overrides by dotted name.
+    base : dict
+        The base parameter file's content (empty for the defaults).
+    scenario : dict
+        The scenario's fields.
+    controllers : tuple of str
+    outputs : tuple of str
+    settle_s : float
+    fast : bool
+    origin : str
+        The sweep file, for error messages.
+    """
+
+    index: int
+    inputs: dict
+    fixed: dict
+    base: dict
+    scenario: dict
+    controllers: tuple
+    outputs: tuple
+    settle_s: float
+    fast: bool
+    origin: str = "<sweep>"
+
+    @property
+    def key(self) -> str:
+        """The point's stable hash (:func:`point_key`)."""
+        return point_key(self)
+
+
+def point_key(task: Task) -> str:
+    """A stable hash of what decides a point's result (not its index or the file name).
+
+    Parameters
+    ----------
+    task : Task
+    """
+    from activecab import __version__
+    body = {"inputs": task.inputs, "fixed": task.fixed, "base": task.base,
+            "scenario": task.scenario, "controllers": list(task.controllers),
+            "outputs": list(task.outputs), "settle_s": task.settle_s, "fast": task.fast,
+            "version": __version__}
+    text = json.dumps(body, sort_keys=True, separators=(",", ":"), default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def tasks(spec: SweepSpec) -> list[Task]:
+    """The sweep's points as tasks, duplicates (same key) removed, in order.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    """
+    from activecab.simulation.scenario import load_scenario
+
+    base_dir = Path(spec.base_dir)
+    base: dict = {}
+    if spec.sweep.params is not None:
+        path = base_dir / spec.sweep.params
+        try:
+            base = tomllib.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
+            raise InputError(f"{spec.source}: sweep.params", spec.sweep.params,
+                             f"a readable TOML parameter file ({err})") from None
+        base.setdefault("name", path.stem)
+    name = spec.sweep.scenario
+    if name is not None and (base_dir / name).exists():
+        scenario = load_scenario(str(base_dir / name))
+    else:
+        scenario = load_scenario(name)
+    out, seen = [], set()
+    for i, inputs in enumerate(points(spec)):
+        task = Task(i, inputs, dict(spec.fixed), base, scenario.model_dump(),
+                    tuple(spec.sweep.controllers), tuple(spec.sweep.outputs),
+                    spec.sweep.settle_s, spec.sweep.fast, spec.source)
+        if task.key not in seen:
+            seen.add(task.key)
+            out.append(task)
+    return out
+
+
+def _nest(flat: dict, into: dict) -> dict:
+    for name, value in flat.items():
+        section, _, key = name.partition(".")
+        if section != "scenario":
+            into.setdefault(section, {})[key] = value
+    return into
+
+
+def run_point(task: Task) -> dict:
+    """Run one point and return its row (inputs, outputs, wall time, error).
+
+    Runs on a Dask worker; recorded errors (:data:`RECORDED_ERRORS`) become the row's
+    ``error`` with the outputs ``None``.
+
+    Parameters
+    ----------
+    task : Task
+    """
+    import numpy as np
+
+    from activecab.params.io import from_mapping
+    from activecab.simulation.cascade import Cascade, Settings
+    from activecab.simulation.scenario import Scenario
+    from activecab.simulation.summary import summarize
+    from activecab.studies.main_job import build_excitation
+
+    t0 = time.perf_counter()
+    row = {"key": task.key, "index": task.index, "inputs": task.inputs,
+           "outputs": {k: None for k in task.outputs}, "error": None,
+           "simulated_s": 0.0}
+    try:
+        data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in task.base.items()}
+        _nest(task.fixed, data)
+        _nest(task.inputs, data)
+        params = from_mapping(data, origin=f"{task.origin}: point {task.index}")
+        scen = dict(task.scenario)
+        for name, value in {**task.fixed, **task.inputs}.items():
+            section, _, key = name.partition(".")
+            if section == "scenario":
+                scen[key] = value
+        try:
+            scenario = Scenario.model_validate(scen)
+        except Exception as err:  # pydantic's ValidationError: the user's value
+            first = err.errors()[0] if hasattr(err, "errors") else {"loc": (), "msg": str(err)}
+            key = ".".join(str(x) for x in first["loc"])
+            raise InputError(f"{task.origin}: point {task.index}: scenario.{key}",
+                             first.get("input"), first["msg"]) from None
+        settings = (Settings(n_sub=1, jac_every=25, settle_s=task.settle_s) if task.fast
+                    else Settings(settle_s=task.settle_s))
+        motion = build_excitation(params, scenario)
+        summaries = {}
+        with np.errstate(over="raise", invalid="raise", divide="raise"):
+            for ctrl in task.controllers:
+                cascade = Cascade(params, motion, ctrl, scenario.seed, settings).run()
+                ts = cascade.result()
+                if not np.all(np.isfinite(ts["z_e"])):
+                    raise FloatingPointError(f"{ctrl} run diverged (non-finite heave)")
+                summaries[ctrl] = summarize(ts, params, ctrl)
+                summaries[ctrl]["wall_time_s"] = cascade.wall_time_s
+                row["simulated_s"] += float(motion.t[-1]) + settings.settle_s
+        row["outputs"] = {k: output_value(summaries, k) for k in task.outputs}
+    except RECORDED_ERRORS as err:
+        row["error"] = f"{type(err).__name__}: {err}"
+    row["wall_time_s"] = time.perf_counter() - t0
+    return row
+
+
+def read_points(path: str | Path) -> list[dict]:
+    """The rows of a ``points.jsonl`` (an incomplete last line, from an interruption,
+    is ignored).
+
+    Parameters
+    ----------
+    path : str or Path
+    """
+    path = Path(path)
+    if not path.exists():
+        return []
+    rows = []
+    with path.open(encoding="utf-8") as fh:
+        for line in fh:
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            if isinstance(row, dict) and "key" in row:
+                rows.append(row)
+    return rows
+
+
+def _json_safe(v):
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v
+
+
+@contextmanager
+def cluster_client(scheduler: str | None = None, workers: int | None = None) -> Iterator:
+    """A Dask client: to the scheduler at ``scheduler``, or to a new local cluster.
+
+    The local cluster has ``workers`` single-threaded worker processes (default: one per
+    core), no dashboard, and is closed on exit.
+
+    Parameters
+    ----------
+    scheduler : str, optional
+        Address of a running scheduler, e.g. ``tcp://10.0.0.5:8786``.
+    workers : int, optional
+        Worker processes of the local cluster.
+    """
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        if workers is not None:
+            raise InputError("--workers", workers, "not with --scheduler (the scheduler's "
+                             "workers run the points)")
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError, ValueError) as err:
+            raise InputError("--scheduler", scheduler, f"the address of a running Dask "
+                             f"scheduler ({err})") from None
+        try:
+            yield client
+        finally:
+            client.close()
+        return
+    n = workers if workers is not None else (os.cpu_count() or 1)
+    if n < 1:
+        raise InputError("--workers", n, "a whole number >= 1")
+    cluster = LocalCluster(processes=True, n_workers=n, threads_per_worker=1,
+                           dashboard_address=None, silence_logs=40)
+    client = Client(cluster)
+    try:
+        yield client
+    finally:
+        client.close()
+        cluster.close()
+
+
+@dataclass
+class SweepResult:
+    """The outcome of :func:`run_sweep`.
+
+    Attributes
+    ----------
+    rows : list of dict
+        One per point of the sweep, in its order (earlier runs included on resume).
+    ran : int
+        Points run now.
+    skipped : int
+        Points found done in ``points.jsonl``.
+    failed : int
+        Rows with an error.
+    wall_time_s : float
+        Of this call.
+    simulated_s : float
+        Simulated seconds of the points run now.
+    table : Path or None
+        The Parquet file.
+    """
+
+    rows: list[dict]
+    ran: int
+    skipped: int
+    failed: int
+    wall_time_s: float
+    simulated_s: float
+    table: Path | None = None
+    extra: dict = field(default_factory=dict)
+
+
+def run_sweep(spec: SweepSpec, out: str | Path, client=None, resume: bool = False,
+              progress: Callable[[int, int, dict], None] | None = None,
+              stop_after: int | None = None) -> SweepResult:
+    """Run a sweep's points on a Dask client, appending each result to ``points.jsonl``.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    out : str or Path
+        Output folder (``points.jsonl``, ``results.parquet``).
+    client : distributed.Client, optional
+        Default: a local cluster (:func:`cluster_client`) for this call.
+    resume : bool
+        Continue a sweep in ``out``; without it a folder already holding points is refused.
+    progress : callable, optional
+        ``progress(done, total, row)`` after each point.
+    stop_after : int, optional
+        Stop (cancelling the rest) after this many points, as an interruption would.
+    """
+    if client is None:
+        with cluster_client() as c:
+            return run_sweep(spec, out, c, resume, progress, stop_after)
+    from distributed import as_completed
+
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InputError("--out", str(out), f"a writable folder ({err.strerror})") from None
+    log = out / "points.jsonl"
+    done = {r["key"]: r for r in read_points(log)}
+    if done and not resume:
+        raise InputError("--out", str(out), f"holds a sweep already ({len(done)} points in "
+                         "points.jsonl): pass --resume to continue it, or another folder")
+    all_tasks = tasks(spec)
+    todo = [t for t in all_tasks if t.key not in done]
+    t0 = time.perf_counter()
+    ran = 0
+    simulated = 0.0
+    if todo:
+        futures = client.map(run_point, todo, key=[f"point-{t.key}" for t in todo],
+                             pure=False)
+        with log.open("a", encoding="utf-8") as fh:
+            stream = as_completed(futures)
+            for fut in stream:
+                row = fut.result()
+                row["outputs"] = {k: _json_safe(v) for k, v in row["outputs"].items()}
+                fh.write(json.dumps(row, sort_keys=True) + "\n")
+                fh.flush()
+                done[row["key"]] = row
+                ran += 1
+                simulated += row["simulated_s"]
+                if progress is not None:
+                    progress(len(all_tasks) - len(todo) + ran, len(all_tasks), row)
+                if stop_after is not None and ran >= stop_after:
+                    for f in futures:
+                        f.cancel()
+                    break
+            os.fsync(fh.fileno())
+    rows = [done[t.key] | {"index": t.index} for t in all_tasks if t.key in done]
+    result = SweepResult(rows=rows, ran=ran, skipped=len(all_tasks) - len(todo),
+                         failed=sum(r["error"] is not None for r in rows),
+                         wall_time_s=time.perf_counter() - t0, simulated_s=simulated)
+    if len(rows) == len(all_tasks):
+        result.table = write_table(rows, spec, out / "results.parquet")
+    return result
+
+
+def write_table(rows: list[dict], spec: SweepSpec, path: str | Path) -> Path:
+    """Write the rows as a Parquet table: ``index``, ``key``, the inputs by dotted name,
+    the outputs by key, ``wall_time_s``, ``simulated_s``, ``error``.
+
+    Parameters
+    ----------
+    rows : list of dict
+    spec : SweepSpec
+        Names the columns and is stored in the table's metadata.
+    path : str or Path
+    """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    cols: dict[str, list] = {"index": [r["index"] for r in rows],
+                             "key": [r["key"] for r in rows]}
+    for name in spec.parameters:
+        cols[name] = [r["inputs"].get(name) for r in rows]
+    for key in spec.sweep.outputs:
+        cols[key] = [r["outputs"].get(key) for r in rows]
+    cols["wall_time_s"] = [r["wall_time_s"] for r in rows]
+    cols["simulated_s"] = [r["simulated_s"] for r in rows]
+    cols["error"] = [r["error"] for r in rows]
+    table = pa.table(cols)
+    meta = {b"activecab.sweep": json.dumps({"source": spec.source,
+                                            "spec": spec.model_dump(exclude={"source",
+                                                                             "base_dir"})
+                                            }, default=str).encode()}
+    table = table.replace_schema_metadata(meta)
+    with atomic_path(path) as tmp:
+        pq.write_table(table, tmp)
+    return Path(path)
