@@ -9,8 +9,10 @@ existing scheduler), appends one JSON line per finished point to ``DIR/points.js
 stable hash (:func:`point_key`) of everything that decides its result, so ``resume``
 skips exactly the points already done.
 
-A point whose inputs are impossible (:class:`~activecab.errors.InputError`) or whose run
-diverges (:class:`FloatingPointError`) is recorded with its error; the others go on.
+A point whose inputs are impossible (:class:`~activecab.errors.InputError`), whose
+controller cannot be designed (:class:`ValueError` of :mod:`activecab.control.design`) or
+whose run diverges (:class:`FloatingPointError`) is recorded with its error; the others go
+on.
 """
 
 from __future__ import annotations
@@ -33,7 +35,10 @@ from activecab.sweep.spec import SweepSpec, output_value, points
 __all__ = ["Task", "SweepResult", "tasks", "point_key", "run_point", "run_sweep",
            "cluster_client", "read_points", "write_table", "RECORDED_ERRORS"]
 
-RECORDED_ERRORS = (InputError, FloatingPointError, ZeroDivisionError, OverflowError)
+#: Errors that fail one point, not the sweep: impossible inputs (InputError), a
+#: combination the outer-loop design procedure cannot meet (its ValueError, e.g. "no stable
+#: design reaches 15 rad/s"; numpy's LinAlgError is one too), divergence.
+RECORDED_ERRORS = (ValueError, FloatingPointError, ZeroDivisionError, OverflowError)
 
 
 @dataclass(frozen=True)
@@ -179,15 +184,15 @@ def run_point(task: Task) -> dict:
                     else Settings(settle_s=task.settle_s))
         motion = build_excitation(params, scenario)
         summaries = {}
-        with np.errstate(over="raise", invalid="raise", divide="raise"):
-            for ctrl in task.controllers:
-                cascade = Cascade(params, motion, ctrl, scenario.seed, settings).run()
-                ts = cascade.result()
-                if not np.all(np.isfinite(ts["z_e"])):
-                    raise FloatingPointError(f"{ctrl} run diverged (non-finite heave)")
-                summaries[ctrl] = summarize(ts, params, ctrl)
-                summaries[ctrl]["wall_time_s"] = cascade.wall_time_s
-                row["simulated_s"] += float(motion.t[-1]) + settings.settle_s
+        for ctrl in task.controllers:
+            cascade = Cascade(params, motion, ctrl, scenario.seed, settings).run()
+            ts = cascade.result()
+            for name in ("z_e", "phi", "theta", "x_cyl"):
+                if not np.all(np.isfinite(ts[name])):
+                    raise FloatingPointError(f"the {ctrl} run diverged (non-finite {name})")
+            summaries[ctrl] = summarize(ts, params, ctrl)
+            summaries[ctrl]["wall_time_s"] = cascade.wall_time_s
+            row["simulated_s"] += float(motion.t[-1]) + settings.settle_s
         row["outputs"] = {k: output_value(summaries, k) for k in task.outputs}
     except RECORDED_ERRORS as err:
         row["error"] = f"{type(err).__name__}: {err}"
