@@ -18,7 +18,7 @@ from activecab.errors import InputError
 __all__ = ["main", "COMMANDS"]
 
 COMMANDS = ("simulate", "params", "model", "hydraulics", "design", "valve_closed",
-            "compare_models", "sizing")
+            "compare_models", "sizing", "sweep", "tune")
 
 
 class _Parser(argparse.ArgumentParser):

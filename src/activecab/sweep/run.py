@@ -33,7 +33,7 @@ from activecab.report.files import atomic_path
 from activecab.sweep.spec import SweepSpec, output_value, points
 
 __all__ = ["Task", "SweepResult", "tasks", "point_key", "run_point", "run_sweep",
-           "cluster_client", "read_points", "write_table", "RECORDED_ERRORS"]
+           "cluster_client", "check_out", "warm_up", "read_points", "write_table", "RECORDED_ERRORS"]
 
 #: Errors that fail one point, not the sweep: impossible inputs (InputError), a
 #: combination the outer-loop design procedure cannot meet (its ValueError, e.g. "no stable
@@ -162,7 +162,7 @@ def run_point(task: Task) -> dict:
     t0 = time.perf_counter()
     row = {"key": task.key, "index": task.index, "inputs": task.inputs,
            "outputs": {k: None for k in task.outputs}, "error": None,
-           "simulated_s": 0.0}
+           "simulated_s": 0.0, "loop_wall_s": 0.0}
     try:
         data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in task.base.items()}
         _nest(task.fixed, data)
@@ -192,12 +192,49 @@ def run_point(task: Task) -> dict:
                     raise FloatingPointError(f"the {ctrl} run diverged (non-finite {name})")
             summaries[ctrl] = summarize(ts, params, ctrl)
             summaries[ctrl]["wall_time_s"] = cascade.wall_time_s
+            row["loop_wall_s"] += cascade.wall_time_s
             row["simulated_s"] += float(motion.t[-1]) + settings.settle_s
         row["outputs"] = {k: output_value(summaries, k) for k in task.outputs}
     except RECORDED_ERRORS as err:
         row["error"] = f"{type(err).__name__}: {err}"
     row["wall_time_s"] = time.perf_counter() - t0
     return row
+
+
+def check_out(out: str | Path, resume: bool) -> list[dict]:
+    """The rows already in ``out/points.jsonl``; refused unless ``resume``.
+
+    Parameters
+    ----------
+    out : str or Path
+        The sweep's folder.
+    resume : bool
+    """
+    rows = read_points(Path(out) / "points.jsonl")
+    if rows and not resume:
+        raise InputError("--out", str(out), f"holds a sweep already ({len(rows)} points in "
+                         "points.jsonl): pass --resume to continue it, or another folder")
+    return rows
+
+
+def warm_up(client) -> None:
+    """Import the package and load the compiled kernels on every worker (a 0.1 s run).
+
+    Parameters
+    ----------
+    client : distributed.Client
+    """
+    def _warm():
+        from activecab.params import default
+        from activecab.simulation.cascade import Settings, simulate
+        from activecab.simulation.scenario import Scenario
+        from activecab.studies.main_job import build_excitation
+        p = default("cabin")
+        simulate(p, build_excitation(p, Scenario(duration=0.1, speed=1.0)), "active",
+                 settings=Settings(settle_s=0.0))
+        return True
+
+    client.run(_warm)
 
 
 def read_points(path: str | Path) -> list[dict]:
@@ -334,10 +371,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, client=None, resume: bool = Fals
     except OSError as err:
         raise InputError("--out", str(out), f"a writable folder ({err.strerror})") from None
     log = out / "points.jsonl"
-    done = {r["key"]: r for r in read_points(log)}
-    if done and not resume:
-        raise InputError("--out", str(out), f"holds a sweep already ({len(done)} points in "
-                         "points.jsonl): pass --resume to continue it, or another folder")
+    done = {r["key"]: r for r in check_out(out, resume)}
     all_tasks = tasks(spec)
     todo = [t for t in all_tasks if t.key not in done]
     t0 = time.perf_counter()
@@ -374,7 +408,8 @@ def run_sweep(spec: SweepSpec, out: str | Path, client=None, resume: bool = Fals
 
 def write_table(rows: list[dict], spec: SweepSpec, path: str | Path) -> Path:
     """Write the rows as a Parquet table: ``index``, ``key``, the inputs by dotted name,
-    the outputs by key, ``wall_time_s``, ``simulated_s``, ``error``.
+    the outputs by key, ``wall_time_s`` (the whole point), ``simulated_s``,
+    ``loop_wall_s`` (the compiled loops alone), ``error``.
 
     Parameters
     ----------
@@ -394,6 +429,7 @@ def write_table(rows: list[dict], spec: SweepSpec, path: str | Path) -> Path:
         cols[key] = [r["outputs"].get(key) for r in rows]
     cols["wall_time_s"] = [r["wall_time_s"] for r in rows]
     cols["simulated_s"] = [r["simulated_s"] for r in rows]
+    cols["loop_wall_s"] = [r.get("loop_wall_s") for r in rows]
     cols["error"] = [r["error"] for r in rows]
     table = pa.table(cols)
     meta = {b"activecab.sweep": json.dumps({"source": spec.source,

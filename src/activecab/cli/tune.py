@@ -1,0 +1,106 @@
+"""``activecab tune``: tune the outer-loop design on Dask and save it as a parameter file."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.errors import InputError
+from activecab.report.files import write_text
+from activecab.simulation.scenario import SCENARIOS, Scenario, load_scenario
+
+
+def register(sub) -> None:
+    parser = sub.add_parser("tune", help="tune the outer-loop gains and filter corners for "
+                            "seat comfort within stroke and flow (Optuna trials on Dask)")
+    add_params_options(parser, config=False)
+    parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
+                        help=f"built-in ({', '.join(SCENARIOS)}; default forest) or a TOML "
+                             "file")
+    parser.add_argument("--duration", type=float, default=None, metavar="S")
+    parser.add_argument("--speed", type=float, default=None, metavar="M_PER_S")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="terrain and sensor-noise seed of the scenario")
+    parser.add_argument("--budget", type=int, default=64, metavar="N",
+                        help="number of trials (default 64)")
+    parser.add_argument("--metric", choices=("aw_z", "a8"), default="aw_z",
+                        help="weighted seat acceleration to minimise (default aw_z)")
+    parser.add_argument("--sampler-seed", type=int, default=0, help="seed of the optimiser")
+    parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                        help="a running Dask scheduler (default: a local cluster)")
+    parser.add_argument("--workers", type=int, default=None, metavar="N")
+    parser.add_argument("--fast", action="store_true",
+                        help="coarser integration for the trials (see simulate --fast)")
+    parser.add_argument("--out", metavar="DIR", default="out/tune")
+    parser.add_argument("--json", action="store_true", help="print tune.json")
+    parser.set_defaults(run=_run)
+
+
+def _scenario(args) -> Scenario:
+    scen = load_scenario(args.scenario)
+    data = scen.model_dump()
+    for key in ("duration", "speed", "seed"):
+        if getattr(args, key) is not None:
+            data[key] = getattr(args, key)
+    if data["speed"] is None and data["excitation"] is None:
+        data["speed"] = SCENARIOS["forest"].speed
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as err:
+        first = err.errors()[0]
+        raise InputError(f"--{first['loc'][0]}", first.get("input"), first["msg"]) from None
+
+
+def _run(args) -> int:
+    from activecab.sweep.run import cluster_client
+    from activecab.sweep.tune import tune
+
+    params = params_from(args)
+    scenario = _scenario(args)
+    out = Path(args.out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InputError("--out", str(out), f"a writable folder ({err.strerror})") from None
+
+    def progress(done, budget, trial):
+        if done % 8 == 0 or done == budget:
+            print(f"  {done}/{budget} trials", file=sys.stderr, flush=True)
+
+    with cluster_client(args.scheduler, args.workers) as client:
+        print(f"tuning {args.budget} trials of {scenario.duration:g} s ({scenario.name}) "
+              f"on {args.scheduler or f'a local cluster of {len(client.nthreads())} workers'}",
+              file=sys.stderr)
+        result = tune(params, scenario, client, budget=args.budget, metric=args.metric,
+                      seed=args.sampler_seed, fast=args.fast, progress=progress)
+    toml_path = write_text(out / "tuned.toml", result.toml())
+    report = {"metric": result.metric, "params": params.name, "params_file": args.params,
+              "scenario": scenario.model_dump(), "budget": args.budget,
+              "start": result.start, "best": result.best,
+              "start_outputs": result.start_outputs, "best_outputs": result.best_outputs,
+              "improvement": result.improvement, "limits": result.limits,
+              "wall_time_s": result.wall_time_s, "trials": result.trials,
+              "tuned_params_file": str(toml_path)}
+    write_text(out / "tune.json", dumps(report) + "\n")
+    if args.json:
+        print(dumps(report))
+        return 0
+    print(f"\n{'control.':<8}{'':<22}{'start':>12}{'tuned':>12}")
+    for key in result.start:
+        print(f"{'':8}{key:<22}{result.start[key]:>12.4g}{result.best[key]:>12.4g}")
+    so, bo = result.start_outputs, result.best_outputs
+    lim = result.limits
+    print(f"\n{'':<30}{'start':>12}{'tuned':>12}{'limit':>12}")
+    print(f"{result.metric + ' seat (m/s^2)':<30}{so['metric']:>12.4g}{bo['metric']:>12.4g}")
+    print(f"{'max stroke (mm)':<30}{so['stroke_mm']:>12.4g}{bo['stroke_mm']:>12.4g}"
+          f"{lim['stroke_max_mm']:>12.4g}")
+    print(f"{'peak flow (l/min)':<30}{so['flow_lpm']:>12.4g}{bo['flow_lpm']:>12.4g}"
+          f"{lim['flow_max_lpm']:>12.4g}")
+    print(f"{'objective':<30}{so['objective']:>12.4g}{bo['objective']:>12.4g}")
+    print(f"\nimprovement {100 * result.improvement:.1f} % in {result.wall_time_s:.1f} s"
+          f"{'' if bo['feasible'] else ' (no trial met both constraints)'}")
+    print(f"wrote {toml_path} (use: --params {toml_path}) and {out / 'tune.json'}")
+    return 0
