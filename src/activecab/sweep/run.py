@@ -23,6 +23,7 @@ import math
 import os
 import time
 import tomllib
+import uuid
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -260,6 +261,15 @@ def read_points(path: str | Path) -> list[dict]:
     return rows
 
 
+def _ends_mid_line(path: Path) -> bool:
+    size = path.stat().st_size
+    if size == 0:
+        return False
+    with path.open("rb") as fh:
+        fh.seek(size - 1)
+        return fh.read(1) != b"\n"
+
+
 def _json_safe(v):
     if isinstance(v, float) and not math.isfinite(v):
         return None
@@ -378,9 +388,12 @@ def run_sweep(spec: SweepSpec, out: str | Path, client=None, resume: bool = Fals
     ran = 0
     simulated = 0.0
     if todo:
-        futures = client.map(run_point, todo, key=[f"point-{t.key}" for t in todo],
-                             pure=False)
+        run_id = uuid.uuid4().hex[:8]  # a cancelled run's keys may linger on the scheduler
+        futures = client.map(run_point, todo, key=[f"point-{t.index}-{t.key}-{run_id}"
+                                                   for t in todo], pure=False)
         with log.open("a", encoding="utf-8") as fh:
+            if _ends_mid_line(log):  # an interruption cut the last line: start a new one
+                fh.write("\n")
             stream = as_completed(futures)
             for fut in stream:
                 row = fut.result()

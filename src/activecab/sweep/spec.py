@@ -192,6 +192,26 @@ def _check_output(origin: str, key: str, controllers: list[str]) -> None:
                          + ", ".join(SUMMARY_SECTIONS))
 
 
+def _check_axis(origin: str, name: str, axis: dict) -> None:
+    """A table axis is a range or a distribution: say which one's rule it breaks."""
+    model = Distribution if "distribution" in axis else Range
+    kind = "a distribution" if model is Distribution else "a range"
+    try:
+        model.model_validate(axis)
+    except ValidationError as err:
+        first = err.errors()[0]
+        loc = ".".join(str(p) for p in first["loc"])
+        where = f"{origin}: parameters.{name}" + (f".{loc}" if loc else "")
+        if first["type"] == "extra_forbidden":
+            raise InputError(where, None, f"unknown key of {kind}; allowed: "
+                             f"{', '.join(model.model_fields)}") from None
+        if first["type"] == "missing":
+            raise InputError(where, None, f"required in {kind} "
+                             f"({', '.join(model.model_fields)})") from None
+        msg = first["msg"].removeprefix("Value error, ")
+        raise InputError(where, first.get("input") if loc else None, msg) from None
+
+
 def parse_spec(data: dict, origin: str = "<mapping>", base_dir: str | Path = ".") -> SweepSpec:
     """Validate a parsed sweep file.
 
@@ -208,6 +228,11 @@ def parse_spec(data: dict, origin: str = "<mapping>", base_dir: str | Path = "."
         if reserved in data:
             raise InputError(f"{origin}: {reserved}", None, "unknown key; allowed: sweep, "
                              "fixed, parameters")
+    axes = data.get("parameters")
+    if isinstance(axes, dict):
+        for name, axis in axes.items():
+            if isinstance(axis, dict):
+                _check_axis(origin, name, axis)
     try:
         spec = SweepSpec.model_validate({**data, "source": origin,
                                          "base_dir": str(Path(base_dir).resolve())})

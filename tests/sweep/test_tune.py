@@ -1,0 +1,61 @@
+"""``tune``: improves the objective over the starting design within the constraints."""
+
+import json
+
+import pytest
+
+from activecab.cli import main
+from activecab.errors import InputError
+from activecab.params import default, load
+from activecab.simulation.scenario import Scenario
+from activecab.sweep.run import Task, run_point
+from activecab.sweep.tune import limits, objective, tune
+
+SCENARIO = Scenario(name="short", duration=8.0, speed=1.0, seed=0)
+
+
+def test_objective_penalises_only_violations():
+    assert objective(0.5, 50.0, 100.0, 100.0, 620.0) == 0.5
+    assert objective(0.5, 110.0, 100.0, 100.0, 620.0) == pytest.approx(0.5 * (1 + 10 * 0.1))
+    assert objective(0.5, 50.0, 682.0, 100.0, 620.0) == pytest.approx(0.5 * (1 + 10 * 0.1))
+    s, q = limits(default("cabin"))
+    assert s == pytest.approx(100.0) and q == pytest.approx(620.0)
+
+
+def test_tune_improves_within_constraints(client, tmp_path):
+    p = default("cabin")
+    result = tune(p, SCENARIO, client, budget=12, seed=0)
+    assert len(result.trials) == 12
+    assert result.trials[0]["values"] == result.start  # the starting design is trial 0
+    assert result.best_outputs["objective"] < result.start_outputs["objective"]
+    assert result.best_outputs["feasible"]
+    assert result.best_outputs["stroke_mm"] <= result.limits["stroke_max_mm"]
+    assert result.best_outputs["flow_lpm"] <= result.limits["flow_max_lpm"]
+    # the saved file is a parameter set the commands take, and reproduces the best trial
+    path = tmp_path / "tuned.toml"
+    path.write_text(result.toml())
+    tuned = load(path)
+    for key, value in result.best.items():
+        assert getattr(tuned.control, key) == pytest.approx(value, rel=1e-12)
+    row = run_point(Task(0, {}, {}, {k: v for k, v in tuned.model_dump().items()
+                                     if v is not None}, SCENARIO.model_dump(), ("active",),
+                         ("active.comfort.aw_z",), 0.5, False))
+    assert row["outputs"]["active.comfort.aw_z"] == pytest.approx(
+        result.best_outputs["metric"], rel=1e-9)
+
+
+def test_tune_refusals(client):
+    with pytest.raises(InputError, match="--budget"):
+        tune(default("cabin"), SCENARIO, client, budget=1)
+    with pytest.raises(InputError, match="--metric"):
+        tune(default("cabin"), SCENARIO, client, budget=4, metric="vdv")
+
+
+def test_tune_cli(client, tmp_path, capsys):
+    out = tmp_path / "tune"
+    assert main(["tune", "--duration", "5", "--budget", "4", "--scheduler",
+                 client.scheduler.address, "--out", str(out), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["best_outputs"]["objective"] <= report["start_outputs"]["objective"]
+    assert len(report["trials"]) == 4
+    assert load(out / "tuned.toml").name == "cabin-tuned"
