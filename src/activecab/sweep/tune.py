@@ -3,7 +3,8 @@
 :func:`tune` searches the outer-loop design parameters of
 :class:`~activecab.params.schema.Control` (:data:`SPACE`: the PID pole pattern and
 set-point weight, the reference low-pass, the heave reference band-pass, the outer-loop
-bandwidth) for the smallest weighted seat acceleration of the active run on one
+bandwidth, bounded below by the ground-following frequency, :func:`space_for`) for the
+smallest weighted seat acceleration of the active run on one
 scenario, with the constraints of chapters 6 and 8 as penalties:
 
     J = m (1 + w (max(0, s / s_max - 1) + max(0, q / q_max - 1)))
@@ -35,12 +36,13 @@ from activecab.params.schema import ParameterSet
 from activecab.simulation.scenario import Scenario
 from activecab.sweep.run import Task, run_point
 
-__all__ = ["SPACE", "PENALTY", "METRICS", "TuneResult", "objective", "limits", "tune",
+__all__ = ["SPACE", "space_for", "PENALTY", "METRICS", "TuneResult", "objective", "limits", "tune",
            "tuned_params"]
 
-#: Searched ``control`` keys: (low, high, log scale).
-SPACE: dict[str, tuple[float, float, bool]] = {
-    "outer_bandwidth": (3.0, 40.0, True),
+#: Searched ``control`` keys: (low, high, log scale). The outer bandwidth's lower bound
+#: is set per parameter set by :func:`space_for` (None here).
+SPACE: dict[str, tuple[float | None, float, bool]] = {
+    "outer_bandwidth": (None, 40.0, True),
     "pid_damping": (0.3, 2.0, False),
     "pid_integral_ratio": (0.05, 2.0, True),
     "pid_setpoint_weight": (0.05, 1.0, False),
@@ -50,6 +52,21 @@ SPACE: dict[str, tuple[float, float, bool]] = {
 }
 PENALTY = 10.0
 METRICS = ("aw_z", "a8")
+
+
+def space_for(params: ParameterSet) -> dict[str, tuple[float, float, bool]]:
+    """:data:`SPACE` with the outer bandwidth bounded below by 2 pi ``follow_ground_freq``.
+
+    The outer loops must keep following the lower frame below
+    ``sizing.follow_ground_freq`` (0.5 Hz, 4.2.1 and 6.2); a softer loop trades levelling
+    for comfort, which the comfort objective alone would always take.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    """
+    low = 2.0 * math.pi * params.sizing.follow_ground_freq
+    return {k: ((low if lo is None else lo), hi, log) for k, (lo, hi, log) in SPACE.items()}
 
 
 def limits(params: ParameterSet) -> tuple[float, float]:
@@ -166,7 +183,7 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
     fast : bool
         One ROS2 step per force-loop sample, a Jacobian every 50 ms.
     space : dict, optional
-        Keys of ``control`` to (low, high, log); default :data:`SPACE`.
+        Keys of ``control`` to (low, high, log); default :func:`space_for`.
     progress : callable, optional
         ``progress(done, budget, trial)`` after each trial.
     """
@@ -176,7 +193,7 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
         raise InputError("--metric", metric, f"one of {', '.join(METRICS)}")
     if budget < 2:
         raise InputError("--budget", budget, "a whole number of trials >= 2")
-    space = SPACE if space is None else space
+    space = space_for(params) if space is None else space
     start = {k: float(getattr(params.control, k)) for k in space}
     for k, (lo, hi, _) in space.items():
         if not lo <= start[k] <= hi:
