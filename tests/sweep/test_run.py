@@ -115,3 +115,18 @@ def test_cli_on_a_running_scheduler(client, tmp_path, capsys):
     assert main(["sweep", str(spec), "--scheduler", address, "--out", str(out)]) == 2
     assert "--resume" in capsys.readouterr().err
     assert main(["sweep", str(tmp_path / "nope.toml"), "--out", str(out)]) == 2
+
+
+def test_base_parameter_file_and_scenario_relative_to_the_sweep_file(tmp_path):
+    (tmp_path / "heavy.toml").write_text("[cabin]\nmass = 2400.0\n")
+    (tmp_path / "short.toml").write_text("[scenario]\nduration = 2.0\nspeed = 0.8\n")
+    data = {"sweep": {"outputs": ["active.comfort.a8"], "params": "heavy.toml",
+                      "scenario": "short.toml"},
+            "parameters": {"hydraulics.P_s": [150e5, 210e5]}}
+    todo = tasks(parse_spec(data, "s.toml", tmp_path))
+    assert todo[0].base["cabin"]["mass"] == 2400.0 and todo[0].base["name"] == "heavy"
+    assert todo[0].scenario["duration"] == 2.0 and todo[0].scenario["speed"] == 0.8
+    assert todo[0].key != todo[1].key
+    (tmp_path / "heavy.toml").write_text("[cabin]\nmass = -5.0\n")
+    with pytest.raises(InputError, match="cabin.mass"):
+        tasks(parse_spec(data, "s.toml", tmp_path))

@@ -24,7 +24,7 @@ def test_objective_penalises_only_violations():
 
 def test_tune_improves_within_constraints(client, tmp_path):
     p = default("cabin")
-    result = tune(p, SCENARIO, client, budget=12, seed=0)
+    result = tune(p, SCENARIO, client, budget=12, seed=0, settle_s=0.5)
     assert len(result.trials) == 12
     assert result.trials[0]["values"] == result.start  # the starting design is trial 0
     assert result.best_outputs["objective"] < result.start_outputs["objective"]
@@ -39,8 +39,8 @@ def test_tune_improves_within_constraints(client, tmp_path):
         assert getattr(tuned.control, key) == pytest.approx(value, rel=1e-12)
     row = run_point(Task(0, {}, {}, {k: v for k, v in tuned.model_dump().items()
                                      if v is not None}, SCENARIO.model_dump(), ("active",),
-                         ("active.comfort.aw_z",), 0.5, False))
-    assert row["outputs"]["active.comfort.aw_z"] == pytest.approx(
+                         ("active.comfort.a8",), 0.5, False))
+    assert row["outputs"]["active.comfort.a8"] == pytest.approx(
         result.best_outputs["metric"], rel=1e-9)
 
 
@@ -49,6 +49,9 @@ def test_tune_refusals(client):
         tune(default("cabin"), SCENARIO, client, budget=1)
     with pytest.raises(InputError, match="--metric"):
         tune(default("cabin"), SCENARIO, client, budget=4, metric="vdv")
+    with pytest.raises(InputError, match="control.heave_lp_hz"):
+        tune(default("cabin"), SCENARIO, client, budget=4,
+             space={"heave_lp_hz": (10.0, 20.0, False)})
 
 
 def test_tune_cli(client, tmp_path, capsys):

@@ -26,8 +26,9 @@ def register(sub) -> None:
                         help="terrain and sensor-noise seed of the scenario")
     parser.add_argument("--budget", type=int, default=64, metavar="N",
                         help="number of trials (default 64)")
-    parser.add_argument("--metric", choices=("aw_z", "a8"), default="aw_z",
-                        help="weighted seat acceleration to minimise (default aw_z)")
+    parser.add_argument("--metric", choices=("a8", "aw_z"), default="a8",
+                        help="weighted seat acceleration to minimise: A(8), all axes "
+                             "(default), or a_w,z alone")
     parser.add_argument("--sampler-seed", type=int, default=0, help="seed of the optimiser")
     parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
                         help="a running Dask scheduler (default: a local cluster)")

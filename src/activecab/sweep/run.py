@@ -118,6 +118,8 @@ def tasks(spec: SweepSpec) -> list[Task]:
             raise InputError(f"{spec.source}: sweep.params", spec.sweep.params,
                              f"a readable TOML parameter file ({err})") from None
         base.setdefault("name", path.stem)
+        from activecab.params.io import from_mapping
+        from_mapping(base, origin=str(path))  # a bad base file fails the sweep, not each point
     name = spec.sweep.scenario
     if name is not None and (base_dir / name).exists():
         scenario = load_scenario(str(base_dir / name))

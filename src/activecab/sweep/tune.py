@@ -9,8 +9,9 @@ scenario, with the constraints of chapters 6 and 8 as penalties:
 
     J = m (1 + w (max(0, s / s_max - 1) + max(0, q / q_max - 1)))
 
-``m`` the metric (``aw_z`` the frequency-weighted vertical r.m.s. at the seat, or ``a8``
-the daily exposure A(8)), ``s`` the largest cylinder excursion from mid-stroke and
+``m`` the metric (``a8`` the daily exposure A(8) of 2002/44/EC, the largest of the
+three axes' weighted r.m.s. with their factors k, or ``aw_z`` the weighted vertical r.m.s.
+alone), ``s`` the largest cylinder excursion from mid-stroke and
 ``s_max`` half the stroke, ``q`` the peak total supply flow and ``q_max`` what the pump
 and accumulator deliver: ``hydraulics.pump_flow_min`` (the pump's guaranteed flow) plus
 ``sizing.thesis_accumulator_flow`` (the accumulator of 8.3). ``w`` = :data:`PENALTY`.
@@ -51,7 +52,7 @@ SPACE: dict[str, tuple[float | None, float, bool]] = {
     "heave_lp_hz": (1.0, 30.0, True),
 }
 PENALTY = 10.0
-METRICS = ("aw_z", "a8")
+METRICS = ("a8", "aw_z")
 
 
 def space_for(params: ParameterSet) -> dict[str, tuple[float, float, bool]]:
@@ -161,7 +162,8 @@ def tuned_params(params: ParameterSet, values: dict, name: str | None = None) ->
 
 
 def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
-         metric: str = "aw_z", seed: int = 0, settle_s: float = 0.5, fast: bool = False,
+         metric: str = "a8", seed: int = 0, settle_s: float | None = None,
+         fast: bool = False,
          space: dict | None = None,
          progress: Callable[[int, int, dict], None] | None = None) -> TuneResult:
     """Tune the outer-loop design with Optuna trials run on a Dask client.
@@ -175,11 +177,15 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
     client : distributed.Client
     budget : int
         Number of trials (>= 2).
-    metric : {"aw_z", "a8"}
+    metric : {"a8", "aw_z"}
+        ``a8`` (default) weighs all three axes as the directive does; ``aw_z`` alone
+        lets the search trade lateral for vertical comfort.
     seed : int
         Seed of the TPE sampler.
-    settle_s : float
-        Settling time of each run (s).
+    settle_s : float, optional
+        Settling time of each run (s); default that of
+        :class:`~activecab.simulation.cascade.Settings`, so ``activecab simulate
+        --params`` the tuned file reproduces the best trial.
     fast : bool
         One ROS2 step per force-loop sample, a Jacobian every 50 ms.
     space : dict, optional
@@ -194,6 +200,9 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
     if budget < 2:
         raise InputError("--budget", budget, "a whole number of trials >= 2")
     space = space_for(params) if space is None else space
+    if settle_s is None:
+        from activecab.simulation.cascade import Settings
+        settle_s = Settings().settle_s
     start = {k: float(getattr(params.control, k)) for k in space}
     for k, (lo, hi, _) in space.items():
         if not lo <= start[k] <= hi:
