@@ -111,8 +111,8 @@ def write_sweep_report(path: str | Path, spec: SweepSpec, rows: list[dict]) -> P
         fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
         for ax, k in zip(axes, (1, 2)):
             ax.plot(v[~mask, k], v[~mask, 0], "o", color="0.6", ms=4, label="dominated")
-            order = np.argsort(v[mask, k])
-            ax.plot(v[mask, k][order], v[mask, 0][order], "o-", color="C3", ms=5,
+            # the front of three objectives, projected: points, not a curve
+            ax.plot(v[mask, k], v[mask, 0], "o", color="C3", ms=5,
                     label="Pareto front (comfort, stroke, flow)")
             ax.set_xlabel(cols[k])
             ax.set_ylabel(cols[0])
