@@ -25,7 +25,7 @@ import time
 import tomllib
 import uuid
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterator
 
@@ -350,7 +350,6 @@ class SweepResult:
     wall_time_s: float
     simulated_s: float
     table: Path | None = None
-    extra: dict = field(default_factory=dict)
 
 
 def run_sweep(spec: SweepSpec, out: str | Path, client=None, resume: bool = False,
