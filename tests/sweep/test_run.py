@@ -130,3 +130,13 @@ def test_base_parameter_file_and_scenario_relative_to_the_sweep_file(tmp_path):
     (tmp_path / "heavy.toml").write_text("[cabin]\nmass = -5.0\n")
     with pytest.raises(InputError, match="cabin.mass"):
         tasks(parse_spec(data, "s.toml", tmp_path))
+
+
+def test_report_of_a_sweep_whose_points_all_fail(client, tmp_path):
+    from activecab.sweep.report import write_sweep_report
+
+    spec = small({"cabin.mass": [-1.0, -2.0]})
+    result = run_sweep(spec, tmp_path, client)
+    assert result.failed == 2
+    html = write_sweep_report(tmp_path / "report.html", spec, result.rows).read_text()
+    assert "Failed points" in html and "Pareto front" not in html

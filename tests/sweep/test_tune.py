@@ -62,3 +62,11 @@ def test_tune_cli(client, tmp_path, capsys):
     assert report["best_outputs"]["objective"] <= report["start_outputs"]["objective"]
     assert len(report["trials"]) == 4
     assert load(out / "tuned.toml").name == "cabin-tuned"
+
+
+def test_tune_is_reproducible_from_its_seed(client):
+    short = Scenario(name="short", duration=3.0, speed=1.0, seed=1)
+    a = tune(default("cabin"), short, client, budget=6, seed=3, settle_s=0.5)
+    b = tune(default("cabin"), short, client, budget=6, seed=3, settle_s=0.5)
+    assert [t["values"] for t in a.trials] == [t["values"] for t in b.trials]
+    assert a.best == b.best and a.best_outputs == b.best_outputs

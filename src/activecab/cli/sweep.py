@@ -57,7 +57,8 @@ def _run(args) -> int:
     tasks(spec)  # the base parameter file and the scenario are readable, before the cluster
     with cluster_client(args.scheduler, args.workers) as client:
         where = args.scheduler or f"a local cluster of {len(client.nthreads())} workers"
-        print(f"sweep {spec.sweep.name!r}: running on {where}", file=sys.stderr)
+        print(f"sweep {spec.sweep.name!r}: running on {where} (dashboard "
+              f"{client.dashboard_link})", file=sys.stderr)
         result = run_sweep(spec, out, client, resume=args.resume, progress=_Progress())
     report = None
     if not args.no_report:

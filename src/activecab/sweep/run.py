@@ -34,7 +34,8 @@ from activecab.report.files import atomic_path
 from activecab.sweep.spec import SweepSpec, output_value, points
 
 __all__ = ["Task", "SweepResult", "tasks", "point_key", "run_point", "run_sweep",
-           "cluster_client", "check_out", "warm_up", "read_points", "write_table", "RECORDED_ERRORS"]
+           "cluster_client", "check_out", "warm_up", "read_points", "write_table",
+           "RECORDED_ERRORS"]
 
 #: Errors that fail one point, not the sweep: impossible inputs (InputError), a
 #: combination the outer-loop design procedure cannot meet (its ValueError, e.g. "no stable
@@ -283,7 +284,7 @@ def cluster_client(scheduler: str | None = None, workers: int | None = None) -> 
     """A Dask client: to the scheduler at ``scheduler``, or to a new local cluster.
 
     The local cluster has ``workers`` single-threaded worker processes (default: one per
-    core), no dashboard, and is closed on exit.
+    core), its dashboard on a free port (``client.dashboard_link``), and is closed on exit.
 
     Parameters
     ----------
@@ -312,7 +313,7 @@ def cluster_client(scheduler: str | None = None, workers: int | None = None) -> 
     if n < 1:
         raise InputError("--workers", n, "a whole number >= 1")
     cluster = LocalCluster(processes=True, n_workers=n, threads_per_worker=1,
-                           dashboard_address=None, silence_logs=40)
+                           dashboard_address=":0", silence_logs=40)
     client = Client(cluster)
     try:
         yield client
