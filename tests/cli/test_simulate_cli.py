@@ -103,3 +103,19 @@ def test_both_plants_in_one_summary_and_report(tmp_path, capsys):
     assert get(s["detailed"]["active"], "comfort.aw_z") > 0
     assert (tmp_path / "active_detailed.nc").exists()
     assert "The two plants on the same excitation" in (tmp_path / "report.html").read_text()
+
+
+def test_measured_csv_runs_whole_file(tmp_path, capsys):
+    """A measured file in the thesis' form (heave acceleration, roll and pitch rates)."""
+    t = np.arange(0, 25.0, 0.005)
+    acc = 0.8 * np.sin(2 * np.pi * 2.0 * t)
+    roll = 0.05 * np.sin(2 * np.pi * 1.0 * t)
+    pitch = 0.03 * np.cos(2 * np.pi * 1.5 * t)
+    csv = tmp_path / "track.csv"
+    csv.write_text("time_s,heave_acc_m_s2,roll_rate_rad_s,pitch_rate_rad_s\n" + "\n".join(
+        f"{a:.6f},{b:.6f},{c:.6f},{d:.6f}" for a, b, c, d in zip(t, acc, roll, pitch)))
+    code = main(["simulate", "--excitation", str(csv), "--controller", "locked", "--json",
+                 "--no-report", "--out", str(tmp_path / "o")])
+    s = json.loads(capsys.readouterr().out)
+    assert code == 0 and s["excitation"]["kind"] == "measured"
+    assert s["excitation"]["duration"] == pytest.approx(t[-1], abs=0.01)

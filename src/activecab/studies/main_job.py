@@ -57,12 +57,14 @@ def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None =
     seed : int, optional
         Overrides the scenario's terrain seed.
     """
-    csv = csv or scenario.excitation
-    duration = scenario.duration if duration is None else duration
-    if not 0 < duration <= 7200:
+    if duration is not None and not 0 < duration <= 7200:
         raise InputError("--duration", duration, "seconds, > 0 and <= 7200")
-    if csv is not None:
-        return excitation.build(params, csv=csv, duration=duration if duration else None)
+    if csv is not None:  # a measured file given directly: all of it unless told otherwise
+        return excitation.build(params, csv=csv, duration=duration)
+    if scenario.excitation is not None:
+        return excitation.build(params, csv=scenario.excitation,
+                                duration=scenario.duration if duration is None else duration)
+    duration = scenario.duration if duration is None else duration
     speed = scenario.speed if speed is None else speed
     if speed is not None and not 0 < speed <= 10:
         raise InputError("--speed", speed, "m/s, > 0 and <= 10")
