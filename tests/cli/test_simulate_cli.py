@@ -74,6 +74,7 @@ def test_sizing_reads_the_simulation_folder(run, capsys):
     (["--speed", "0", "--duration", "2"], "--speed = 0.0"),
     (["--scenario", "nowhere.toml"], "--scenario = 'nowhere.toml'"),
     (["--excitation", "missing.csv", "--duration", "2"], "missing.csv"),
+    (["--excitation", "x.csv", "--columns", "time_s"], "--columns = 'time_s'"),
 ])
 def test_bad_input_one_line_exit_2(argv, needle, capsys, tmp_path):
     code = main(["simulate", *argv, "--out", str(tmp_path)])
@@ -112,10 +113,11 @@ def test_measured_csv_runs_whole_file(tmp_path, capsys):
     roll = 0.05 * np.sin(2 * np.pi * 1.0 * t)
     pitch = 0.03 * np.cos(2 * np.pi * 1.5 * t)
     csv = tmp_path / "track.csv"
-    csv.write_text("time_s,heave_acc_m_s2,roll_rate_rad_s,pitch_rate_rad_s\n" + "\n".join(
+    csv.write_text("t,az,gx,gy\n" + "\n".join(
         f"{a:.6f},{b:.6f},{c:.6f},{d:.6f}" for a, b, c, d in zip(t, acc, roll, pitch)))
     code = main(["simulate", "--excitation", str(csv), "--controller", "locked", "--json",
-                 "--no-report", "--out", str(tmp_path / "o")])
+                 "--columns", "time_s=t,heave_acc_m_s2=az,roll_rate_rad_s=gx,"
+                 "pitch_rate_rad_s=gy", "--no-report", "--out", str(tmp_path / "o")])
     s = json.loads(capsys.readouterr().out)
     assert code == 0 and s["excitation"]["kind"] == "measured"
     assert s["excitation"]["duration"] == pytest.approx(t[-1], abs=0.01)

@@ -27,6 +27,9 @@ def register(sub) -> None:
     add_params_options(parser, config=False)
     parser.add_argument("--excitation", metavar="FILE.csv", default=None,
                         help="measured lower-frame motion instead of the synthetic track")
+    parser.add_argument("--columns", default=None, metavar="NAME=COLUMN,...",
+                        help="map the measured file's column names, e.g. "
+                             "time_s=t,heave_acc_m_s2=az,roll_rate_rad_s=gx,pitch_rate_rad_s=gy")
     parser.add_argument("--duration", type=float, default=None, metavar="S")
     parser.add_argument("--speed", type=float, default=None, metavar="M_PER_S")
     parser.add_argument("--seed", type=int, default=None,
@@ -78,7 +81,8 @@ def _run(args) -> int:
         raise InputError("--out", str(out), f"a writable folder ({err.strerror})") from None
     seed = scenario.seed if args.seed is None else args.seed
     motion = build_excitation(params, scenario, csv=args.excitation, duration=args.duration,
-                              speed=args.speed, seed=args.seed)
+                              speed=args.speed, seed=args.seed,
+                              columns=_columns(args.columns))
     controllers = CONTROLLERS if args.controller == "all" else (args.controller,)
     order = [c for c in ("locked", "passive", "active") if c in controllers]
     print(f"simulating {', '.join(order)} on {motion.label} ({motion.t[-1]:.0f} s), "
@@ -111,6 +115,20 @@ def _run(args) -> int:
         print(f"wrote {out / 'summary.json'}, {', '.join(f'{c}.nc' for c in job.runs)}"
               + ("" if args.no_report else f" and {out / 'report.html'}"))
     return 0
+
+
+def _columns(text: str | None) -> dict[str, str] | None:
+    """``NAME=COLUMN,...`` as a mapping (for :func:`activecab.excitation.measured.load_csv`)."""
+    if text is None:
+        return None
+    out = {}
+    for item in text.split(","):
+        name, sep, column = item.partition("=")
+        if not sep or not name.strip() or not column.strip():
+            raise InputError("--columns", text, "NAME=COLUMN pairs separated by commas, "
+                             "e.g. time_s=t,heave_acc_m_s2=az")
+        out[name.strip()] = column.strip()
+    return out
 
 
 def _write_flows(out: Path, ts, summary) -> None:

@@ -43,7 +43,8 @@ class MainJob:
 
 def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None = None,
                      duration: float | None = None, speed: float | None = None,
-                     seed: int | None = None) -> LowerFrameMotion:
+                     seed: int | None = None, columns: dict[str, str] | None = None
+                     ) -> LowerFrameMotion:
     """The lower frame's motion of a scenario, with command-line overrides.
 
     Parameters
@@ -56,13 +57,15 @@ def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None =
         Override the scenario's (s, m/s).
     seed : int, optional
         Overrides the scenario's terrain seed.
+    columns : dict, optional
+        Column names of a measured file (:func:`activecab.excitation.measured.load_csv`).
     """
     if duration is not None and not 0 < duration <= 7200:
         raise InputError("--duration", duration, "seconds, > 0 and <= 7200")
     if csv is not None:  # a measured file given directly: all of it unless told otherwise
-        return excitation.build(params, csv=csv, duration=duration)
+        return excitation.build(params, csv=csv, duration=duration, columns=columns)
     if scenario.excitation is not None:
-        return excitation.build(params, csv=scenario.excitation,
+        return excitation.build(params, csv=scenario.excitation, columns=columns,
                                 duration=scenario.duration if duration is None else duration)
     duration = scenario.duration if duration is None else duration
     speed = scenario.speed if speed is None else speed
