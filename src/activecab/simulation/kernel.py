@@ -41,7 +41,7 @@ from activecab.control.outer import controller_step
 from activecab.hydraulics.cylinder import working_volumes
 from activecab.hydraulics.valve import valve_advance
 from activecab.linalg import lu_factor, lu_solve
-from activecab.mechanics.frame import Dist, State, cylinder_displacements
+from activecab.mechanics.frame import Dist, State, cylinder_displacements, frame_derivatives
 from activecab.mechanics.kinematics import pose_from_strokes
 from activecab.params.flat import Cyl, Mech
 from activecab.simulation.plant import Aux, Plant, plant_derivatives
@@ -135,16 +135,51 @@ def _disturbance(t, w_grid, a_grid, dt_w, w):
 
 
 @njit(cache=True)
-def _jacobian(y, xv, w, mode, pm, pc, ph, pb, f0, yt, ft, aux, jac):
+def _jacobian(y, xv, w, mode, pm, pc, ph, pb, f0, forces, yt, ft, aux, fw, df, jac):
+    """Finite-difference Jacobian of the plant at ``y`` (``f0``, ``forces`` evaluated there).
+
+    The frame columns take one evaluation each. The pressure columns are grouped: a
+    cylinder's pressure rates depend on its own pressures only, so all four P_A (then all
+    four P_B) are perturbed at once; the frame rows of those columns follow from the
+    force each pressure makes (dF/dP_A = A_A, dF/dP_B = -A_B) through the frame's
+    response to the cylinder forces. Ten plant evaluations instead of sixteen.
+    """
     for j in range(_N):
-        scale = 1e-2 if j < State.SIZE else 1e7
-        eps = 1e-7 * max(abs(y[j]), scale)
+        for i in range(_N):
+            jac[i, j] = 0.0
+    for j in range(State.SIZE):
+        eps = 1e-7 * max(abs(y[j]), 1e-2)
         for i in range(_N):
             yt[i] = y[i]
         yt[j] += eps
         plant_derivatives(yt, xv, w, mode, pm, pc, ph, pb, ft, aux)
         for i in range(_N):
             jac[i, j] = (ft[i] - f0[i]) / eps
+    if mode != 0:
+        return  # locked and passive: the pressures are not states of the motion
+    # the frame's response to each cylinder force
+    for c in range(4):
+        for i in range(4):
+            fw[i] = forces[i]
+        d_f = 1e-6 * max(abs(forces[c]), 1e3)
+        fw[c] += d_f
+        frame_derivatives(y[:_NS], fw, w, pm, df)
+        for r in range(_NS):
+            jac[r, Plant.CYL + 2 * c] = (df[r] - f0[r]) / d_f * pc[Cyl.A_A]
+            jac[r, Plant.CYL + 2 * c + 1] = -(df[r] - f0[r]) / d_f * pc[Cyl.A_B]
+    for side in range(2):
+        for i in range(_N):
+            yt[i] = y[i]
+        for c in range(4):
+            o = Plant.CYL + 2 * c + side
+            yt[o] += 1e-7 * max(abs(y[o]), 1e7)
+        plant_derivatives(yt, xv, w, mode, pm, pc, ph, pb, ft, aux)
+        for c in range(4):
+            o = Plant.CYL + 2 * c
+            col = o + side
+            eps = yt[col] - y[col]
+            jac[o, col] = (ft[o] - f0[o]) / eps
+            jac[o + 1, col] = (ft[o + 1] - f0[o + 1]) / eps
 
 
 @njit(cache=True)
@@ -371,6 +406,9 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
     xv0 = np.empty(4)
     xv1 = np.empty(4)
     xvd1 = np.empty(4)
+    forces4 = np.empty(4)
+    fw4 = np.empty(4)
+    df8 = np.empty(_NS)
 
     for k in range(k0, k1):
         t = t0 + k * ts_inner
@@ -426,7 +464,10 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
                     row[Log.Q_SUP + i] = aux[Aux.Q_PA, i] + aux[Aux.Q_PB, i]
                 n_log += 1
             if (j == 0 and (k % jac_every) == 0) or near_stop:
-                _jacobian(y, xv0, w, mode, pm, pc, ph, pb, f0, yt, ft, aux_log, jac)
+                for i in range(4):
+                    forces4[i] = aux[Aux.FORCE, i]
+                _jacobian(y, xv0, w, mode, pm, pc, ph, pb, f0, forces4, yt, ft, aux_log, fw4,
+                          df8, jac)
                 g = _GAMMA * h
                 for r in range(_N):
                     for c in range(_N):

@@ -1,0 +1,38 @@
+"""The compiled loop's grouped Jacobian equals a plain finite-difference one."""
+
+import numpy as np
+import pytest
+
+from activecab.params import default
+from activecab.params.flat import cylinder_array, hydraulics_array, mechanics_array
+from activecab.simulation.kernel import _jacobian
+from activecab.simulation.plant import Aux, Plant, plant_derivatives
+
+
+def test_grouped_jacobian_equals_the_full_one():
+    p = default("cabin")
+    pm, pc, ph = mechanics_array(p), cylinder_array(p), hydraulics_array(p)
+    pb = np.zeros(16)
+    pb[0], pb[1] = p.hydraulics.stop_stiffness, p.hydraulics.stop_damping
+    rng = np.random.default_rng(3)
+    y = np.zeros(Plant.SIZE)
+    y[:8] = rng.normal(scale=[0.01, 0.05, 0.02, 0.1, 0.02, 0.1, 0.02, 0.02])
+    y[Plant.CYL:] = rng.uniform(20e5, 200e5, 8)
+    xv = rng.uniform(-4e-3, 4e-3, 4)
+    w = rng.normal(scale=0.01, size=6)
+    f0, aux = np.empty(Plant.SIZE), np.empty((Aux.SIZE, 4))
+    plant_derivatives(y, xv, w, 0, pm, pc, ph, pb, f0, aux)
+    forces = aux[Aux.FORCE].copy()
+    jac = np.empty((Plant.SIZE, Plant.SIZE))
+    _jacobian(y, xv, w, 0, pm, pc, ph, pb, f0, forces, np.empty(Plant.SIZE),
+              np.empty(Plant.SIZE), np.empty((Aux.SIZE, 4)), np.empty(4), np.empty(8), jac)
+    full = np.empty_like(jac)
+    ft = np.empty(Plant.SIZE)
+    for j in range(Plant.SIZE):
+        eps = 1e-7 * max(abs(y[j]), 1e-2 if j < 8 else 1e7)
+        yt = y.copy()
+        yt[j] += eps
+        plant_derivatives(yt, xv, w, 0, pm, pc, ph, pb, ft, aux)
+        full[:, j] = (ft - f0) / eps
+    scale = np.abs(full).max(axis=1, keepdims=True) + 1e-12
+    assert np.all(np.abs(jac - full) <= 1e-4 * scale + 1e-9)
