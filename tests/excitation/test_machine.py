@@ -8,7 +8,7 @@ from activecab.excitation import build
 from activecab.excitation.machine import (Chassis, footprint_filter, respond, wheel_forces,
                                           wheel_x)
 from activecab.params import default, from_mapping
-from activecab.params.flat import Fwd, forwarder_array
+from activecab.params.flat import forwarder_array
 
 P = default("cabin")
 F = P.forwarder

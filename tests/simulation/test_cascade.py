@@ -1,7 +1,6 @@
 """The integrated cascade (chapter 6): baselines, physics checks, determinism, step API."""
 
 import json
-import math
 
 import numpy as np
 import pytest

@@ -1,7 +1,6 @@
 """The compiled loop's grouped Jacobian equals a plain finite-difference one."""
 
 import numpy as np
-import pytest
 
 from activecab.params import default
 from activecab.params.flat import cylinder_array, hydraulics_array, mechanics_array

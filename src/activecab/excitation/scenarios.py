@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 
 from activecab.errors import InputError
 from activecab.excitation.machine import forwarder_motion, wheel_x

@@ -397,7 +397,6 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
     aux = np.empty((_NAUX, 4))
     aux_log = np.empty((_NAUX, 4))
     z = np.empty(4)
-    zm = np.empty(4)
     truth_o = np.empty(OUTER_CHANNELS)
     truth_i = np.empty(INNER_CHANNELS)
     scratch = np.zeros(_SCRATCH)

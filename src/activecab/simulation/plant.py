@@ -25,7 +25,6 @@ from __future__ import annotations
 
 from enum import IntEnum
 
-import numpy as np
 from numba import njit
 
 from activecab.hydraulics.cylinder import piston_force

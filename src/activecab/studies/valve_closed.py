@@ -19,7 +19,7 @@ from activecab.excitation.motion import AXES, LowerFrameMotion
 from activecab.hydraulics.locked import holding_pressures, oil_column_stiffness, valve_closed_force
 from activecab.mechanics.frame import (Dist, State, cylinder_displacements,
                                        cylinder_velocities, frame_derivatives, static_forces)
-from activecab.params.flat import Cyl, cylinder_array, mechanics_array
+from activecab.params.flat import cylinder_array, mechanics_array
 from activecab.params.schema import ParameterSet
 
 __all__ = ["ValveClosedResult", "valve_closed_response", "MODEL"]

@@ -173,7 +173,7 @@ def mjcf(params: ParameterSet, numerics: Numerics = Numerics(),
     w('    <camera name="wide" pos="3.6 -4.0 2.6" xyaxes="0.75 0.66 0 -0.3 0.34 0.89"/>')
     # ---- lower frame: driven, large-mass --------------------------------------------
     M = numerics.lower_mass
-    w(f'    <body name="lower" pos="0 0 0" gravcomp="1">')
+    w('    <body name="lower" pos="0 0 0" gravcomp="1">')
     w(f'      <inertial pos="0 0 0" mass="{M:.9g}" diaginertia="{M:.9g} {M:.9g} {M:.9g}"/>')
     w('      <joint name="lower_z" type="slide" axis="0 0 1"/>')
     w('      <joint name="lower_pitch" type="hinge" axis="0 1 0"/>')
