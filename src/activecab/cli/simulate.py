@@ -14,7 +14,6 @@ from activecab.report.html import figure_html, table_html, write_report
 from activecab.report.files import write_text
 from activecab.simulation.cascade import CONTROLLERS, Settings
 from activecab.simulation.scenario import SCENARIOS, load_scenario
-from activecab.simulation.summary import comfort_of
 from activecab.studies.main_job import build_excitation, run_main_job
 
 
@@ -164,8 +163,7 @@ def _print_table(job) -> None:
 def _report(path: Path, job, params, detailed=None) -> None:
     runs = job.runs
     s = job.summary
-    results = {c: comfort_of(ts, params) for c, ts in runs.items()}
-    header, rows = comparison_rows(results)
+    header, rows = comparison_rows(job.comfort)
     sections = [("Ride comfort at the seat (ISO 2631-1, 2002/44/EC)",
                  table_html(header, rows, "Seat accelerations as an accelerometer fixed to "
                             "the cabin measures them: translation from heave, roll and pitch "
@@ -199,7 +197,8 @@ def _report(path: Path, job, params, detailed=None) -> None:
     if detailed is not None:
         both = {**{f"{c} (3-DOF)": ts for c, ts in runs.items()},
                 **{f"{c} (MuJoCo)": ts for c, ts in detailed.runs.items()}}
-        res = {name: comfort_of(ts, params) for name, ts in both.items()}
+        res = {**{f"{c} (3-DOF)": r for c, r in job.comfort.items()},
+               **{f"{c} (MuJoCo)": r for c, r in detailed.comfort.items()}}
         h2, r2 = comparison_rows(res)
         sections += [("The two plants on the same excitation",
                       table_html(h2, r2, "3-DOF model against the MuJoCo linkage, same "

@@ -8,7 +8,7 @@ from scipy import signal
 from activecab.comfort.spectra import frame_transmissibility, psd
 from activecab.report.figures import plt, stamp
 from activecab.simulation.results import TimeSeries
-from activecab.simulation.summary import LPM, lower_motion, upper_motion
+from activecab.simulation.summary import LPM, lower_accelerations, lower_motion, upper_motion
 
 __all__ = ["motion_figure", "lowpass_figure", "psd_figure", "transmissibility_figure",
            "stroke_figure", "flow_figure", "force_figure"]
@@ -41,8 +41,7 @@ def motion_figure(runs: dict[str, TimeSeries]):
     fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     first = next(iter(runs.values()))
     sel = _window(first.t)
-    low = np.column_stack([first["z_l_ddot"], np.gradient(first["phi_l_dot"], first.t),
-                           np.gradient(first["theta_l_dot"], first.t)])
+    low = lower_accelerations(first)
     for j, (name, unit, scale) in enumerate(AXES):
         ax = axes[j]
         ax.plot(first.t[sel], low[sel, j] * scale, color="0.8", lw=1.6, label="lower frame")
@@ -102,8 +101,7 @@ def psd_figure(runs: dict[str, TimeSeries], segment_s: float = 10.0):
     """
     first = next(iter(runs.values()))
     fs = 1.0 / (first.t[1] - first.t[0])
-    low = np.column_stack([first["z_l_ddot"], np.gradient(first["phi_l_dot"], first.t),
-                           np.gradient(first["theta_l_dot"], first.t)])
+    low = lower_accelerations(first)
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.8))
     for j, (name, unit, _) in enumerate(AXES):
         ax = axes[j]

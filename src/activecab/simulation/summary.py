@@ -18,7 +18,8 @@ from activecab.mechanics.kinematics import euler_accelerations
 from activecab.params.schema import ParameterSet
 from activecab.simulation.results import TimeSeries
 
-__all__ = ["upper_motion", "lower_motion", "comfort_of", "summarize", "LPM"]
+__all__ = ["upper_motion", "lower_motion", "lower_accelerations", "comfort_of", "summarize",
+           "LPM"]
 
 LPM = 60000.0  # (l/min) per (m^3/s)
 
@@ -56,6 +57,18 @@ def lower_motion(ts: TimeSeries) -> tuple[np.ndarray, np.ndarray]:
             np.column_stack([ts["z_l_dot"], ts["phi_l_dot"], ts["theta_l_dot"]]))
 
 
+def lower_accelerations(ts: TimeSeries) -> np.ndarray:
+    """Lower-frame heave, roll and pitch accelerations (N, 3), the angular ones
+    differentiated from the logged rates.
+
+    Parameters
+    ----------
+    ts : TimeSeries
+    """
+    return np.column_stack([ts["z_l_ddot"], np.gradient(ts["phi_l_dot"], ts.t),
+                            np.gradient(ts["theta_l_dot"], ts.t)])
+
+
 def comfort_of(ts: TimeSeries, params: ParameterSet) -> ComfortResult:
     """ISO 2631-1 / 2002/44/EC metrics at the seat of one run.
 
@@ -77,7 +90,8 @@ def _nested(flat: dict) -> dict:
     return out
 
 
-def summarize(ts: TimeSeries, params: ParameterSet, controller: str) -> dict:
+def summarize(ts: TimeSeries, params: ParameterSet, controller: str,
+              comfort: ComfortResult | None = None) -> dict:
     """The chapter 6 numbers of one run, nested as in ``summary.json``.
 
     Parameters
@@ -86,8 +100,10 @@ def summarize(ts: TimeSeries, params: ParameterSet, controller: str) -> dict:
     params : ParameterSet
     controller : str
         ``active``, ``passive`` or ``locked`` (flows and forces only for ``active``).
+    comfort : ComfortResult, optional
+        :func:`comfort_of` the run, if already computed.
     """
-    comfort = comfort_of(ts, params)
+    comfort = comfort_of(ts, params) if comfort is None else comfort
     out = _nested(comfort.summary())
     mid = 0.5 * params.geometry.stroke
     stroke = np.abs(ts["x_cyl"] - mid)

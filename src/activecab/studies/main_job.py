@@ -19,7 +19,7 @@ from activecab.params.schema import ParameterSet
 from activecab.simulation.cascade import CONTROLLERS, MODEL, Cascade, Settings
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.scenario import Scenario
-from activecab.simulation.summary import summarize
+from activecab.simulation.summary import comfort_of, summarize
 
 __all__ = ["MainJob", "PLANTS", "build_excitation", "run_main_job"]
 
@@ -34,11 +34,14 @@ class MainJob:
     runs : dict of str to TimeSeries
     summary : dict
         The content of ``summary.json``.
+    comfort : dict of str to ComfortResult
+        The seat comfort of each run.
     """
 
     motion: LowerFrameMotion
     runs: dict[str, TimeSeries]
     summary: dict
+    comfort: dict
 
 
 def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None = None,
@@ -108,7 +111,7 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         make, model = DetailedCascade, MODEL_DETAILED
     else:
         make, model = Cascade, MODEL
-    runs, per = {}, {}
+    runs, per, comfort = {}, {}, {}
     wall0 = time.perf_counter()
     sim_wall = 0.0
     for ctrl in controllers:
@@ -117,7 +120,8 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
                     (lambda t, t_end, c=ctrl: progress(c, t, t_end)))
         sim_wall += cascade.wall_time_s
         runs[ctrl] = cascade.result()
-        per[ctrl] = summarize(runs[ctrl], params, ctrl)
+        comfort[ctrl] = comfort_of(runs[ctrl], params)
+        per[ctrl] = summarize(runs[ctrl], params, ctrl, comfort[ctrl])
         per[ctrl]["wall_time_s"] = cascade.wall_time_s
     meta = dict(motion.meta)
     simulated = len(controllers) * (motion.t[-1] + (settings or Settings()).settle_s)
@@ -133,4 +137,4 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         "wall_time_s": time.perf_counter() - wall0,
         "sim_seconds_per_wall_second": simulated / sim_wall if sim_wall > 0 else None,
     }
-    return MainJob(motion=motion, runs=runs, summary=summary)
+    return MainJob(motion=motion, runs=runs, summary=summary, comfort=comfort)
