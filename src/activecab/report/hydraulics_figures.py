@@ -35,17 +35,25 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def _valve(rep, out):
-    v = rep.valve
+def _bode(freq_hz, mag_db, phase_deg, labels, mag_label, title):
+    """A two-panel Bode plot of several curves keyed alike in the three mappings."""
     fig, (a, b) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
-    for k in v.mag_db:
-        a.semilogx(v.freq_hz, v.mag_db[k], label=f"{k} (-3 dB at {v.corner_hz[k]:.1f} Hz)")
-        b.semilogx(v.freq_hz, v.phase_deg[k])
-    a.set_ylabel("magnitude (dB)")
+    for k in mag_db:
+        a.semilogx(freq_hz, mag_db[k], label=labels[k])
+        b.semilogx(freq_hz, phase_deg[k])
+    a.set_ylabel(mag_label)
     b.set_ylabel("phase (deg)")
     b.set_xlabel("frequency (Hz)")
     a.legend(fontsize=8)
-    a.set_title("valve spool model, unit gain (cf. fig. 5.3)")
+    a.set_title(title)
+    return fig
+
+
+def _valve(rep, out):
+    v = rep.valve
+    fig = _bode(v.freq_hz, v.mag_db, v.phase_deg,
+                {k: f"{k} (-3 dB at {v.corner_hz[k]:.1f} Hz)" for k in v.mag_db},
+                "magnitude (dB)", "valve spool model, unit gain (cf. fig. 5.3)")
     _stamp(fig, rep, "frequency response", "eq. 5.6, 70 Hz, zeta = 1")
     return _save(fig, out / "valve_bode.png")
 
@@ -69,15 +77,9 @@ def _end_stop(rep, out):
 
 def _bulk(rep, out):
     g = rep.bulk
-    fig, (a, b) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
-    for k in g.mag_db:
-        a.semilogx(g.freq_hz, g.mag_db[k], label=f"{k} Pa (oil column {g.resonance_hz[k]:.0f} Hz)")
-        b.semilogx(g.freq_hz, g.phase_deg[k])
-    a.set_ylabel("|F/U| (dB re 1 N/V)")
-    b.set_ylabel("phase (deg)")
-    b.set_xlabel("frequency (Hz)")
-    a.legend(fontsize=8)
-    a.set_title("linearised plant for two bulk moduli (cf. fig. 5.9)")
+    fig = _bode(g.freq_hz, g.mag_db, g.phase_deg,
+                {k: f"{k} Pa (oil column {g.resonance_hz[k]:.0f} Hz)" for k in g.mag_db},
+                "|F/U| (dB re 1 N/V)", "linearised plant for two bulk moduli (cf. fig. 5.9)")
     _stamp(fig, rep, "frequency response", "linearised model 5.37 at the quarter load")
     return _save(fig, out / "bulk_modulus_bode.png")
 
