@@ -19,9 +19,9 @@ def main(duration: float = 600.0) -> None:
     t0 = time.perf_counter()
     motion = excitation.build(p, duration=duration, seed=0)
     t_exc = time.perf_counter() - t0
-    for label, settings in (("default (ROS2 at 1 ms, Jacobian every 20 ms)", Settings()),
-                            ("--fast (ROS2 at 2 ms, Jacobian every 50 ms)",
-                             Settings(n_sub=1, jac_every=25))):
+    for label, settings in (("ROS2 at 2 ms, Jacobian every 0.1 s (the default)", Settings()),
+                            ("ROS2 at 1 ms, Jacobian every 20 ms", Settings(n_sub=2,
+                                                                           jac_every=10))):
         t1 = time.perf_counter()
         cascade = Cascade(p, motion, "active", settings=settings).run()
         cascade.result()

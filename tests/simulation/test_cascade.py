@@ -78,15 +78,35 @@ def test_sensor_seed_changes_the_noise(forest):
 
 
 def test_step_convergence():
-    """ROS2 with 1 ms steps against 0.5 ms: the seat comfort changes by < 5 %."""
+    """ROS2 with 2 ms steps against 1 ms: the seat comfort changes by < 3 %."""
     motion = excitation.build(PARAMS, duration=10.0, seed=4)
     out = []
-    for n_sub in (2, 4):
+    for n_sub in (1, 2):
         ts, _ = simulate(PARAMS, motion, "active", settings=Settings(settle_s=1.0,
                                                                      n_sub=n_sub))
         out.append(summarize(ts, PARAMS, "active")["comfort"])
     for key in ("aw_z", "aw_x", "aw_y"):
-        assert out[0][key] == pytest.approx(out[1][key], rel=0.05), key
+        assert out[0][key] == pytest.approx(out[1][key], rel=0.03), key
+
+
+def test_integration_is_second_order():
+    """Halving the ROS2 step cuts the error of the strokes about four-fold.
+
+    Second order holds for the stiff pressure rows only with the time-derivative term of
+    the lower frame's motion and the moving spools in both stages (without it the errors
+    are three times larger and fall about 2.7-fold at 1 ms). The sensors are off here:
+    their quantisation makes the trajectories jump by one quantum wherever the state
+    crosses a step, whatever the integration step.
+    """
+    p = from_mapping({"base": "cabin", "sensors": {"enabled": False}})
+    motion = excitation.build(p, duration=10.0, seed=4)
+    x = {n: simulate(p, motion, "active", settings=Settings(settle_s=1.0, n_sub=n,
+                                                          jac_every=10))[0]["x_cyl"]
+         for n in (1, 2, 4, 16)}
+    err = {n: np.sqrt(np.mean((x[n] - x[16]) ** 2)) for n in (1, 2, 4)}
+    assert err[1] < 0.5e-3
+    assert err[1] / err[2] > 3.3
+    assert err[2] / err[4] > 3.3
 
 
 def test_force_loops_hold_the_static_load_without_the_cylinders_fighting():

@@ -23,8 +23,10 @@ def test_grouped_jacobian_equals_the_full_one():
     plant_derivatives(y, xv, w, 0, pm, pc, ph, pb, f0, aux)
     forces = aux[Aux.FORCE].copy()
     jac = np.empty((Plant.SIZE, Plant.SIZE))
+    jw = np.empty((Plant.SIZE, 6))
     _jacobian(y, xv, w, 0, pm, pc, ph, pb, f0, forces, np.empty(Plant.SIZE),
-              np.empty(Plant.SIZE), np.empty((Aux.SIZE, 4)), np.empty(4), np.empty(8), jac)
+              np.empty(Plant.SIZE), np.empty((Aux.SIZE, 4)), np.empty(4), np.empty(8), jac,
+              np.empty(6), jw)
     full = np.empty_like(jac)
     ft = np.empty(Plant.SIZE)
     for j in range(Plant.SIZE):
@@ -35,3 +37,15 @@ def test_grouped_jacobian_equals_the_full_one():
         full[:, j] = (ft - f0) / eps
     scale = np.abs(full).max(axis=1, keepdims=True) + 1e-12
     assert np.all(np.abs(jac - full) <= 1e-4 * scale + 1e-9)
+    # the disturbance columns against central differences
+    full_w = np.empty_like(jw)
+    fp, fm = np.empty(Plant.SIZE), np.empty(Plant.SIZE)
+    for j in range(6):
+        wp, wm = w.copy(), w.copy()
+        wp[j] += 1e-6
+        wm[j] -= 1e-6
+        plant_derivatives(y, xv, wp, 0, pm, pc, ph, pb, fp, aux)
+        plant_derivatives(y, xv, wm, 0, pm, pc, ph, pb, fm, aux)
+        full_w[:, j] = (fp - fm) / 2e-6
+    scale = np.abs(full_w).max(axis=1, keepdims=True) + 1e-12
+    assert np.all(np.abs(jw - full_w) <= 1e-4 * scale + 1e-9)

@@ -41,10 +41,6 @@ def register(sub) -> None:
                              "summary.json and in the report)")
     parser.add_argument("--out", metavar="DIR", default="out/simulate")
     parser.add_argument("--no-report", action="store_true", help="skip report.html")
-    parser.add_argument("--fast", action="store_true",
-                        help="2 ms integration steps and a Jacobian every 50 ms instead of "
-                             "1 ms and 20 ms: about 1.5 times faster, seat a_w within "
-                             "about 10 %% instead of 6 %% of a fine step")
     parser.add_argument("--json", action="store_true", help="print summary.json")
     parser.set_defaults(run=_run)
 
@@ -86,7 +82,7 @@ def _run(args) -> int:
     order = [c for c in ("locked", "passive", "active") if c in controllers]
     print(f"simulating {', '.join(order)} on {motion.label} ({motion.t[-1]:.0f} s), "
           f"parameter set {params.name!r}", file=sys.stderr)
-    settings = Settings(n_sub=1, jac_every=25) if args.fast else Settings()
+    settings = Settings()
     first = "detailed" if args.plant == "detailed" else "simplified"
     job = run_main_job(params, motion, order, seed=seed, settings=settings,
                        progress=_Progress(), params_source=args.params, plant=first)

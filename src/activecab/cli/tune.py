@@ -33,8 +33,6 @@ def register(sub) -> None:
     parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
                         help="a running Dask scheduler (default: a local cluster)")
     parser.add_argument("--workers", type=int, default=None, metavar="N")
-    parser.add_argument("--fast", action="store_true",
-                        help="coarser integration for the trials (see simulate --fast)")
     parser.add_argument("--out", metavar="DIR", default="out/tune")
     parser.add_argument("--json", action="store_true", help="print tune.json")
     parser.set_defaults(run=_run)
@@ -76,7 +74,7 @@ def _run(args) -> int:
               f"on {args.scheduler or f'a local cluster of {len(client.nthreads())} workers'}",
               file=sys.stderr)
         result = tune(params, scenario, client, budget=args.budget, metric=args.metric,
-                      seed=args.sampler_seed, fast=args.fast, progress=progress)
+                      seed=args.sampler_seed, progress=progress)
     toml_path = write_text(out / "tuned.toml", result.toml())
     report = {"metric": result.metric, "params": params.name, "params_file": args.params,
               "scenario": scenario.model_dump(), "budget": args.budget,

@@ -66,13 +66,20 @@ class Settings:
     Attributes
     ----------
     n_sub : int
-        ROS2 steps per force-loop sample (the default 2 gives 1 ms steps; the spools move
-        exactly in between). The zero-lapped spool switches landings at x_v = 0 many
-        times a second, which slows the convergence in the step: against 0.25 ms steps,
-        1 ms steps keep the seat's a_w,z within about 3 % and the small a_w,x within about
-        6 %, 2 ms steps (``--fast``) within about 7 % and 10 %.
+        ROS2 steps per force-loop sample (the default 1 gives 2 ms steps; the spools move
+        exactly in between). The integration is second order, the stiff pressure rows
+        included: against 0.25 ms steps, 2 ms steps keep the seat's a_w within about
+        1.2 % on the forest track, 1 ms steps within 0.6 %.
+    locked_n_sub : int
+        ROS2 steps per force-loop sample of the ``locked`` baseline (8: 0.25 ms). The
+        sealed cabin rings on its oil columns at about 20 Hz with 1.6 % damping (the
+        cylinder friction); ROS2's numerical damping ratio at omega h = 0.25 (2 ms) is
+        0.046, three times that, at 0.03 (0.25 ms) 1e-4: its a_w,z is then within 0.6 %
+        of the converged value, against 13 % low at 2 ms.
     jac_every : int
-        Force-loop samples between Jacobian refreshes.
+        Force-loop samples between Jacobian refreshes (50: every 0.1 s, and every step
+        near an end stop). ROS2 is second order with any iteration matrix; a fresher
+        Jacobian changed the seat's a_w by less than the sensors' quantisation does.
     log_every : int
         Force-loop samples between logged rows (2: 250 Hz, enough for the ISO 2631
         weightings up to 80 Hz).
@@ -88,8 +95,9 @@ class Settings:
         design); ``control.imc_lambda`` is the thesis' printed design.
     """
 
-    n_sub: int = 2
-    jac_every: int = 10
+    n_sub: int = 1
+    locked_n_sub: int = 8
+    jac_every: int = 50
     log_every: int = 2
     settle_s: float = 2.0
     estimator_tau_s: float = 1.0
@@ -137,6 +145,7 @@ class _Arrays:
     work: np.ndarray
     mat: np.ndarray
     piv: np.ndarray
+    jw: np.ndarray
     f_ref_in: np.ndarray = field(default_factory=lambda: np.zeros(4))
 
 
@@ -208,7 +217,8 @@ class Cascade:
         opt = np.zeros(Opt.SIZE, dtype=np.int64)
         opt[Opt.MODE] = int(mode)
         opt[Opt.INNER_PER_OUTER] = self.inner_per_outer
-        opt[Opt.N_SUB] = s.n_sub
+        n_sub = s.locked_n_sub if mode == Mode.LOCKED else s.n_sub
+        opt[Opt.N_SUB] = n_sub
         opt[Opt.JAC_EVERY] = s.jac_every
         opt[Opt.DELAY] = p.sensors.compute_delay_steps
         opt[Opt.LOG_EVERY] = s.log_every
@@ -241,12 +251,13 @@ class Cascade:
         work[Work.PHI_HAT], work[Work.THETA_HAT] = y[State.PHI], y[State.THETA]
         work[Work.KP_W], work[Work.KI_W] = warp_gains(p)
         work[Work.SPOOL:Work.SPOOL + 8:2] = p.hydraulics.K_v * op.u
-        self._vstep = valve_step_matrices(ph, self.ts / s.n_sub)
+        self._vstep = valve_step_matrices(ph, self.ts / n_sub)
         self.arrays = _Arrays(y=y, opt=opt, pm=pm, pc=pc, ph=ph, pb=pb, w=w, a=a,
                               ctl=ctl_arr, cs=cs, imc=imc, imc_s=imc_s,
                               bank_o=bank_o, st_o=st_o, bank_i=bank_i, st_i=st_i, work=work,
                               mat=np.zeros((Plant.SIZE, Plant.SIZE)),
-                              piv=np.zeros(Plant.SIZE))
+                              piv=np.zeros(Plant.SIZE),
+                              jw=np.zeros((Plant.SIZE, Dist.SIZE)))
         self._alpha = s.estimator_tau_s / (s.estimator_tau_s + ts_o)
         self._seeded = False
 
@@ -271,7 +282,7 @@ class Cascade:
                                  a.pc, a.ph, a.pb, self._vstep, a.w, a.a, self.motion.dt,
                                  self.ts, a.ctl,
                                  a.cs, a.imc, a.imc_s, a.bank_o, a.st_o, a.bank_i, a.st_i,
-                                 self._alpha, a.f_ref_in, a.work, a.mat, a.piv, self.log,
+                                 self._alpha, a.f_ref_in, a.work, a.mat, a.piv, a.jw, self.log,
                                  self.n_log)
         self.wall_time_s += time.perf_counter() - t0
         self.k = k_end
@@ -379,7 +390,8 @@ class Cascade:
                 "model": MODEL, "controller": self.controller, "sensor_seed": self.seed,
                 "sensors": "on" if self.params.sensors.enabled else "off",
                 "imc_lambda_s": self.imc_design.lam,
-                "settings": {"n_sub": s.n_sub, "jac_every": s.jac_every,
+                "settings": {"n_sub": s.n_sub, "locked_n_sub": s.locked_n_sub,
+                             "jac_every": s.jac_every,
                              "log_every": s.log_every, "settle_s": s.settle_s,
                              "feedback_linearisation": s.feedback_linearisation},
                 "package": f"activecab {__version__}"}

@@ -18,9 +18,14 @@ samples:
   Rosenbrock method ROS2 (Verwer et al. 1999): L-stable, second order with any Jacobian,
   so the finite-difference Jacobian is refreshed only every ``jac_every`` force-loop
   samples (and every step while a cylinder is within 2 mm of an end stop, where the
-  contact switches the stiffness). The oil columns and the pressure-flow feedback of nearly full or empty
-  chambers make the plant stiff (eigenvalues to about 2.5e4 1/s), beyond an explicit
-  method's reach at affordable steps.
+  contact switches the stiffness). The oil columns and the pressure-flow feedback of
+  nearly full or empty chambers make the plant stiff (eigenvalues to about 2.5e4 1/s),
+  beyond an explicit method's reach at affordable steps. The plant depends on time
+  through the lower frame's motion and the moving spools; ROS2 carries that as the
+  term gamma h f_t, added to the first stage and taken off the second (the iteration
+  matrix of the autonomised system). Without it, or with it in one stage only, the stiff
+  pressure rows fall to first order and the 2 ms steps lose 5-15 % of the seat's a_w;
+  with it they are second order (``tests/simulation/test_cascade.py``).
 
 All state lives in the arrays passed in, so segments chain exactly: the command line runs
 a long simulation as a sequence of segments (showing progress), and the step-wise API
@@ -135,15 +140,25 @@ def _disturbance(t, w_grid, a_grid, dt_w, w):
 
 
 @njit(cache=True)
-def _jacobian(y, xv, w, mode, pm, pc, ph, pb, f0, forces, yt, ft, aux, fw, df, jac):
+def _jacobian(y, xv, w, mode, pm, pc, ph, pb, f0, forces, yt, ft, aux, fw, df, jac, wt, jw):
     """Finite-difference Jacobian of the plant at ``y`` (``f0``, ``forces`` evaluated there).
 
     The frame columns take one evaluation each. The pressure columns are grouped: a
     cylinder's pressure rates depend on its own pressures only, so all four P_A (then all
     four P_B) are perturbed at once; the frame rows of those columns follow from the
     force each pressure makes (dF/dP_A = A_A, dF/dP_B = -A_B) through the frame's
-    response to the cylinder forces. Ten plant evaluations instead of sixteen.
+    response to the cylinder forces. Ten plant evaluations instead of sixteen; six more
+    give ``jw``, the derivative with respect to the disturbance (16, 6), for the
+    time-derivative term of the Rosenbrock steps.
     """
+    for j in range(_NW):
+        for i in range(_NW):
+            wt[i] = w[i]
+        eps = 1e-7 * max(abs(w[j]), 1e-2)
+        wt[j] += eps
+        plant_derivatives(y, xv, wt, mode, pm, pc, ph, pb, ft, aux)
+        for i in range(_N):
+            jw[i, j] = (ft[i] - f0[i]) / eps
     for j in range(_N):
         for i in range(_N):
             jac[i, j] = 0.0
@@ -325,7 +340,7 @@ def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, im
 @njit(cache=True)
 def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w, ts_inner,
                 ctl, cs, imc, imc_s, bank_o, st_o, bank_i, st_i, incl_alpha, f_ref_in,
-                work, mat, piv, log, n_log):
+                work, mat, piv, jw, log, n_log):
     """Advance the cascade over force-loop samples ``k0 <= k < k1``; returns rows logged.
 
     Parameters
@@ -373,6 +388,9 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
         Held commands, references, estimates and the delay buffer (:class:`Work`).
     mat, piv : ndarray
         Iteration matrix (16, 16) and pivots, kept between refreshes.
+    jw : ndarray, shape (16, 6)
+        Derivative of the plant with respect to the disturbance, refreshed with the
+        Jacobian.
     log : ndarray, shape (R, Log.SIZE)
         Receives the log rows, from row ``n_log`` on.
     n_log : int
@@ -408,6 +426,8 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
     forces4 = np.empty(4)
     fw4 = np.empty(4)
     df8 = np.empty(_NS)
+    tdr = np.empty(_N)
+    wt = np.empty(_NW)
 
     for k in range(k0, k1):
         t = t0 + k * ts_inner
@@ -441,6 +461,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
                 xv1[i], xvd1[i] = valve_advance(xv0[i], work[Work.SPOOL + 2 * i + 1], u[i],
                                                 vstep, ph)
             _disturbance(tj, w_grid, a_grid, dt_w, w)
+            _disturbance(tj + h, w_grid, a_grid, dt_w, w1)
             plant_derivatives(y, xv0, w, mode, pm, pc, ph, pb, f0, aux)
             if j == 0 and logging and n_log < log.shape[0]:
                 row = log[n_log]
@@ -466,35 +487,42 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
                 for i in range(4):
                     forces4[i] = aux[Aux.FORCE, i]
                 _jacobian(y, xv0, w, mode, pm, pc, ph, pb, f0, forces4, yt, ft, aux_log, fw4,
-                          df8, jac)
+                          df8, jac, wt, jw)
                 g = _GAMMA * h
                 for r in range(_N):
                     for c in range(_N):
                         mat[r, c] = -g * jac[r, c]
                     mat[r, r] += 1.0
                 lu_factor(mat, piv, _N)
+            # ROS2's time-derivative term gamma h f_t: the plant depends on time through
+            # the lower frame's motion w(t) and the moving spools x_v(t). Added to the
+            # first stage and taken off the second (the autonomised system's iteration
+            # matrix); without it the stiff pressure rows are only first-order accurate.
+            # The rates are those over the step, (w(t + h) - w(t)) / h and likewise x_v.
+            g = _GAMMA
             for i in range(_N):
-                k1v[i] = f0[i]
+                acc = 0.0
+                for c in range(_NW):
+                    acc += jw[i, c] * (w1[c] - w[c])
+                tdr[i] = g * acc
             if mode == 0:
-                # the spools move during the step: ROS2's time-derivative term
-                # gamma h df/dt, df/dt = (d f / d x_v) x_v' (the cylinder's own rows)
                 # the port flows are linear in x_v on either side of zero, so
                 # d P_A' / d x_v = beta / V_A q_a / x_v (and likewise for B)
-                g = _GAMMA * h
                 for i in range(4):
                     o = Plant.CYL + 2 * i
                     if abs(xv0[i]) > 1e-12:
                         v_a, v_b = working_volumes(aux[Aux.X, i], pc)
-                        rate = g * work[Work.SPOOL + 2 * i + 1] / xv0[i] * pc[Cyl.BETA]
-                        k1v[o] += rate * aux[Aux.Q_A, i] / v_a
-                        k1v[o + 1] += rate * aux[Aux.Q_B, i] / v_b
+                        rate = g * (xv1[i] - xv0[i]) / xv0[i] * pc[Cyl.BETA]
+                        tdr[o] += rate * aux[Aux.Q_A, i] / v_a
+                        tdr[o + 1] += rate * aux[Aux.Q_B, i] / v_b
+            for i in range(_N):
+                k1v[i] = f0[i] + tdr[i]
             lu_solve(mat, piv, k1v, _N)
             for i in range(_N):
                 yt[i] = y[i] + h * k1v[i]
-            _disturbance(tj + h, w_grid, a_grid, dt_w, w1)
             plant_derivatives(yt, xv1, w1, mode, pm, pc, ph, pb, f1, aux_log)
             for i in range(_N):
-                k2v[i] = f1[i] - 2.0 * k1v[i]
+                k2v[i] = f1[i] - 2.0 * k1v[i] - tdr[i]
             lu_solve(mat, piv, k2v, _N)
             for i in range(_N):
                 y[i] += h * (1.5 * k1v[i] + 0.5 * k2v[i])

@@ -62,7 +62,6 @@ class Task:
     controllers : tuple of str
     outputs : tuple of str
     settle_s : float
-    fast : bool
     origin : str
         The sweep file, for error messages.
     """
@@ -75,7 +74,6 @@ class Task:
     controllers: tuple
     outputs: tuple
     settle_s: float
-    fast: bool
     origin: str = "<sweep>"
 
     @property
@@ -94,7 +92,7 @@ def point_key(task: Task) -> str:
     from activecab import __version__
     body = {"inputs": task.inputs, "fixed": task.fixed, "base": task.base,
             "scenario": task.scenario, "controllers": list(task.controllers),
-            "outputs": list(task.outputs), "settle_s": task.settle_s, "fast": task.fast,
+            "outputs": list(task.outputs), "settle_s": task.settle_s,
             "version": __version__}
     text = json.dumps(body, sort_keys=True, separators=(",", ":"), default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
@@ -130,7 +128,7 @@ def tasks(spec: SweepSpec) -> list[Task]:
     for i, inputs in enumerate(points(spec)):
         task = Task(i, inputs, dict(spec.fixed), base, scenario.model_dump(),
                     tuple(spec.sweep.controllers), tuple(spec.sweep.outputs),
-                    spec.sweep.settle_s, spec.sweep.fast, spec.source)
+                    spec.sweep.settle_s, spec.source)
         if task.key not in seen:
             seen.add(task.key)
             out.append(task)
@@ -184,8 +182,7 @@ def run_point(task: Task) -> dict:
             key = ".".join(str(x) for x in first["loc"])
             raise InputError(f"{task.origin}: point {task.index}: scenario.{key}",
                              first.get("input"), first["msg"]) from None
-        settings = (Settings(n_sub=1, jac_every=25, settle_s=task.settle_s) if task.fast
-                    else Settings(settle_s=task.settle_s))
+        settings = Settings(settle_s=task.settle_s)
         motion = build_excitation(params, scenario)
         summaries = {}
         for ctrl in task.controllers:

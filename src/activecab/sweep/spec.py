@@ -12,7 +12,6 @@ A sweep is a TOML file::
     params = "my_forwarder.toml" # optional base parameter file (relative to this file)
     scenario = "forest"          # optional built-in scenario or TOML file (relative)
     settle_s = 0.5               # optional: Settings of each run
-    fast = false                 # optional: one ROS2 step per force-loop sample
 
     [fixed]                      # optional: overrides every point shares
     "scenario.duration" = 10.0
@@ -145,7 +144,6 @@ class SweepTable(_Strict):
     params: str | None = None
     scenario: str | None = None
     settle_s: float = Field(0.5, ge=0, le=60)
-    fast: bool = False
 
 
 class SweepSpec(_Strict):

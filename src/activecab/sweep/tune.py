@@ -163,7 +163,6 @@ def tuned_params(params: ParameterSet, values: dict, name: str | None = None) ->
 
 def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
          metric: str = "a8", seed: int = 0, settle_s: float | None = None,
-         fast: bool = False,
          space: dict | None = None,
          progress: Callable[[int, int, dict], None] | None = None) -> TuneResult:
     """Tune the outer-loop design with Optuna trials run on a Dask client.
@@ -186,8 +185,6 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
         Settling time of each run (s); default that of
         :class:`~activecab.simulation.cascade.Settings`, so ``activecab simulate
         --params`` the tuned file reproduces the best trial.
-    fast : bool
-        One ROS2 step per force-loop sample, a Jacobian every 50 ms.
     space : dict, optional
         Keys of ``control`` to (low, high, log); default :func:`space_for`.
     progress : callable, optional
@@ -223,7 +220,7 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
         values = [{k: t.suggest_float(k, lo, hi, log=log) for k, (lo, hi, log) in space.items()}
                   for t in asked]
         tasks = [Task(t.number, {f"control.{k}": v for k, v in vals.items()}, {}, base,
-                      scenario.model_dump(), ("active",), keys, settle_s, fast,
+                      scenario.model_dump(), ("active",), keys, settle_s,
                       "activecab tune") for t, vals in zip(asked, values)]
         rows = client.gather(client.map(run_point, tasks, pure=False))
         for trial, vals, row in zip(asked, values, rows):
