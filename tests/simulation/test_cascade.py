@@ -147,6 +147,21 @@ def test_step_api_runs_a_python_controller():
     assert np.allclose(ts["force_ref"][late], static_forces(p))
 
 
+def test_stepping_equals_running_and_interleaved_runs_stay_independent():
+    """Stepped one outer sample at a time, two runs whose steps interleave give the very
+    same logs as each run at once: the sensor noise and every state belong to the run."""
+    motion = excitation.build(PARAMS, duration=1.0, seed=3)
+    batch = [Cascade(PARAMS, motion, "active", seed=s, settings=SETTINGS).run().log
+             for s in (1, 2)]
+    stepped = [Cascade(PARAMS, motion, "active", seed=s, settings=SETTINGS) for s in (1, 2)]
+    while not stepped[0].done:
+        for c in stepped:
+            c.step()
+    for b, c in zip(batch, stepped):
+        assert np.array_equal(b, c.log)
+    assert not np.array_equal(batch[0], batch[1])
+
+
 def test_passive_heave_resonance_at_its_natural_frequency():
     p = from_mapping({"passive": {"natural_freq_hz": 1.5, "damping_ratio": 0.05}})
     gains = {}

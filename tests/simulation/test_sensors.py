@@ -6,17 +6,17 @@ import numpy as np
 import pytest
 
 from activecab.params import default, from_mapping
-from activecab.simulation.sensors import (SensorKind, channel_bank, seed_noise, sensors_init,
+from activecab.simulation.sensors import (SensorKind, SensorNoise, channel_bank, sensors_init,
                                           sensors_measure)
 
 
 def run(bank, truth, seed=1):
     n, k = truth.shape
-    seed_noise(seed)
+    _, noise = SensorNoise(seed, 1, k, 1).block(0, n)
     state, out, y = np.empty(k), np.empty(k), np.empty((n, k))
     sensors_init(bank, truth[0], state)
     for i in range(n):
-        y[i] = sensors_measure(bank, truth[i], state, out)
+        y[i] = sensors_measure(bank, truth[i], state, noise[i], out)
     return y
 
 
@@ -63,3 +63,15 @@ def test_disabled_sensors_pass_the_truth():
     bank = channel_bank(p, list(SensorKind), 0.002)
     truth = np.random.default_rng(0).normal(size=(50, len(SensorKind)))
     assert np.array_equal(run(bank, truth), truth)
+
+
+def test_noise_blocks_do_not_depend_on_how_the_run_is_cut():
+    """Drawn at once or in uneven segments, every sample gets the same noise."""
+    whole = SensorNoise(5, 9, 8, 10).block(0, 1000)
+    parts = [SensorNoise(5, 9, 8, 10)]
+    cuts = [0, 3, 10, 11, 257, 600, 1000]
+    outer, inner = zip(*(parts[0].block(a, b) for a, b in zip(cuts[:-1], cuts[1:])))
+    assert np.array_equal(np.vstack(inner), whole[1])
+    assert np.array_equal(np.vstack(outer), whole[0]) and whole[0].shape == (100, 9)
+    other = SensorNoise(6, 9, 8, 10).block(0, 1000)
+    assert not np.array_equal(other[1], whole[1])

@@ -47,7 +47,7 @@ from activecab.simulation.kernel import (INNER_CHANNELS, OUTER_CHANNELS, Log, Op
                                          run_segment)
 from activecab.simulation.plant import Mode, Plant, cylinder_index
 from activecab.simulation.results import TimeSeries
-from activecab.simulation.sensors import (SensorKind, channel_bank, seed_noise,
+from activecab.simulation.sensors import (SensorKind, SensorNoise, channel_bank,
                                           sensors_init)
 
 __all__ = ["CONTROLLERS", "Settings", "Cascade", "OuterController", "simulate",
@@ -259,7 +259,8 @@ class Cascade:
                               piv=np.zeros(Plant.SIZE),
                               jw=np.zeros((Plant.SIZE, Dist.SIZE)))
         self._alpha = s.estimator_tau_s / (s.estimator_tau_s + ts_o)
-        self._seeded = False
+        self._noise = SensorNoise(self.seed, OUTER_CHANNELS, INNER_CHANNELS,
+                                  self.inner_per_outer)
 
     # ---- running --------------------------------------------------------------------
     @property
@@ -273,16 +274,13 @@ class Cascade:
         return (self.k - self.n_settle) * self.ts
 
     def _advance(self, k_end: int) -> None:
-        if not self._seeded:
-            seed_noise(self.seed)
-            self._seeded = True
+        noise_o, noise_i = self._noise.block(self.k, k_end)
         a = self.arrays
         t0 = time.perf_counter()
         self.n_log = run_segment(self.k, k_end, -self.n_settle * self.ts, a.y, a.opt, a.pm,
                                  a.pc, a.ph, a.pb, self._vstep, a.w, a.a, self.motion.dt,
-                                 self.ts, a.ctl,
-                                 a.cs, a.imc, a.imc_s, a.bank_o, a.st_o, a.bank_i, a.st_i,
-                                 self._alpha, a.f_ref_in, a.work, a.mat, a.piv, a.jw, self.log,
+                                 self.ts, a.ctl, a.cs, a.imc, a.imc_s, a.bank_o, a.st_o,
+                                 a.bank_i, a.st_i, noise_o, noise_i, self._alpha, a.f_ref_in, a.work, a.mat, a.piv, a.jw, self.log,
                                  self.n_log)
         self.wall_time_s += time.perf_counter() - t0
         self.k = k_end

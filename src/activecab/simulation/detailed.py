@@ -163,11 +163,8 @@ class DetailedCascade(Cascade):
             lerp(m.acceleration[:, 0]))
 
     def _advance(self, k_end: int) -> None:
-        from activecab.simulation.sensors import seed_noise
-
-        if not self._seeded:
-            seed_noise(self.seed)
-            self._seeded = True
+        noise_o, noise_i = self._noise.block(self.k, k_end)
+        tick0 = -(-self.k // self.inner_per_outer)
         a, mdl, p = self.arrays, self.model, self.params
         mode = int(a.opt[0])
         mid = 0.5 * p.geometry.stroke
@@ -187,9 +184,11 @@ class DetailedCascade(Cascade):
                 truth_o[:] = (x[State.R], x[State.P], x[State.PHI], x[State.THETA],
                               *(mid + z), a_l + g)
                 truth_i[:] = self.pressures
+                row_o = (noise_o[k // self.inner_per_outer - tick0]
+                         if k % self.inner_per_outer == 0 else noise_i[k - self.k])
                 controller_tick(k, truth_o, truth_i, a.opt, a.pm, a.pc, self.ts, a.ctl, a.cs,
-                                a.imc, a.imc_s, a.bank_o, a.st_o, a.bank_i, a.st_i,
-                                self._alpha, a.f_ref_in, a.work, scratch)
+                                a.imc, a.imc_s, a.bank_o, a.st_o, a.bank_i, a.st_i, row_o,
+                                noise_i[k - self.k], self._alpha, a.f_ref_in, a.work, scratch)
             log_now = t >= -1e-12 and (k % self.settings.log_every) == 0
             for j in range(self.n_mj):
                 if j > 0:

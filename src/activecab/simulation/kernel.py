@@ -209,7 +209,8 @@ _SCRATCH = 48
 
 @njit(cache=True)
 def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, imc_s, bank_o,
-                    st_o, bank_i, st_i, incl_alpha, f_ref_in, work, scratch):
+                    st_o, bank_i, st_i, noise_o, noise_i, incl_alpha, f_ref_in, work,
+                    scratch):
     """The controllers at force-loop sample ``k``: the new valve commands in ``work``.
 
     Every ``INNER_PER_OUTER`` samples the outer-loop sensors are read, roll and pitch
@@ -242,6 +243,9 @@ def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, im
         Modal IMC designs and states.
     bank_o, st_o, bank_i, st_i : ndarray
         Sensor banks and their filter states.
+    noise_o, noise_i : ndarray, shape (9,) and (8,)
+        Standard-normal draws for the outer bank (used at outer samples) and the pressure
+        bank at this sample (:class:`~activecab.simulation.sensors.SensorNoise`).
     incl_alpha : float
         Complementary-filter weight of the integrated gyro.
     f_ref_in : ndarray, shape (4,)
@@ -267,7 +271,7 @@ def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, im
     if k % ipo == 0:
         ts_outer = ts_inner * ipo
         if sensing:
-            sensors_measure(bank_o, truth_o, st_o, meas_o)
+            sensors_measure(bank_o, truth_o, st_o, noise_o, meas_o)
             work[Work.PHI_HAT] = (incl_alpha * (work[Work.PHI_HAT] + meas_o[0] * ts_outer)
                                   + (1.0 - incl_alpha) * meas_o[2])
             work[Work.THETA_HAT] = (incl_alpha * (work[Work.THETA_HAT] + meas_o[1] * ts_outer)
@@ -304,7 +308,7 @@ def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, im
             for i in range(4):
                 f_ref[i] = f_ref_in[i]
     if sensing:
-        sensors_measure(bank_i, truth_i, st_i, meas_i)
+        sensors_measure(bank_i, truth_i, st_i, noise_i, meas_i)
     else:
         for i in range(INNER_CHANNELS):
             meas_i[i] = truth_i[i]
@@ -339,8 +343,8 @@ def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, im
 
 @njit(cache=True)
 def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w, ts_inner,
-                ctl, cs, imc, imc_s, bank_o, st_o, bank_i, st_i, incl_alpha, f_ref_in,
-                work, mat, piv, jw, log, n_log):
+                ctl, cs, imc, imc_s, bank_o, st_o, bank_i, st_i, noise_o, noise_i,
+                incl_alpha, f_ref_in, work, mat, piv, jw, log, n_log):
     """Advance the cascade over force-loop samples ``k0 <= k < k1``; returns rows logged.
 
     Parameters
@@ -379,6 +383,9 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
         Outer-loop sensor bank (:data:`OUTER_CHANNELS` channels) and filter states.
     bank_i, st_i : ndarray
         Pressure sensor bank (:data:`INNER_CHANNELS` channels) and filter states.
+    noise_o, noise_i : ndarray
+        The segment's sensor noise (:meth:`~activecab.simulation.sensors.SensorNoise.block`):
+        one row per outer sample, one per force-loop sample.
     incl_alpha : float
         Weight of the integrated gyro in the complementary roll/pitch estimate
         (tau / (tau + T_s)).
@@ -402,6 +409,8 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
     log_every = opt[Opt.LOG_EVERY]
     h = ts_inner / n_sub
     mid = 0.5 * pc[Cyl.STROKE]
+    ipo = opt[Opt.INNER_PER_OUTER]
+    tick0 = -(-k0 // ipo)  # the first outer sample at or after k0
 
     w = np.empty(_NW)
     w1 = np.empty(_NW)
@@ -444,8 +453,11 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
             truth_o[8] = a_l + pm[Mech.G]
             for i in range(INNER_CHANNELS):
                 truth_i[i] = y[Plant.CYL + i]
+            # the outer bank's row exists (and is read) at outer samples only
+            row_o = noise_o[k // ipo - tick0] if k % ipo == 0 else noise_i[k - k0]
             controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, imc_s,
-                            bank_o, st_o, bank_i, st_i, incl_alpha, f_ref_in, work, scratch)
+                            bank_o, st_o, bank_i, st_i, row_o, noise_i[k - k0], incl_alpha,
+                            f_ref_in, work, scratch)
 
         logging = t >= -1e-12 and (k % log_every) == 0
         # near an end stop the contact switches the plant's stiffness: fresh Jacobians

@@ -4,8 +4,10 @@ Every channel is a first-order low-pass at the sensor's bandwidth (discretised e
 the sample time of the loop that reads it), white Gaussian noise of the stated RMS,
 quantisation at the resolution and clipping to the range. Parameters come from
 :class:`activecab.params.schema.Sensors`; a bank of channels is one (K, 5) array so that a
-compiled loop can measure all of them without allocating. The noise is drawn from numba's
-generator, seeded once per run by :func:`seed_noise`, so runs are deterministic.
+compiled loop can measure all of them without allocating. The noise comes from each run's
+own generators (:class:`SensorNoise`, NumPy's PCG64 seeded per run), drawn in blocks
+outside the compiled loop: runs are deterministic, the same whether run at once or step
+by step, and independent of one another however their steps interleave.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from numba import njit
 
 from activecab.params.schema import ParameterSet
 
-__all__ = ["SensorKind", "Chan", "channel_bank", "seed_noise", "sensors_init",
+__all__ = ["SensorKind", "Chan", "channel_bank", "SensorNoise", "sensors_init",
            "sensors_measure"]
 
 
@@ -80,10 +82,47 @@ def channel_bank(params: ParameterSet, kinds, ts: float) -> np.ndarray:
     return bank
 
 
-@njit(cache=True)
-def seed_noise(seed):
-    """Seed the noise generator of the compiled sensor models (numba's own state)."""
-    np.random.seed(seed)
+class SensorNoise:
+    """The standard-normal draws of a run's two sensor banks, in sample order.
+
+    The outer bank (read every ``inner_per_outer`` force-loop samples) and the inner bank
+    (read every sample) have separate streams spawned from ``seed``, so the noise a sample
+    sees does not depend on how the run is cut into segments.
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the run's sensor noise.
+    n_outer, n_inner : int
+        Channels of the outer and inner banks.
+    inner_per_outer : int
+        Force-loop samples per outer sample.
+    """
+
+    def __init__(self, seed: int, n_outer: int, n_inner: int, inner_per_outer: int):
+        outer, inner = np.random.SeedSequence(int(seed)).spawn(2)
+        self._outer = np.random.Generator(np.random.PCG64(outer))
+        self._inner = np.random.Generator(np.random.PCG64(inner))
+        self.n_outer, self.n_inner, self.ipo = n_outer, n_inner, inner_per_outer
+
+    def block(self, k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
+        """Noise for the force-loop samples ``k0 <= k < k1``.
+
+        Parameters
+        ----------
+        k0, k1 : int
+            Sample range; blocks must follow each other (``k0`` = the last ``k1``).
+
+        Returns
+        -------
+        outer : ndarray, shape (ticks, n_outer)
+            One row per outer sample in the range; sample k's row is
+            ``k // inner_per_outer - ceil(k0 / inner_per_outer)``.
+        inner : ndarray, shape (k1 - k0, n_inner)
+        """
+        ticks = -(-k1 // self.ipo) - (-(-k0 // self.ipo))
+        return (self._outer.standard_normal((ticks, self.n_outer)),
+                self._inner.standard_normal((k1 - k0, self.n_inner)))
 
 
 @njit(cache=True)
@@ -104,7 +143,7 @@ def sensors_init(bank, truth, state):
 
 
 @njit(cache=True)
-def sensors_measure(bank, truth, state, out):
+def sensors_measure(bank, truth, state, noise, out):
     """One sample of every channel: filter, noise, quantisation, clipping.
 
     Parameters
@@ -115,6 +154,9 @@ def sensors_measure(bank, truth, state, out):
         True values now.
     state : ndarray, shape (K,)
         Filter states, updated in place.
+    noise : ndarray, shape (K,)
+        Standard-normal draws for this sample (:class:`SensorNoise`), scaled by each
+        channel's noise RMS.
     out : ndarray, shape (K,)
         Receives the measurements.
     """
@@ -123,7 +165,7 @@ def sensors_measure(bank, truth, state, out):
         state[k] = a * state[k] + (1.0 - a) * truth[k]
         y = state[k]
         if bank[k, Chan.NOISE] > 0.0:
-            y += bank[k, Chan.NOISE] * np.random.standard_normal()
+            y += bank[k, Chan.NOISE] * noise[k]
         res = bank[k, Chan.RESOLUTION]
         if res > 0.0:
             y = res * math.floor(y / res + 0.5)
