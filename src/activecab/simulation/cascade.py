@@ -280,7 +280,8 @@ class Cascade:
         self.n_log = run_segment(self.k, k_end, -self.n_settle * self.ts, a.y, a.opt, a.pm,
                                  a.pc, a.ph, a.pb, self._vstep, a.w, a.a, self.motion.dt,
                                  self.ts, a.ctl, a.cs, a.imc, a.imc_s, a.bank_o, a.st_o,
-                                 a.bank_i, a.st_i, noise_o, noise_i, self._alpha, a.f_ref_in, a.work, a.mat, a.piv, a.jw, self.log,
+                                 a.bank_i, a.st_i, noise_o, noise_i, self._alpha,
+                                 a.f_ref_in, a.work, a.mat, a.piv, a.jw, self.log,
                                  self.n_log)
         self.wall_time_s += time.perf_counter() - t0
         self.k = k_end
