@@ -16,6 +16,15 @@ Procedure (the thesis prints the requirements, not the gains; its tables were lo
 4. The pole radius w is solved (Brent) so that the *discrete* closed loop from reference
    to output has the -3 dB bandwidth ``outer_bandwidth`` (15 rad/s). Overshoot (< 5 %)
    is then checked, not tuned.
+5. Heave only, with ``heave_design_plant = "cascade"`` (beyond the thesis): w is lowered
+   until the loop on the plant it really acts on, the heave pattern under the IMC force
+   loop with the 50 Hz hold (:func:`activecab.control.heave_loop.lifted_plant`), has a
+   peak sensitivity of at most ``heave_sensitivity_max_db``
+   (:func:`activecab.control.heave_loop.robust_pole_radius`). The thesis' design on
+   1/(m s^2) has 29 deg phase margin there and loses most of it to the force loop's
+   lag (23-31 deg at 3-4 Hz): |S| peaks at 10.7 dB near 3.3 Hz and the heave above
+   3 Hz is amplified. The loops L, S, T, T_ry of the :class:`AxisDesign` stay those of
+   the design plant; :func:`activecab.control.heave_loop.heave_loop` gives the cascade's.
 
 The indices (:func:`indices`) are computed by python-control on the discrete loop: step
 indices of the reference-to-output loop (``step_info``, 2 % settling, 10-90 % rise), its
@@ -207,6 +216,9 @@ def design_axis(params: ParameterSet, axis: str, plant=None) -> AxisDesign:
     if not stable(omega):
         raise ValueError(f"{axis}: the design reaching {ctl.outer_bandwidth} rad/s is "
                          "unstable with this pole pattern")
+    if axis == "heave" and plant is None and ctl.heave_design_plant == "cascade":
+        from activecab.control.heave_loop import robust_pole_radius
+        omega = robust_pole_radius(params, gains, omega)
     coef = gains(omega)
     C_y, C_r, L, S, T, T_ry = _loops(G, Gd, coef)
     return AxisDesign(axis, G, Gd, coef, float(omega), C_y, C_r, L, S, T, T_ry)

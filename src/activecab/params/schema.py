@@ -302,6 +302,17 @@ class Control(_Section):
                                   gt=0)
     heave_lp_hz: float = quantity(8.0, "Hz", "estimate", "4.3: band-pass low-pass corner "
                                   "(above what the outer loop can act on)", gt=0)
+    heave_design_plant: Literal["ideal", "cascade"] = quantity(
+        "ideal", "1", "estimate", "plant the heave sPID's pole radius is designed on: "
+        "'ideal', the force actuator 1/(m s^2) of 4.15 and the outer_bandwidth target "
+        "(4.2.2, the thesis' procedure); 'cascade', the heave pattern under the IMC force "
+        "loop sampled at 50 Hz (activecab.control.heave_loop.lifted_plant), the largest "
+        "pole radius up to the 'ideal' one with peak sensitivity at most "
+        "heave_sensitivity_max_db")
+    heave_sensitivity_max_db: float = quantity(
+        2.92, "dB", "estimate", "bound on the peak sensitivity max |1/(1 + L)| of the heave "
+        "loop on the cascade (heave_design_plant = 'cascade'): M_s = 1.4, the robust PID "
+        "design rule of Astrom and Hagglund (Advanced PID Control, 2006)", gt=0)
     warp_bandwidth_hz: float = quantity(15.0, "Hz", "estimate", "crossover of the warp "
                                         "force loop (activecab.control.warp; not in the "
                                         "thesis), as the force loops' 15 Hz", gt=0)
