@@ -412,7 +412,7 @@ def heave_loop(params: ParameterSet, force_loop: str = "imc", friction: bool = T
         named(hold, "f_s", "F_ref", "hold"),
     ]
     T = control.interconnect(parts, inplist=["a_l"], outlist=["a_u"], dt=ts_i,
-                             name="T_heave")
+                             ignore_outputs=["F"], name="T_heave")
     return HeaveLoop(plant=heave_plant(params, friction), inner=inner, blocks=blocks,
                      L_outer=L_outer, P_outer=P_outer, T_heave=T, force_loop=force_loop)
 
