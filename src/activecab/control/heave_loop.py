@@ -274,7 +274,7 @@ def margins(L: control.LTI, n: int = 20000) -> dict[str, float]:
     """
     ts = L.dt
     w = np.logspace(-3, math.log10(0.9999 * math.pi / ts), n)
-    r = np.array([complex(np.squeeze(L(z))) for z in np.exp(1j * w * ts)])
+    r = np.atleast_1d(np.squeeze(L(np.exp(1j * w * ts))))
     mag = np.abs(r)
     ph = np.unwrap(np.angle(r))
     out: dict = {}
@@ -525,7 +525,7 @@ def robust_pole_radius(params: ParameterSet, gains, omega_max: float) -> float:
     s_pos = _sensor(sens.position_bandwidth_hz if sens.enabled else math.inf, ts, "pos")
     w = np.logspace(-2, math.log10(0.999 * math.pi / ts), 3000)
     zz = np.exp(1j * w * ts)
-    pr = np.array([complex(np.squeeze(P(z))) for z in zz]) * np.squeeze(s_pos(zz))
+    pr = np.atleast_1d(np.squeeze(P(zz))) * np.squeeze(s_pos(zz))
 
     def ms(omega):
         ny, dc = pid_poly(gains(omega), "feedback")
