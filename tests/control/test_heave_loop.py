@@ -103,9 +103,9 @@ def _sine_ratio(params, f_hz, acc=1.5, duration=10.0):
 @pytest.mark.parametrize("which", ["thesis", "cascade"])
 def test_linear_transmissibility_against_the_nonlinear_cascade(which, thesis, robust):
     """Lower-frame heave sines of 1.5 m/s^2 (about the forest track's level in 3-5 Hz):
-    the linear loop predicts the integrated nonlinear simulation within 15 % and 15 deg
-    (the zero-lapped valve's flow-pressure damping, which the linearisation at rest
-    leaves out, grows with the amplitude)."""
+    the linear loop predicts the integrated nonlinear simulation within 15 % and 15 deg.
+    (The nonlinear ratio depends on the amplitude: at 0.2 m/s^2 it is 10-20 % below the
+    linear one at 3-6 Hz, with or without the sensor models.)"""
     params, loop = (CABIN, thesis) if which == "thesis" else (ROBUST, robust)
     for f in (1.0, 3.0, 4.0, 6.0):
         h_nl = _sine_ratio(params, f)

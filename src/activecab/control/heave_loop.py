@@ -24,8 +24,11 @@ the spool in volts). The elements, each a python-control object:
 - :func:`outer_blocks`: at 50 Hz the sPID feedback part C_y (:func:`activecab.control.
   design.design_axis`), the heave reference filter H (accelerometer to band-passed
   displacement, :func:`activecab.control.discrete.heave_reference_filter`) and the
-  position and accelerometer sensors' discrete low-passes; U_z = -C_y (z_r + H a_l), the
-  force reference U_z / 4 per cylinder held for 20 ms (:mod:`activecab.control.outer`).
+  position and accelerometer sensors' discrete low-passes, and the centring feedback K_c
+  (:func:`activecab.control.design.centring_feedback`: the four stroke PDs of the
+  ``frame`` configuration, none on heave with the cabin); U_z = -C_y (z_r + H a_l) -
+  K_c z_r, the force reference U_z / 4 per cylinder held for 20 ms
+  (:mod:`activecab.control.outer`).
 
 Two closed loops are built from them (:func:`heave_loop`):
 
@@ -54,8 +57,8 @@ import control
 import numpy as np
 from scipy.linalg import expm
 
-from activecab.control.design import AxisDesign, design_axis
-from activecab.control.discrete import chain_tf, heave_reference_filter
+from activecab.control.design import AxisDesign, centring_feedback, design_axis
+from activecab.control.discrete import backward_euler, chain_tf, heave_reference_filter
 from activecab.control.modal import modal_designs
 from activecab.hydraulics.linear import linearize, operating_point
 from activecab.params.schema import ParameterSet
@@ -181,7 +184,8 @@ def outer_blocks(params: ParameterSet, design: AxisDesign | None = None,
     """The 50 Hz heave blocks: sPID feedback part, reference filter and sensor filters.
 
     Returns ``C_y`` (N per m, acting on -(z_r + z_hat)), ``H`` (m per m/s^2, the
-    accelerometer to band-passed displacement estimate), ``S_pos`` and ``S_acc`` (the
+    accelerometer to band-passed displacement estimate), ``K_c`` (N per m, the net
+    centring feedback on -z_r, zero with the cabin), ``S_pos`` and ``S_acc`` (the
     position and accelerometer low-passes sampled at ``outer_ts``).
 
     Parameters
@@ -195,7 +199,9 @@ def outer_blocks(params: ParameterSet, design: AxisDesign | None = None,
     design = design_axis(params, "heave") if design is None else design
     sens = params.sensors
     on = sens.enabled
-    return {"C_y": design.C_y,
+    k, d, tf = centring_feedback(params, "heave")
+    K_c = backward_euler(np.polyadd(k * np.array([tf, 1.0]), [d, 0.0]), [tf, 1.0], ts)
+    return {"C_y": design.C_y, "K_c": K_c,
             "H": chain_tf(heave_reference_filter(ctl.heave_hp_hz, ctl.heave_lp_hz, ts)),
             "S_pos": _sensor(sens.position_bandwidth_hz if on else math.inf, ts, "pos"),
             "S_acc": _sensor(sens.accel_bandwidth_hz if on else math.inf, ts, "acc")}
@@ -390,11 +396,12 @@ def heave_loop(params: ParameterSet, force_loop: str = "imc", friction: bool = T
     ts_i = ctl.inner_ts
     inner = inner_loop(params, force_loop, friction)
     blocks = outer_blocks(params, design)
-    # exact 50 Hz loop gain: U_z -> F_ref = U_z / 4 -> z_r (lifted) -> S_pos -> C_y
+    # exact 50 Hz loop gain: U_z -> F_ref = U_z / 4 -> z_r (lifted) -> S_pos -> C_y + K_c
     lifted = _lift(inner, n)
     P_outer = control.ss(lifted.A, lifted.B / 4.0, lifted.C[1:2], lifted.D[1:2] / 4.0,
                          lifted.dt)
-    L_outer = control.series(P_outer, control.ss(blocks["S_pos"]), control.ss(blocks["C_y"]))
+    L_outer = control.series(P_outer, control.ss(blocks["S_pos"]),
+                             control.ss(control.parallel(blocks["C_y"], blocks["K_c"])))
     # phase-averaged 500 Hz model of the whole loop
     up = {k: control.ss(upsample(v, n)) for k, v in blocks.items()}
     hold = control.ss(phase_average_hold(n, ts_i))
@@ -408,7 +415,10 @@ def heave_loop(params: ParameterSet, force_loop: str = "imc", friction: bool = T
         named(up["S_acc"], "a_l", "a_m", "S_acc"),
         named(up["H"], "a_m", "z_hat", "H"),
         control.summing_junction(inputs=["z_m", "z_hat"], output="y", dt=ts_i, name="sum"),
-        named(-up["C_y"] * 0.25, "y", "f_s", "C_y"),    # per cylinder, U_z / 4
+        named(-up["C_y"] * 0.25, "y", "f_y", "C_y"),    # per cylinder, U_z / 4
+        named(-up["K_c"] * 0.25, "z_m", "f_c", "K_c"),
+        control.summing_junction(inputs=["f_y", "f_c"], output="f_s", dt=ts_i,
+                                 name="sum_f"),
         named(hold, "f_s", "F_ref", "hold"),
     ]
     T = control.interconnect(parts, inplist=["a_l"], outlist=["a_u"], dt=ts_i,
@@ -465,7 +475,8 @@ def simulate_sine(loop: HeaveLoop, params: ParameterSet, f_hz: float,
             xs["S_acc"], a_m = step(bl["S_acc"], xs["S_acc"], a_l[k])
             xs["H"], z_hat = step(bl["H"], xs["H"], a_m)
             xs["C_y"], u = step(bl["C_y"], xs["C_y"], z_m + z_hat)
-            f_ref = -0.25 * u
+            xs["K_c"], u_c = step(bl["K_c"], xs["K_c"], z_m)
+            f_ref = -0.25 * (u + u_c)
             y = C @ x + D @ np.array([f_ref, a_l[k]])
         a_u[k] = y[2]
         x = A @ x + B @ np.array([f_ref, a_l[k]])
@@ -497,10 +508,10 @@ def robust_pole_radius(params: ParameterSet, gains, omega_max: float) -> float:
     """Largest pole radius w <= ``omega_max`` whose sPID meets the peak-sensitivity bound
     ``control.heave_sensitivity_max_db`` on the cascade's actual heave loop.
 
-    The loop is the sPID's feedback part C_y (backward Euler) on :func:`lifted_plant`
-    with the position sensor: the plant the heave loop really acts on, force loop and
-    50 Hz hold included, instead of the ideal 1/(m s^2) of eq. 4.15. M_s = max |1/(1 +
-    L)| grows with w near the thesis' design (the force loop's phase lag near the
+    The loop is the sPID's feedback part C_y (backward Euler) plus the centring feedback
+    K_c on :func:`lifted_plant` with the position sensor: the plant the heave loop really
+    acts on, force loop and 50 Hz hold included, instead of the ideal 1/(m s^2) of eq.
+    4.15. M_s = max |1/(1 + L)| grows with w near the thesis' design (the force loop's phase lag near the
     crossover): w is stepped down from ``omega_max`` by 15 % until the bound holds and
     then refined by Brent's method; the closed loop's stability is checked at the result.
 
@@ -526,10 +537,13 @@ def robust_pole_radius(params: ParameterSet, gains, omega_max: float) -> float:
     w = np.logspace(-2, math.log10(0.999 * math.pi / ts), 3000)
     zz = np.exp(1j * w * ts)
     pr = np.atleast_1d(np.squeeze(P(zz))) * np.squeeze(s_pos(zz))
+    k, d, tf = centring_feedback(params, "heave")
+    K_c = backward_euler(np.polyadd(k * np.array([tf, 1.0]), [d, 0.0]), [tf, 1.0], ts)
+    kc = np.atleast_1d(np.squeeze(K_c(zz)))
 
     def ms(omega):
         ny, dc = pid_poly(gains(omega), "feedback")
-        L = pr * np.polyval(ny, zz) / np.polyval(dc, zz)
+        L = pr * (np.polyval(ny, zz) / np.polyval(dc, zz) + kc)
         return float(np.max(np.abs(1.0 / (1.0 + L))))
 
     omega = hi = omega_max
@@ -543,7 +557,8 @@ def robust_pole_radius(params: ParameterSet, gains, omega_max: float) -> float:
                                  "cascade")
         omega = float(brentq(lambda x: ms(x) - bound, lo, hi, xtol=1e-6))
     ny, dc = pid_poly(gains(omega), "feedback")
-    L = control.series(P, control.ss(s_pos), control.ss(control.tf(ny, dc, ts)))
+    L = control.series(P, control.ss(s_pos),
+                       control.ss(control.parallel(control.tf(ny, dc, ts), K_c)))
     if not np.all(np.abs(control.feedback(L, 1).poles()) < 1.0):
         raise ValueError(f"heave: the design at {omega:.3g} rad/s is unstable on the cascade")
     return omega
