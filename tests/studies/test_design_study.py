@@ -41,3 +41,16 @@ def test_design_command_refuses_bad_params_file(tmp_path, capsys):
     bad.write_text("[control]\npid_damping = -1.0\n")
     assert main(["design", "--params", str(bad)]) == 2
     assert "pid_damping" in capsys.readouterr().err
+
+
+def test_design_command_reports_the_heave_loop_on_the_cascade(capsys):
+    """The thesis' heave design on the integrated cascade: margins and transmissibility
+    (control.heave_loop), next to the design-plant indices."""
+    assert main(["design", "--config", "cabin", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    cas = doc["heave"]["cascade"]
+    assert cas["design_plant"] == "ideal"
+    assert cas["margins"]["stable"]
+    assert cas["margins"]["peak_sensitivity_db"] > 9.0     # 10.7 dB near 3.3 Hz
+    assert cas["transmissibility"]["4"] > 1.15
+    assert "cascade" not in doc["roll"]

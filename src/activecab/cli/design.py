@@ -50,6 +50,8 @@ def study_json(study: DesignStudy) -> dict:
         entry["design"] = {k: v for k, v in a.indices.items() if k not in KEYS}
         entry["robustness"] = a.robustness
         entry["centring"] = a.centring
+        if a.cascade:
+            entry["cascade"] = a.cascade
         out[axis] = entry
     return out
 
@@ -90,6 +92,15 @@ def print_tables(study: DesignStudy) -> None:
         rb = study.axes[a].robustness["open_loop"]
         print(f"{a:<30}{rb['max_pole_abs']:>11.4f}{_fmt(rb['gain_margin_db']):>9}"
               f"{_fmt(rb['gain_reduction_margin_db']):>10}{rb['phase_margin_deg']:>10.1f}")
+    heave = study.axes.get("heave")
+    if heave is not None and heave.cascade:
+        m = heave.cascade["margins"]
+        print(f"\nheave on the cascade (IMC force loop, 50 Hz hold; design plant "
+              f"{heave.cascade['design_plant']!r}): PM {m['phase_margin_deg']:.1f} deg, "
+              f"GM {_fmt(m['gain_margin_db'])} dB, peak |S| {m['peak_sensitivity_db']:.1f} "
+              f"dB at {m['peak_sensitivity_hz']:.2f} Hz")
+        print("  linear |z_u/z_l|: " + ", ".join(
+            f"{f} Hz {v:.2f}" for f, v in heave.cascade["transmissibility"].items()))
 
 
 def write_figures(study: DesignStudy, out: Path) -> list[Path]:

@@ -19,6 +19,7 @@ from activecab import __version__
 from activecab.control.design import (centring_feedback, design_all, indices,
                                       reference_lowpass_hz, robustness,
                                       sensitivity_response, transmissibility)
+from activecab.control.heave_loop import heave_loop
 from activecab.control.outer import controller_array, simulate
 from activecab.excitation.signals import sine
 from activecab.mechanics.frame import State
@@ -57,7 +58,13 @@ class SineResponse:
 
 @dataclass(frozen=True)
 class AxisStudy:
-    """One axis: indices (Tables 4.1-4.3), loop curves, robustness, sine responses."""
+    """One axis: indices (Tables 4.1-4.3), loop curves, robustness, sine responses.
+
+    ``cascade`` (heave only): the loop on the integrated cascade of
+    :func:`activecab.control.heave_loop.heave_loop` (IMC force loop, 50 Hz hold,
+    sensors, reference filter): ``margins`` and the linear ``transmissibility``
+    |z_u / z_l| by frequency (Hz).
+    """
 
     axis: str
     indices: dict
@@ -72,6 +79,7 @@ class AxisStudy:
     step_t: np.ndarray
     step_y: np.ndarray
     responses: list[SineResponse]
+    cascade: dict = field(default_factory=dict)
 
     @property
     def amplitude_ratio(self) -> dict[str, float]:
@@ -174,8 +182,17 @@ def run_design(params: ParameterSet, feedback_linearisation: bool = True,
                 label=run.label))
         f_curve = np.logspace(-1, math.log10(0.45 / ts), 300)
         trans = transmissibility(params, axis, f_curve, designs, feedback_linearisation)
+        cascade = {}
+        if axis == "heave":
+            loop = heave_loop(params, design=des)
+            f_c = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)
+            cascade = {"margins": loop.margins(),
+                       "transmissibility": {f"{f:g}": float(abs(h)) for f, h in
+                                            zip(f_c, loop.transmissibility(f_c))},
+                       "design_plant": params.control.heave_design_plant}
         axes[axis] = AxisStudy(axis, ix, rob, centring, w, s_mag, t_mag, L, f_curve, trans,
-                               np.asarray(resp.time), np.asarray(resp.outputs).ravel(), runs)
+                               np.asarray(resp.time), np.asarray(resp.outputs).ravel(), runs,
+                               cascade)
     prov = {"params": params.name, "base": params.base, "overrides": provenance(params),
             "excitation": "synthetic lower-frame sines, amplitudes "
                           + ", ".join(f"{a} {v:g} {'m' if a == 'heave' else 'rad'}"
