@@ -150,3 +150,16 @@ def test_the_option_is_a_validated_parameter():
         from_mapping({"base": "cabin", "control": {"heave_design_plant": "lifted"}})
     with pytest.raises(InputError, match="heave_sensitivity_max_db"):
         from_mapping({"base": "cabin", "control": {"heave_sensitivity_max_db": -1.0}})
+
+
+def test_frame_configuration_with_its_stroke_feedback():
+    """Without the cabin the four stroke PDs act on heave too (K_c = 4 K); the loop is
+    stable with wide margins, and the phase-averaged model matches the time simulation."""
+    frame = default("frame")
+    loop = hl.heave_loop(frame)
+    k_c = loop.blocks["K_c"]
+    assert abs(complex(np.squeeze(k_c(1.0)))) > 0.0
+    m = loop.margins()
+    assert m["stable"] and m["phase_margin_deg"] > 45.0 and m["gain_margin_db"] > 6.0
+    h_time = hl.simulate_sine(loop, frame, 3.0)
+    assert abs(h_time - loop.transmissibility(3.0)[0]) < 0.01 * abs(h_time)
