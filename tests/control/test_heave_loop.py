@@ -19,9 +19,9 @@ from activecab.params.io import from_mapping
 from activecab.simulation.cascade import simulate
 from activecab.simulation.summary import summarize, upper_motion
 
-CABIN = default("cabin")
-ROBUST = CABIN.model_copy(update={"control": CABIN.control.model_copy(
-    update={"heave_design_plant": "cascade"})})
+ROBUST = default("cabin")   # heave designed on the cascade, the default
+CABIN = ROBUST.model_copy(update={"control": ROBUST.control.model_copy(
+    update={"heave_design_plant": "ideal"})})   # the thesis' procedure
 
 
 @pytest.fixture(scope="module")
@@ -145,7 +145,7 @@ def test_cascade_design_on_the_forest_track():
 
 
 def test_the_option_is_a_validated_parameter():
-    assert CABIN.control.heave_design_plant == "ideal"   # the thesis' procedure
+    assert default("cabin").control.heave_design_plant == "cascade"   # our default
     with pytest.raises(InputError, match="heave_design_plant"):
         from_mapping({"base": "cabin", "control": {"heave_design_plant": "lifted"}})
     with pytest.raises(InputError, match="heave_sensitivity_max_db"):

@@ -13,7 +13,12 @@ KEYS = ("rise_time_s", "overshoot_pct", "settling_time_s", "bandwidth_rad_s",
 
 
 def test_frame_study_has_tables_and_ratios():
-    study = run_design(default("frame"), duration=8.0, settle=4.0,
+    """The thesis' procedure (heave designed on the ideal actuator) meets its 15 rad/s on
+    every axis; the default designs heave on the cascade, for a bounded peak sensitivity."""
+    frame = default("frame")
+    thesis = frame.model_copy(update={"control": frame.control.model_copy(
+        update={"heave_design_plant": "ideal"})})
+    study = run_design(thesis, duration=8.0, settle=4.0,
                        frequencies={"roll": (2.0,), "pitch": (2.0,), "heave": (2.0,)})
     assert set(study.axes) == {"heave", "roll", "pitch"}
     for a in study.axes.values():
@@ -43,14 +48,22 @@ def test_design_command_refuses_bad_params_file(tmp_path, capsys):
     assert "pid_damping" in capsys.readouterr().err
 
 
-def test_design_command_reports_the_heave_loop_on_the_cascade(capsys):
-    """The thesis' heave design on the integrated cascade: margins and transmissibility
-    (control.heave_loop), next to the design-plant indices."""
+def test_design_command_reports_the_heave_loop_on_the_cascade(tmp_path, capsys):
+    """The heave design on the integrated cascade: margins and transmissibility
+    (control.heave_loop), next to the design-plant indices; the thesis' procedure
+    amplifies above 3 Hz, the default holds its sensitivity bound."""
     assert main(["design", "--config", "cabin", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     cas = doc["heave"]["cascade"]
-    assert cas["design_plant"] == "ideal"
+    assert cas["design_plant"] == "cascade"
     assert cas["margins"]["stable"]
+    assert cas["margins"]["peak_sensitivity_db"] <= 2.92 + 0.05
+    assert cas["transmissibility"]["4"] < 0.6
+    assert "cascade" not in doc["roll"]
+    thesis = tmp_path / "thesis.toml"
+    thesis.write_text('base = "cabin"\n[control]\nheave_design_plant = "ideal"\n')
+    assert main(["design", "--params", str(thesis), "--json"]) == 0
+    cas = json.loads(capsys.readouterr().out)["heave"]["cascade"]
+    assert cas["design_plant"] == "ideal"
     assert cas["margins"]["peak_sensitivity_db"] > 9.0     # 10.7 dB near 3.3 Hz
     assert cas["transmissibility"]["4"] > 1.15
-    assert "cascade" not in doc["roll"]

@@ -303,12 +303,12 @@ class Control(_Section):
     heave_lp_hz: float = quantity(8.0, "Hz", "estimate", "4.3: band-pass low-pass corner "
                                   "(above what the outer loop can act on)", gt=0)
     heave_design_plant: Literal["ideal", "cascade"] = quantity(
-        "ideal", "1", "estimate", "plant the heave sPID's pole radius is designed on: "
+        "cascade", "1", "estimate", "plant the heave sPID's pole radius is designed on: "
         "'ideal', the force actuator 1/(m s^2) of 4.15 and the outer_bandwidth target "
-        "(4.2.2, the thesis' procedure); 'cascade', the heave pattern under the IMC force "
-        "loop sampled at 50 Hz (activecab.control.heave_loop.lifted_plant), the largest "
-        "pole radius up to the 'ideal' one with peak sensitivity at most "
-        "heave_sensitivity_max_db")
+        "(4.2.2, the thesis' procedure, which amplifies heave above 3 Hz in the cascade); "
+        "'cascade' (our default), the heave pattern under the IMC force loop sampled at "
+        "50 Hz (activecab.control.heave_loop.lifted_plant), the largest pole radius up to "
+        "the 'ideal' one with peak sensitivity at most heave_sensitivity_max_db")
     heave_sensitivity_max_db: float = quantity(
         2.92, "dB", "estimate", "bound on the peak sensitivity max |1/(1 + L)| of the heave "
         "loop on the cascade (heave_design_plant = 'cascade'): M_s = 1.4, the robust PID "
