@@ -49,3 +49,29 @@ def test_grouped_jacobian_equals_the_full_one():
         full_w[:, j] = (fp - fm) / 2e-6
     scale = np.abs(full_w).max(axis=1, keepdims=True) + 1e-12
     assert np.all(np.abs(jw - full_w) <= 1e-4 * scale + 1e-9)
+
+
+def test_settling_ramps_the_lower_frame_into_its_first_motion():
+    """At rest at the start of settling, then rates ramping linearly to the motion's first
+    rates; positions are the integral of the rates and meet the first sample at t = 0."""
+    from activecab.simulation.kernel import lower_frame_at
+
+    w_grid = np.array([[0.01, 0.15, 0.002, -0.03, -0.001, 0.02],
+                       [0.01015, 0.16, 0.00197, -0.031, -0.00098, 0.021]])
+    a_grid = np.array([0.5, 0.6])
+    t_settle, dt = 2.0, 1e-3
+    t = np.linspace(-t_settle, 0.0, 20001)
+    w = np.empty((t.size, 6))
+    a = np.empty(t.size)
+    for i, ti in enumerate(t):
+        a[i] = lower_frame_at(ti, t_settle, w_grid, a_grid, dt, w[i])
+    assert np.all(w[t <= -1.0][:, 1::2] == 0.0) and np.all(a[t < -1.0] == 0.0)
+    assert np.allclose(w[-1], w_grid[0], rtol=0, atol=1e-15)
+    for j in range(0, 6, 2):  # position = integral of rate
+        integral = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:, j + 1] + w[:-1, j + 1])
+                                                    * np.diff(t))])
+        assert np.allclose(w[:, j] - w[0, j], integral, atol=1e-9)
+    assert np.allclose(a[t > -1.0], 0.15 / 1.0)  # the heave rate's ramp
+    after = np.empty(6)
+    lower_frame_at(1e-9, t_settle, w_grid, a_grid, dt, after)
+    assert np.allclose(after, w_grid[0], atol=1e-6)

@@ -44,7 +44,7 @@ from activecab.mechanics.passive import passive_elements
 from activecab.params.flat import cylinder_array, hydraulics_array, mechanics_array
 from activecab.params.schema import ParameterSet
 from activecab.simulation.kernel import (INNER_CHANNELS, OUTER_CHANNELS, Log, Opt, Work,
-                                         run_segment)
+                                         lower_frame_at, run_segment)
 from activecab.simulation.plant import Mode, Plant, cylinder_index
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.sensors import (SensorKind, SensorNoise, channel_bank,
@@ -84,7 +84,9 @@ class Settings:
         Force-loop samples between logged rows (2: 250 Hz, enough for the ISO 2631
         weightings up to 80 Hz).
     settle_s : float
-        Time the suspension settles on the lower frame at rest before t = 0 (s).
+        Time the suspension settles before t = 0 (s): the lower frame rests for the first
+        half, then ramps into the motion's first rates
+        (:func:`~activecab.simulation.kernel.lower_frame_at`).
     estimator_tau_s : float
         Time constant of the complementary roll/pitch estimate (s): below 1/(2 pi tau)
         the inclinometer dominates, above it the integrated gyro.
@@ -203,9 +205,12 @@ class Cascade:
 
         w = np.ascontiguousarray(self.motion.disturbance())
         a = np.ascontiguousarray(self.motion.acceleration[:, 0])
+        t_settle = self.n_settle * self.ts
+        w_start = np.empty(Dist.SIZE)  # where the lower frame rests at the start of settling
+        lower_frame_at(-t_settle, t_settle, w, a, self.motion.dt, w_start)
         y = np.zeros(Plant.SIZE)
-        y[State.Z_E], y[State.PHI], y[State.THETA] = w[0, Dist.Z_L], w[0, Dist.PHI_L], w[
-            0, Dist.THETA_L]
+        y[State.Z_E], y[State.PHI], y[State.THETA] = (w_start[Dist.Z_L], w_start[Dist.PHI_L],
+                                                      w_start[Dist.THETA_L])
         op = operating_point(p)
         for i in range(4):
             if mode == Mode.ACTIVE:
@@ -228,8 +233,8 @@ class Cascade:
         ctl_arr = controller_array(p, s.feedback_linearisation)
         cs = controller_state()
         z = np.empty(4)
-        cylinder_displacements(y[:State.SIZE], w[0], pm, z)
-        controller_reset(ctl_arr, cs, y[:State.SIZE], w[0], pm, z)
+        cylinder_displacements(y[:State.SIZE], w_start, pm, z)
+        controller_reset(ctl_arr, cs, y[:State.SIZE], w_start, pm, z)
         designs = modal_designs(p, lam=s.imc_lambda)
         self.imc_design = designs[0]
         imc = np.vstack([d.packed for d in designs])

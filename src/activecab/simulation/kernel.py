@@ -52,8 +52,8 @@ from activecab.params.flat import Cyl, Mech
 from activecab.simulation.plant import Aux, Plant, plant_derivatives
 from activecab.simulation.sensors import sensors_measure
 
-__all__ = ["Log", "Opt", "Work", "run_segment", "controller_tick", "OUTER_CHANNELS",
-           "INNER_CHANNELS"]
+__all__ = ["Log", "Opt", "Work", "run_segment", "controller_tick", "lower_frame_at",
+           "OUTER_CHANNELS", "INNER_CHANNELS"]
 
 _GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
 _N = int(Plant.SIZE)
@@ -119,14 +119,39 @@ INNER_CHANNELS = 8   # pressures P_A, P_B of the four cylinders
 
 
 @njit(cache=True)
-def _disturbance(t, w_grid, a_grid, dt_w, w):
-    """Lower-frame disturbance at time t (linear interpolation); t < 0: frozen at rest."""
+def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, w):
+    """Lower-frame disturbance at time ``t`` into ``w``; returns its heave acceleration.
+
+    From t = 0 on, the motion's samples, linearly interpolated. While the suspension
+    settles (t < 0) the lower frame rests until -t_settle / 2, then its heave, roll and
+    pitch rates ramp linearly from zero to the motion's first rates, arriving at its first
+    pose at t = 0: a run starts without a velocity step (which would strike the cabin
+    with an impulse no terrain makes).
+
+    Parameters
+    ----------
+    t : float
+        Time (s).
+    t_settle : float
+        Length of the settling phase before t = 0 (s).
+    w_grid : ndarray, shape (M, 6)
+        Disturbance (:class:`~activecab.mechanics.frame.Dist`) every ``dt_w`` from t = 0.
+    a_grid : ndarray, shape (M,)
+        Heave acceleration on the same grid (m/s^2).
+    dt_w : float
+        Sample time of the grid (s).
+    w : ndarray, shape (6,)
+        Receives the disturbance.
+    """
     n = w_grid.shape[0]
     if t <= 0.0:
-        for j in range(Dist.SIZE):
-            w[j] = w_grid[0, j]
-        w[Dist.Z_L_DOT] = w[Dist.PHI_L_DOT] = w[Dist.THETA_L_DOT] = 0.0
-        return 0.0
+        ramp = 0.5 * t_settle
+        s = 1.0 if ramp <= 0.0 else max(0.0, 1.0 + t / ramp)  # 0 until -ramp, 1 at t = 0
+        for j in range(0, Dist.SIZE, 2):  # (position, rate) pairs
+            v0 = w_grid[0, j + 1]
+            w[j] = w_grid[0, j] - 0.5 * v0 * ramp * (1.0 - s * s)
+            w[j + 1] = v0 * s
+        return w_grid[0, Dist.Z_L_DOT] / ramp if ramp > 0.0 and s > 0.0 else 0.0
     s = t / dt_w
     i = int(s)
     if i >= n - 1:
@@ -352,8 +377,8 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
     k0, k1 : int
         Force-loop sample range; sample k is at time ``t0 + k ts_inner``.
     t0 : float
-        Time of sample 0 (s); negative during the settling phase, when the lower frame is
-        held at rest at its first sample.
+        Time of sample 0 (s): minus the settling phase, during which the lower frame rests,
+        then ramps into its first motion (:func:`lower_frame_at`).
     y : ndarray, shape (16,)
         Plant state (:class:`~activecab.simulation.plant.Plant`), advanced in place.
     opt : ndarray of int64
@@ -440,7 +465,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
 
     for k in range(k0, k1):
         t = t0 + k * ts_inner
-        a_l = _disturbance(t, w_grid, a_grid, dt_w, w)
+        a_l = lower_frame_at(t, -t0, w_grid, a_grid, dt_w, w)
         frame = y[:State.SIZE]
         if mode == 0:
             cylinder_displacements(frame, w, pm, z)
@@ -472,8 +497,8 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
                 xv0[i] = work[Work.SPOOL + 2 * i]
                 xv1[i], xvd1[i] = valve_advance(xv0[i], work[Work.SPOOL + 2 * i + 1], u[i],
                                                 vstep, ph)
-            _disturbance(tj, w_grid, a_grid, dt_w, w)
-            _disturbance(tj + h, w_grid, a_grid, dt_w, w1)
+            lower_frame_at(tj, -t0, w_grid, a_grid, dt_w, w)
+            lower_frame_at(tj + h, -t0, w_grid, a_grid, dt_w, w1)
             plant_derivatives(y, xv0, w, mode, pm, pc, ph, pb, f0, aux)
             if j == 0 and logging and n_log < log.shape[0]:
                 row = log[n_log]
