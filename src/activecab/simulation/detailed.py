@@ -152,10 +152,19 @@ class DetailedCascade(Cascade):
 
     def _lower(self, t: float):
         m = self.motion
-        if t <= 0.0:  # settling: from rest at zero to the first pose, smoothly
-            settle = max(self.settings.settle_s, 1e-9)
-            s, ds, dds = _smooth((t + settle) / settle)
-            return self._pos0 * s, self._pos0 * ds / settle, self._pos0 * dds / settle**2, 0.0
+        if t <= 0.0:
+            # settling: from rest at zero, smoothly, to where the simplified plant's lower
+            # frame rests (kernel.lower_frame_at), then the same linear ramp of the rates
+            # into the first motion, which it meets at t = 0 without a velocity step
+            half = 0.5 * max(self.settings.settle_s, 1e-9)
+            v0 = m.velocity[0]
+            start = self._pos0 - 0.5 * v0 * half
+            if t <= -half:
+                s, ds, dds = _smooth((t + 2.0 * half) / half)
+                return start * s, start * ds / half, start * dds / half**2, 0.0
+            r = 1.0 + t / half
+            return (start + 0.5 * v0 * half * r * r, v0 * r, v0 / half,
+                    float(v0[0] / half))
         i = min(int(t / m.dt), m.t.size - 2)
         f = t / m.dt - i
         lerp = lambda a: a[i] + f * (a[i + 1] - a[i])  # noqa: E731
