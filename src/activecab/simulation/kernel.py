@@ -233,6 +233,55 @@ _SCRATCH = 48
 
 
 @njit(cache=True)
+def _outer_tick(truth_o, opt, pm, pc, ts_outer, ctl, cs, bank_o, st_o, noise_o, incl_alpha,
+                f_ref_in, work, scratch):
+    """The outer sample of :func:`controller_tick`: measure, estimate, set the references."""
+    meas_o = scratch[0:9]
+    x_meas = scratch[9:17]
+    zm = scratch[17:21]
+    f_out = scratch[21:25]
+    zero_w = scratch[37:43]
+    mid = 0.5 * pc[Cyl.STROKE]
+    if opt[Opt.SENSORS] == 1:
+        sensors_measure(bank_o, truth_o, st_o, noise_o, meas_o)
+        work[Work.PHI_HAT] = (incl_alpha * (work[Work.PHI_HAT] + meas_o[0] * ts_outer)
+                              + (1.0 - incl_alpha) * meas_o[2])
+        work[Work.THETA_HAT] = (incl_alpha * (work[Work.THETA_HAT] + meas_o[1] * ts_outer)
+                                + (1.0 - incl_alpha) * meas_o[3])
+    else:
+        for i in range(OUTER_CHANNELS):
+            meas_o[i] = truth_o[i]
+        work[Work.PHI_HAT] = meas_o[2]
+        work[Work.THETA_HAT] = meas_o[3]
+    for i in range(4):
+        zm[i] = meas_o[4 + i] - mid
+    z_d, phi_d, theta_d = pose_from_strokes(zm, pm[Mech.X1:Mech.X1 + 4],
+                                            pm[Mech.Y1:Mech.Y1 + 4])
+    for i in range(_NS):
+        x_meas[i] = 0.0
+    x_meas[State.Z_E] = z_d
+    x_meas[State.PHI] = work[Work.PHI_HAT]
+    x_meas[State.THETA] = work[Work.THETA_HAT]
+    x_meas[State.R] = meas_o[0]
+    x_meas[State.P] = meas_o[1]
+    x_meas[State.PHI_D] = phi_d
+    x_meas[State.THETA_D] = theta_d
+    for i in range(OUTER_CHANNELS):
+        work[Work.MEAS + i] = meas_o[i]
+    for i in range(_NS):
+        work[Work.XMEAS + i] = x_meas[i]
+    if opt[Opt.BUILTIN_OUTER] == 1:
+        for i in range(_NW):
+            zero_w[i] = 0.0
+        controller_step(ctl, cs, x_meas, zero_w, meas_o[8] - pm[Mech.G], zm, pm, f_out)
+        for i in range(4):
+            work[Work.F_REF + i] = f_out[i]
+    else:
+        for i in range(4):
+            work[Work.F_REF + i] = f_ref_in[i]
+
+
+@njit(cache=True)
 def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, imc_s, bank_o,
                     st_o, bank_i, st_i, noise_o, noise_i, incl_alpha, f_ref_in, work,
                     scratch):
@@ -282,74 +331,29 @@ def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, im
     """
     ipo = opt[Opt.INNER_PER_OUTER]
     delay = opt[Opt.DELAY]
-    sensing = opt[Opt.SENSORS] == 1
-    meas_o = scratch[0:9]
-    x_meas = scratch[9:17]
-    zm = scratch[17:21]
-    f_out = scratch[21:25]
-    meas_i = scratch[25:33]
-    cmd_i = scratch[33:37]
-    zero_w = scratch[37:43]
-    u = work[Work.U:Work.U + 4]
-    f_ref = work[Work.F_REF:Work.F_REF + 4]
-    mid = 0.5 * pc[Cyl.STROKE]
     if k % ipo == 0:
-        ts_outer = ts_inner * ipo
-        if sensing:
-            sensors_measure(bank_o, truth_o, st_o, noise_o, meas_o)
-            work[Work.PHI_HAT] = (incl_alpha * (work[Work.PHI_HAT] + meas_o[0] * ts_outer)
-                                  + (1.0 - incl_alpha) * meas_o[2])
-            work[Work.THETA_HAT] = (incl_alpha * (work[Work.THETA_HAT] + meas_o[1] * ts_outer)
-                                    + (1.0 - incl_alpha) * meas_o[3])
-        else:
-            for i in range(OUTER_CHANNELS):
-                meas_o[i] = truth_o[i]
-            work[Work.PHI_HAT] = meas_o[2]
-            work[Work.THETA_HAT] = meas_o[3]
-        for i in range(4):
-            zm[i] = meas_o[4 + i] - mid
-        z_d, phi_d, theta_d = pose_from_strokes(zm, pm[Mech.X1:Mech.X1 + 4],
-                                                pm[Mech.Y1:Mech.Y1 + 4])
-        for i in range(_NS):
-            x_meas[i] = 0.0
-        x_meas[State.Z_E] = z_d
-        x_meas[State.PHI] = work[Work.PHI_HAT]
-        x_meas[State.THETA] = work[Work.THETA_HAT]
-        x_meas[State.R] = meas_o[0]
-        x_meas[State.P] = meas_o[1]
-        x_meas[State.PHI_D] = phi_d
-        x_meas[State.THETA_D] = theta_d
-        for i in range(OUTER_CHANNELS):
-            work[Work.MEAS + i] = meas_o[i]
-        for i in range(_NS):
-            work[Work.XMEAS + i] = x_meas[i]
-        if opt[Opt.BUILTIN_OUTER] == 1:
-            for i in range(_NW):
-                zero_w[i] = 0.0
-            controller_step(ctl, cs, x_meas, zero_w, meas_o[8] - pm[Mech.G], zm, pm, f_out)
-            for i in range(4):
-                f_ref[i] = f_out[i]
-        else:
-            for i in range(4):
-                f_ref[i] = f_ref_in[i]
-    if sensing:
+        _outer_tick(truth_o, opt, pm, pc, ts_inner * ipo, ctl, cs, bank_o, st_o, noise_o,
+                    incl_alpha, f_ref_in, work, scratch)
+    # every sample: the pressures, the modal force loops. Scratch entries by index, not
+    # through slices: in this loop a slice's reference count costs more than its use.
+    meas_i = scratch[25:33]
+    if opt[Opt.SENSORS] == 1:
         sensors_measure(bank_i, truth_i, st_i, noise_i, meas_i)
     else:
         for i in range(INNER_CHANNELS):
             meas_i[i] = truth_i[i]
-    slot = k % (delay + 1)
+    f_out, cmd = 21, 33  # scratch offsets of the four measured forces and commands
+    for i in range(4):
+        scratch[f_out + i] = meas_i[2 * i] * pc[Cyl.A_A] - meas_i[2 * i + 1] * pc[Cyl.A_B]
+        scratch[cmd + i] = 0.0
     # modal force control (control.modal): per mode j the error and force along the
     # pattern MODES[j]; IMC for heave, roll, pitch; PI for the warp
-    for i in range(4):
-        f_out[i] = meas_i[2 * i] * pc[Cyl.A_A] - meas_i[2 * i + 1] * pc[Cyl.A_B]
-        cmd_i[i] = 0.0
-    u_max = imc[0, 3]  # Imc.U_MAX
     for j in range(4):
         e_j = 0.0
         y_j = 0.0
         for i in range(4):
-            e_j += _MODES[j, i] * (f_ref[i] - f_out[i])
-            y_j += _MODES[j, i] * f_out[i]
+            e_j += _MODES[j, i] * (work[Work.F_REF + i] - scratch[f_out + i])
+            y_j += _MODES[j, i] * scratch[f_out + i]
         e_j *= 0.25
         y_j *= 0.25
         if j < 3:
@@ -358,12 +362,14 @@ def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, im
             work[Work.WARP_I] += e_j * ts_inner
             u_j = work[Work.KP_W] * e_j + work[Work.KI_W] * work[Work.WARP_I]
         for i in range(4):
-            cmd_i[i] += _MODES[j, i] * u_j
+            scratch[cmd + i] += _MODES[j, i] * u_j
+    u_max = imc[0, 3]  # Imc.U_MAX
+    slot = k % (delay + 1)
     for i in range(4):
-        work[Work.UBUF + 4 * slot + i] = min(max(cmd_i[i], -u_max), u_max)
+        work[Work.UBUF + 4 * slot + i] = min(max(scratch[cmd + i], -u_max), u_max)
     read = (k - delay) % (delay + 1)
     for i in range(4):
-        u[i] = work[Work.UBUF + 4 * read + i]
+        work[Work.U + i] = work[Work.UBUF + 4 * read + i]
 
 
 @njit(cache=True)

@@ -120,9 +120,10 @@ def plant_derivatives(y, xv, w, mode, pm, pc, ph, pb, dy, aux):
     """
     z = aux[Aux.X]
     zd = aux[Aux.XDOT]
-    frame = y[:State.SIZE]
-    cylinder_displacements(frame, w, pm, z)
-    cylinder_velocities(frame, w, pm, zd)
+    # the frame's functions read and write the first State.SIZE entries only: they get the
+    # whole arrays (a slice would cost a reference count in the hot loop)
+    cylinder_displacements(y, w, pm, z)
+    cylinder_velocities(y, w, pm, zd)
     mid = 0.5 * pc[Cyl.STROKE]
     F = aux[Aux.FORCE]
     if mode == 2:
@@ -143,5 +144,5 @@ def plant_derivatives(y, xv, w, mode, pm, pc, ph, pb, dy, aux):
             aux[Aux.Q_A, i] = aux[Aux.Q_B, i] = aux[Aux.Q_PA, i] = aux[Aux.Q_PB, i] = 0.0
         F[i] += _stop_force(x, xdot, pc, pb[0], pb[1])
         z[i] = x  # the row now holds the position from fully retracted
-    frame_derivatives(frame, F, w, pm, dy[:State.SIZE])
+    frame_derivatives(y, F, w, pm, dy)
     return dy
