@@ -142,16 +142,17 @@ def frame_derivatives(x, F, w, p, dx):
 
     Parameters
     ----------
-    x : ndarray, shape (8,)
-        State (:class:`State`).
+    x : ndarray, shape (8,) or longer
+        State (:class:`State`) in its first eight entries (the integrated plant passes its
+        whole state, the chamber pressures after the frame's).
     F : ndarray, shape (4,)
         Cylinder forces (N).
     w : ndarray, shape (6,)
         Lower-frame disturbance (:class:`Dist`).
     p : ndarray
         Mechanical parameters (:class:`activecab.params.flat.Mech`).
-    dx : ndarray, shape (8,)
-        Receives the time derivative of the state.
+    dx : ndarray, shape (8,) or longer
+        Receives the time derivative of the state in its first eight entries.
     """
     phi = x[State.PHI]
     theta = x[State.THETA]
