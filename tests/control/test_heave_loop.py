@@ -163,3 +163,10 @@ def test_frame_configuration_with_its_stroke_feedback():
     assert m["stable"] and m["phase_margin_deg"] > 45.0 and m["gain_margin_db"] > 6.0
     h_time = hl.simulate_sine(loop, frame, 3.0)
     assert abs(h_time - loop.transmissibility(3.0)[0]) < 0.01 * abs(h_time)
+
+
+def test_batched_frequency_response_equals_python_control():
+    P = hl.lifted_plant(ROBUST)
+    w = np.logspace(-1, math.log10(0.99 * math.pi / P.dt), 50)
+    z = np.exp(1j * w * P.dt)
+    assert np.allclose(hl.ss_response(P, z), np.squeeze(P(z)), rtol=1e-10, atol=0)

@@ -198,7 +198,7 @@ def design_axis(params: ParameterSet, axis: str, plant=None) -> AxisDesign:
         coef = gains(omega)
         ny, dc = pid_poly(coef, "feedback")
         nr, _ = pid_poly(coef, "reference")
-        return np.polymul(ng, nr), np.polyadd(np.polymul(dg, dc), np.polymul(ng, ny))
+        return np.convolve(ng, nr), np.polyadd(np.convolve(dg, dc), np.convolve(ng, ny))
 
     def gap(omega):
         return _bandwidth_poly(*t_ry(omega), ts) - ctl.outer_bandwidth

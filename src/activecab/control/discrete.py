@@ -104,16 +104,14 @@ def backward_euler_poly(num, den, ts: float) -> tuple[np.ndarray, np.ndarray]:
     n = max(num.size, den.size) - 1
 
     def sub(poly):
+        # a s^k -> a (z - 1)^k (T_s z)^(n - k), after multiplying through by (T_s z)^n: the
+        # binomial coefficients of (z - 1)^k, shifted up by z^(n - k)
         out = np.zeros(n + 1)
         deg = poly.size - 1
         for i, a in enumerate(poly):
             k = deg - i  # power of s
-            term = np.array([a])
-            for _ in range(k):
-                term = np.polymul(term, [1.0, -1.0])
-            for _ in range(n - k):
-                term = np.polymul(term, [ts, 0.0])
-            out[n + 1 - term.size:] += term
+            binom = np.array([math.comb(k, j) * (-1.0) ** j for j in range(k + 1)])
+            out[:k + 1] += a * ts ** (n - k) * binom
         return out
 
     zn, zd = sub(num), sub(den)

@@ -64,7 +64,8 @@ from activecab.hydraulics.linear import linearize, operating_point
 from activecab.params.schema import ParameterSet
 
 __all__ = ["HeaveLoop", "heave_plant", "inner_loop", "outer_blocks", "heave_loop",
-           "upsample", "phase_average_hold", "simulate_sine", "margins"]
+           "upsample", "phase_average_hold", "simulate_sine", "margins", "ss_response",
+           "lifted_plant", "robust_pole_radius"]
 
 
 def heave_plant(params: ParameterSet, friction: bool = True) -> control.StateSpace:
@@ -487,6 +488,28 @@ def simulate_sine(loop: HeaveLoop, params: ParameterSet, f_hz: float,
     return complex(cu[0], cu[1])  # a_l = sin: a_u = Re(h e^{jwt}) -> h = b_s + j b_c
 
 
+def ss_response(sys: control.StateSpace, z) -> np.ndarray:
+    """Frequency response C (z I - A)^-1 B + D of a SISO state-space model at the points z.
+
+    The same values as ``sys(z)``, by one batched solve instead of python-control's
+    point-by-point evaluation (which dominates the cascade design's cost otherwise).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A single-input, single-output model.
+    z : array_like of complex
+        Evaluation points (z = exp(j w T_s) for a discrete model, s = j w for a continuous
+        one).
+    """
+    z = np.atleast_1d(np.asarray(z, complex))
+    A, B, C, D = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C, sys.D))
+    n = A.shape[0]
+    rhs = np.broadcast_to(B.astype(complex), (z.size, n, 1))
+    x = np.linalg.solve(z[:, None, None] * np.eye(n) - A, rhs)
+    return (C @ x)[:, 0, 0] + D[0, 0]
+
+
 def lifted_plant(params: ParameterSet) -> control.StateSpace:
     """The exact 50 Hz plant of the heave sPID: U_z (N, held) -> z_r (m) at the outer samples.
 
@@ -536,7 +559,7 @@ def robust_pole_radius(params: ParameterSet, gains, omega_max: float) -> float:
     s_pos = _sensor(sens.position_bandwidth_hz if sens.enabled else math.inf, ts, "pos")
     w = np.logspace(-2, math.log10(0.999 * math.pi / ts), 3000)
     zz = np.exp(1j * w * ts)
-    pr = np.atleast_1d(np.squeeze(P(zz))) * np.squeeze(s_pos(zz))
+    pr = ss_response(P, zz) * np.squeeze(s_pos(zz))
     k, d, tf = centring_feedback(params, "heave")
     K_c = backward_euler(np.polyadd(k * np.array([tf, 1.0]), [d, 0.0]), [tf, 1.0], ts)
     kc = np.atleast_1d(np.squeeze(K_c(zz)))
