@@ -92,9 +92,6 @@ class Settings:
         the inclinometer dominates, above it the integrated gyro.
     feedback_linearisation : bool
         Outer-loop feedback linearisation (3.6, 3.9).
-    imc_lambda : float, optional
-        IMC filter time constant (s); default ``control.imc_lambda_default`` (the 15 Hz
-        design); ``control.imc_lambda`` is the thesis' printed design.
     """
 
     n_sub: int = 1
@@ -104,7 +101,6 @@ class Settings:
     settle_s: float = 2.0
     estimator_tau_s: float = 1.0
     feedback_linearisation: bool = True
-    imc_lambda: float | None = None
 
 
 class OuterController(Protocol):
@@ -235,7 +231,7 @@ class Cascade:
         z = np.empty(4)
         cylinder_displacements(y[:State.SIZE], w_start, pm, z)
         controller_reset(ctl_arr, cs, y[:State.SIZE], w_start, pm, z)
-        designs = modal_designs(p, lam=s.imc_lambda)
+        designs = modal_designs(p)  # the IMC filter of control.imc_lambda_default
         self.imc_design = designs[0]
         imc = np.vstack([d.packed for d in designs])
         imc_s = np.vstack([new_controller_state(d, 1) for d in designs])
