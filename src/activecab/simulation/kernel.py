@@ -24,8 +24,9 @@ samples:
   through the lower frame's motion and the moving spools; ROS2 carries that as the
   term gamma h f_t, added to the first stage and taken off the second (the iteration
   matrix of the autonomised system). Without it, or with it in one stage only, the stiff
-  pressure rows fall to first order and the 2 ms steps lose 5-15 % of the seat's a_w;
-  with it they are second order (``tests/simulation/test_cascade.py``).
+  pressure rows fall to first order and 2 ms steps miss the seat's a_w by up to 14-21 %
+  (measured on the forest track); with it they are second order
+  (``tests/simulation/test_cascade.py``).
 
 All state lives in the arrays passed in, so segments chain exactly: the command line runs
 a long simulation as a sequence of segments (showing progress), and the step-wise API
