@@ -82,6 +82,21 @@ def test_bad_input_one_line_exit_2(argv, needle, capsys, tmp_path):
     assert code == 2 and needle in err[-1] and "Traceback" not in "\n".join(err)
 
 
+@pytest.mark.parametrize("control,field", [
+    ("heave_sensitivity_max_db = 0.05", "control.heave_sensitivity_max_db = 0.05"),
+    ("outer_bandwidth = 200.0", "control.outer_bandwidth = 200.0"),
+])
+def test_a_design_the_parameters_cannot_reach_is_one_line_exit_2(control, field, tmp_path,
+                                                                 capsys):
+    """Parameters that no controller design meets are the user's input, named as such."""
+    params = tmp_path / "p.toml"
+    params.write_text(f'base = "cabin"\n[control]\n{control}\n')
+    code = main(["simulate", "--params", str(params), "--controller", "active",
+                 "--duration", "2", "--no-report", "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and field in err[-1] and "Traceback" not in "\n".join(err)
+
+
 def test_scenario_file(tmp_path, capsys):
     scen = tmp_path / "short.toml"
     scen.write_text("[scenario]\nduration = 3.0\nspeed = 0.8\nseed = 7\n")

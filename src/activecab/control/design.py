@@ -47,6 +47,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from activecab.control.discrete import Pid, pid_coefficients, pid_poly, pid_tf
+from activecab.errors import InputError
 from activecab.mechanics.linear import AXES, axis_plant
 from activecab.params.schema import ParameterSet
 
@@ -210,12 +211,14 @@ def design_axis(params: ParameterSet, axis: str, plant=None) -> AxisDesign:
     while gap(hi) < 0:  # widen until the bandwidth is passed, the loop still stable
         lo, hi = hi, hi * 1.15
         if not stable(hi):
-            raise ValueError(f"{axis}: no stable design reaches {ctl.outer_bandwidth} rad/s "
-                             f"with T_s = {ts} s and this pole pattern")
+            raise InputError("control.outer_bandwidth", ctl.outer_bandwidth,
+                             f"a bandwidth (rad/s) a stable {axis} design reaches with "
+                             f"T_s = {ts} s and this pole pattern (control.pid_*)")
     omega = brentq(gap, lo, hi, xtol=1e-10)
     if not stable(omega):
-        raise ValueError(f"{axis}: the design reaching {ctl.outer_bandwidth} rad/s is "
-                         "unstable with this pole pattern")
+        raise InputError("control.outer_bandwidth", ctl.outer_bandwidth,
+                         f"a bandwidth (rad/s) whose {axis} design is stable with this pole "
+                         "pattern (control.pid_*)")
     if axis == "heave" and plant is None and ctl.heave_design_plant == "cascade":
         from activecab.control.heave_loop import robust_pole_radius
         omega = robust_pole_radius(params, gains, omega)

@@ -60,6 +60,7 @@ from scipy.linalg import expm
 from activecab.control.design import AxisDesign, centring_feedback, design_axis
 from activecab.control.discrete import backward_euler, chain_tf, heave_reference_filter
 from activecab.control.modal import modal_designs
+from activecab.errors import InputError
 from activecab.hydraulics.linear import linearize, operating_point
 from activecab.params.schema import ParameterSet
 
@@ -575,13 +576,16 @@ def robust_pole_radius(params: ParameterSet, gains, omega_max: float) -> float:
         while ms(lo) > bound:  # step down to the first radius that meets the bound
             hi, lo = lo, 0.85 * lo
             if lo < 0.02 * omega_max:
-                raise ValueError(f"heave: no pole radius down to {lo:.3g} rad/s meets "
-                                 f"|S| <= {ctl.heave_sensitivity_max_db:g} dB on the "
-                                 "cascade")
+                raise InputError("control.heave_sensitivity_max_db",
+                                 ctl.heave_sensitivity_max_db,
+                                 f"a peak-sensitivity bound (dB) some heave pole radius "
+                                 f"above {lo:.3g} rad/s meets on the cascade")
         omega = float(brentq(lambda x: ms(x) - bound, lo, hi, xtol=1e-6))
     ny, dc = pid_poly(gains(omega), "feedback")
     L = control.series(P, control.ss(s_pos),
                        control.ss(control.parallel(control.tf(ny, dc, ts), K_c)))
     if not np.all(np.abs(control.feedback(L, 1).poles()) < 1.0):
-        raise ValueError(f"heave: the design at {omega:.3g} rad/s is unstable on the cascade")
+        raise InputError("control.heave_sensitivity_max_db", ctl.heave_sensitivity_max_db,
+                         f"a bound whose heave design is stable on the cascade (at "
+                         f"{omega:.3g} rad/s it is not)")
     return omega
