@@ -40,6 +40,7 @@ and the stroke-feedback / angular-difference gains (:func:`stroke_feedback_gains
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import control
@@ -165,6 +166,15 @@ def _plant_gain(plant) -> float:
     if den.size != 3 or abs(den[1]) > 0 or abs(den[2]) > 0:
         raise ValueError("the design plant must be k / s^2")
     return float(num[-1] / den[0])
+
+
+def _stability_margins(sys, returnall: bool = False):
+    """``control.stability_margins``, without its notice that it falls back from the
+    polynomial to the frequency-response method (it then uses the latter itself; the
+    softer heave loops of the cascade design trigger it)."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="stability_margins: Falling back")
+        return control.stability_margins(sys, returnall=returnall)
 
 
 def design_axis(params: ParameterSet, axis: str, plant=None) -> AxisDesign:
@@ -350,7 +360,7 @@ def indices(design: AxisDesign) -> dict[str, float]:
     """
     T_ry = design.T_ry
     info = control.step_info(T_ry, SettlingTimeThreshold=0.02, RiseTimeLimits=(0.1, 0.9))
-    gm, pm, wpc, wgc = control.margin(design.L)
+    gm, pm, _, wpc, wgc, _ = _stability_margins(design.L)
     w, s_mag, _ = sensitivity_response(design)
     c = design.pid
     return {
@@ -487,8 +497,7 @@ def robustness(params: ParameterSet, design: AxisDesign, kind: str = "open_loop"
     d_tot = np.polymul(dc, dk)
     ol_n, ol_d = np.polymul(ng, n_tot), np.polymul(dg, d_tot)
     char = np.polyadd(ol_d, ol_n)
-    gms, pms, _, _, _, _ = control.stability_margins(control.tf(ol_n, ol_d, ts),
-                                                     returnall=True)
+    gms, pms, _, _, _, _ = _stability_margins(control.tf(ol_n, ol_d, ts), returnall=True)
     gms = np.asarray(gms, float)
     up = gms[gms > 1]
     lo = gms[gms < 1]
