@@ -162,6 +162,18 @@ def test_stepping_equals_running_and_interleaved_runs_stay_independent():
     assert not np.array_equal(batch[0], batch[1])
 
 
+def test_end_stops_hold_when_the_ground_asks_for_more_than_the_stroke():
+    """A 150 mm heave sine at 2 Hz drives the cylinders onto their stops: the stop contact
+    (5e7 N/m) holds them within a few millimetres. The Jacobian is refreshed before a
+    cylinder reaches its stop within a sample, not only once it is near it: with the
+    stale one the first step into the contact meets the stop's stiffness explicitly and
+    overshoots (12.8 mm)."""
+    ts, _ = simulate(PARAMS, sine("heave", 0.15, 2.0, 4.0), "active", settings=SETTINGS)
+    half = 0.5 * PARAMS.geometry.stroke
+    beyond = np.abs(ts["x_cyl"] - half).max() - half
+    assert 0.0 < beyond < 0.006
+
+
 def test_passive_heave_resonance_at_its_natural_frequency():
     p = from_mapping({"passive": {"natural_freq_hz": 1.5, "damping_ratio": 0.05}})
     gains = {}

@@ -47,7 +47,8 @@ from activecab.control.outer import controller_step
 from activecab.hydraulics.cylinder import working_volumes
 from activecab.hydraulics.valve import valve_advance
 from activecab.linalg import lu_factor, lu_solve
-from activecab.mechanics.frame import Dist, State, cylinder_displacements, frame_derivatives
+from activecab.mechanics.frame import (Dist, State, cylinder_displacements, cylinder_velocities,
+                                       frame_derivatives)
 from activecab.mechanics.kinematics import pose_from_strokes
 from activecab.params.flat import Cyl, Mech
 from activecab.simulation.plant import Aux, Plant, plant_derivatives
@@ -456,6 +457,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
     aux = np.empty((_NAUX, 4))
     aux_log = np.empty((_NAUX, 4))
     z = np.empty(4)
+    zd4 = np.empty(4)
     truth_o = np.empty(OUTER_CHANNELS)
     truth_i = np.empty(INNER_CHANNELS)
     scratch = np.zeros(_SCRATCH)
@@ -492,11 +494,14 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
                             f_ref_in, work, scratch)
 
         logging = t >= -1e-12 and (k % log_every) == 0
-        # near an end stop the contact switches the plant's stiffness: fresh Jacobians
+        # near an end stop, or reaching one within this sample, the contact switches the
+        # plant's stiffness: fresh Jacobians every step (a stale one would meet the stop's
+        # stiffness explicitly)
         cylinder_displacements(frame, w, pm, z)
+        cylinder_velocities(frame, w, pm, zd4)
         near_stop = False
         for i in range(4):
-            if abs(z[i]) > mid - 0.002:
+            if abs(z[i]) + abs(zd4[i]) * ts_inner > mid - 0.002:
                 near_stop = True
         for j in range(n_sub):
             tj = t + j * h
