@@ -37,6 +37,12 @@ def test_writes_summary_series_flows_and_report(run):
     assert html.count("data:image/png;base64,") >= 7 and "seed 3" in html
 
 
+def test_a_run_within_its_hardware_has_no_warnings(run):
+    _, out = run
+    s = json.loads((out / "summary.json").read_text())
+    assert all(s[c]["warnings"] == [] for c in ("locked", "passive", "active"))
+
+
 def test_summary_has_the_keys_and_provenance(run):
     _, out = run
     s = json.loads((out / "summary.json").read_text())

@@ -172,6 +172,9 @@ def test_end_stops_hold_when_the_ground_asks_for_more_than_the_stroke():
     half = 0.5 * PARAMS.geometry.stroke
     beyond = np.abs(ts["x_cyl"] - half).max() - half
     assert 0.0 < beyond < 0.006
+    warnings = summarize(ts, PARAMS, "active")["warnings"]
+    assert any("struck their end stops" in w for w in warnings)
+    assert any("saturated" in w for w in warnings)
 
 
 def test_passive_heave_resonance_at_its_natural_frequency():

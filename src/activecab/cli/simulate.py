@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 import sys
 import time
 from pathlib import Path
@@ -103,6 +104,9 @@ def _run(args) -> int:
         _write_flows(out, job.runs["active"], job.summary)
     if not args.no_report:
         _report(out / "report.html", job, params, detailed)
+    for ctrl in order:
+        for text in job.summary[ctrl].get("warnings", []):
+            print(f"warning: {text}", file=sys.stderr)
     if args.json:
         print(dumps(job.summary))
     else:
@@ -160,7 +164,10 @@ def _report(path: Path, job, params, detailed=None) -> None:
     runs = job.runs
     s = job.summary
     header, rows = comparison_rows(job.comfort)
-    sections = [("Ride comfort at the seat (ISO 2631-1, 2002/44/EC)",
+    warned = [w for c in runs for w in s[c].get("warnings", [])]
+    sections = [("Warnings", "<ul>" + "".join(f"<li>{html.escape(w)}</li>" for w in warned)
+                 + "</ul>")] if warned else []
+    sections += [("Ride comfort at the seat (ISO 2631-1, 2002/44/EC)",
                  table_html(header, rows, "Seat accelerations as an accelerometer fixed to "
                             "the cabin measures them: translation from heave, roll and pitch "
                             "about O, and the gravity component of the tilt.")),

@@ -19,7 +19,7 @@ from activecab.params.schema import ParameterSet
 from activecab.simulation.results import TimeSeries
 
 __all__ = ["upper_motion", "lower_motion", "lower_accelerations", "comfort_of", "summarize",
-           "LPM"]
+           "run_warnings", "LPM"]
 
 LPM = 60000.0  # (l/min) per (m^3/s)
 
@@ -82,6 +82,36 @@ def comfort_of(ts: TimeSeries, params: ParameterSet) -> ComfortResult:
     return evaluate(ts.t, pos, vel, acc, params)
 
 
+SATURATION_WARNING = 0.01  # fraction of the time with a valve saturated worth a warning
+
+
+def run_warnings(summary: dict, controller: str) -> list[str]:
+    """What makes a run's numbers those of hardware beyond its capacity, in words.
+
+    The cylinders striking their end stops (the comfort values then include the impacts)
+    and the valves saturated more than 1 % of the time (the force loops could not deliver
+    their references).
+
+    Parameters
+    ----------
+    summary : dict
+        The run's summary so far (``stroke`` and, for ``active``, ``force``).
+    controller : str
+    """
+    out = []
+    st = summary["stroke"]
+    if not st["within_limit"]:
+        out.append(f"{controller}: the cylinders struck their end stops (max |stroke| "
+                   f"{max(st['max_abs_mm']):.0f} mm of {st['limit_mm']:.0f}); the comfort "
+                   "values include the impacts")
+    sat = summary.get("force", {}).get("valve_saturated_fraction", 0.0)
+    if sat > SATURATION_WARNING:
+        out.append(f"{controller}: a valve was saturated {100 * sat:.0f} % of the time; the "
+                   "force loops could not deliver their references (valves, flow or "
+                   "excitation beyond the design)")
+    return out
+
+
 def _nested(flat: dict) -> dict:
     out: dict = {}
     for key, value in flat.items():
@@ -130,6 +160,7 @@ def summarize(ts: TimeSeries, params: ParameterSet, controller: str,
                         "peak_n": np.abs(ts["force"]).max(axis=0).tolist(),
                         "valve_saturated_fraction": float(np.mean(
                             np.abs(ts["u_valve"]) >= 0.999 * params.hydraulics.U_max))}
+    out["warnings"] = run_warnings(out, controller)
     pos, _, _ = upper_motion(ts)
     low, _ = lower_motion(ts)
     out["motion"] = {"rms_upper": {"heave_mm": float(pos[:, 0].std() * 1e3),
