@@ -164,17 +164,29 @@ def test_stepping_equals_running_and_interleaved_runs_stay_independent():
 
 def test_end_stops_hold_when_the_ground_asks_for_more_than_the_stroke():
     """A 150 mm heave sine at 2 Hz drives the cylinders onto their stops: the stop contact
-    (5e7 N/m) holds them within a few millimetres. The Jacobian is refreshed before a
-    cylinder reaches its stop within a sample, not only once it is near it: with the
-    stale one the first step into the contact meets the stop's stiffness explicitly and
-    overshoots (12.8 mm)."""
+    (5e7 N/m) holds them within a few millimetres (6.3 mm with 0.25 ms steps throughout).
+    Near a stop the kernel takes finer steps, each with a fresh Jacobian; without that
+    the first 2 ms step into the contact met the stop's stiffness explicitly and
+    overshot to 12.8 mm."""
     ts, _ = simulate(PARAMS, sine("heave", 0.15, 2.0, 4.0), "active", settings=SETTINGS)
     half = 0.5 * PARAMS.geometry.stroke
     beyond = np.abs(ts["x_cyl"] - half).max() - half
-    assert 0.0 < beyond < 0.006
+    assert 0.003 < beyond < 0.008
     warnings = summarize(ts, PARAMS, "active")["warnings"]
     assert any("struck their end stops" in w for w in warnings)
     assert any("saturated" in w for w in warnings)
+
+
+def test_beyond_the_hardware_the_run_stays_at_the_stops_and_says_so():
+    """The forest track at 2 m/s asks for more flow than the valves give (saturated half
+    the time): the cylinders strike their stops but stay at them (0.25 ms steps: 106 mm;
+    2 ms steps without the refinement near the stops: 129 mm, and in longer runs metres),
+    and the summary warns."""
+    motion = excitation.build(PARAMS, duration=20.0, speed=2.0, seed=0)
+    ts, _ = simulate(PARAMS, motion, "active", settings=SETTINGS)
+    assert 0.1 < np.abs(ts["x_cyl"] - 0.5 * PARAMS.geometry.stroke).max() < 0.115
+    warnings = summarize(ts, PARAMS, "active")["warnings"]
+    assert len(warnings) == 2
 
 
 def test_passive_heave_resonance_at_its_natural_frequency():

@@ -43,8 +43,8 @@ from activecab.mechanics.frame import Dist, State, cylinder_displacements, stati
 from activecab.mechanics.passive import passive_elements
 from activecab.params.flat import cylinder_array, hydraulics_array, mechanics_array
 from activecab.params.schema import ParameterSet
-from activecab.simulation.kernel import (INNER_CHANNELS, OUTER_CHANNELS, Log, Opt, Work,
-                                         lower_frame_at, run_segment)
+from activecab.simulation.kernel import (INNER_CHANNELS, OUTER_CHANNELS, STOP_REFINE, Log, Opt,
+                                         Work, lower_frame_at, run_segment)
 from activecab.simulation.plant import Mode, Plant, cylinder_index
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.sensors import (SensorKind, SensorNoise, channel_bank,
@@ -253,6 +253,7 @@ class Cascade:
         work[Work.KP_W], work[Work.KI_W] = warp_gains(p)
         work[Work.SPOOL:Work.SPOOL + 8:2] = p.hydraulics.K_v * op.u
         self._vstep = valve_step_matrices(ph, self.ts / n_sub)
+        self._vstep_fine = valve_step_matrices(ph, self.ts / (n_sub * STOP_REFINE))
         self.arrays = _Arrays(y=y, opt=opt, pm=pm, pc=pc, ph=ph, pb=pb, w=w, a=a,
                               ctl=ctl_arr, cs=cs, imc=imc, imc_s=imc_s,
                               bank_o=bank_o, st_o=st_o, bank_i=bank_i, st_i=st_i, work=work,
@@ -279,7 +280,8 @@ class Cascade:
         a = self.arrays
         t0 = time.perf_counter()
         self.n_log = run_segment(self.k, k_end, -self.n_settle * self.ts, a.y, a.opt, a.pm,
-                                 a.pc, a.ph, a.pb, self._vstep, a.w, a.a, self.motion.dt,
+                                 a.pc, a.ph, a.pb, self._vstep, self._vstep_fine, a.w, a.a,
+                                 self.motion.dt,
                                  self.ts, a.ctl, a.cs, a.imc, a.imc_s, a.bank_o, a.st_o,
                                  a.bank_i, a.st_i, noise_o, noise_i, self._alpha,
                                  a.f_ref_in, a.work, a.mat, a.piv, a.jw, self.log,

@@ -17,8 +17,10 @@ samples:
   and the rest of the plant is integrated with ``n_sub`` steps of the two-stage
   Rosenbrock method ROS2 (Verwer et al. 1999): L-stable, second order with any Jacobian,
   so the finite-difference Jacobian is refreshed only every ``jac_every`` force-loop
-  samples (and every step while a cylinder is within 2 mm of an end stop, where the
-  contact switches the stiffness). The oil columns and the pressure-flow feedback of
+  samples; while a cylinder is within 10 mm of an end stop (or gets there within the
+  sample), where the nearly empty chamber and the stop's contact stiffen the plant and
+  switch it within a step, the sample takes :data:`STOP_REFINE` times finer steps, each
+  with a fresh Jacobian. The oil columns and the pressure-flow feedback of
   nearly full or empty chambers make the plant stiff (eigenvalues to about 2.5e4 1/s),
   beyond an explicit method's reach at affordable steps. The plant depends on time
   through the lower frame's motion and the moving spools; ROS2 carries that as the
@@ -55,9 +57,10 @@ from activecab.simulation.plant import Aux, Plant, plant_derivatives
 from activecab.simulation.sensors import sensors_measure
 
 __all__ = ["Log", "Opt", "Work", "run_segment", "controller_tick", "lower_frame_at",
-           "OUTER_CHANNELS", "INNER_CHANNELS"]
+           "OUTER_CHANNELS", "INNER_CHANNELS", "STOP_REFINE"]
 
 _GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
+STOP_REFINE = 8  # ROS2 steps per regular step while a cylinder is at (or reaching) a stop
 _N = int(Plant.SIZE)
 _NW = int(Dist.SIZE)
 _NS = int(State.SIZE)
@@ -113,7 +116,8 @@ class Work(IntEnum):
     KP_W = 72             # warp loop gains (V/N, V/(N s)), set by the caller
     KI_W = 73
     SPOOL = 74            # spool displacement and velocity of the four valves, 2 each
-    SIZE = 82
+    MAT_H = 82            # the step the iteration matrix was factored for (s)
+    SIZE = 83
 
 
 OUTER_CHANNELS = 9   # gyro r, p; inclinometer phi, theta; four positions; accelerometer
@@ -375,7 +379,8 @@ def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, im
 
 
 @njit(cache=True)
-def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w, ts_inner,
+def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, vstep_fine, w_grid, a_grid, dt_w,
+                ts_inner,
                 ctl, cs, imc, imc_s, bank_o, st_o, bank_i, st_i, noise_o, noise_i,
                 incl_alpha, f_ref_in, work, mat, piv, jw, log, n_log):
     """Advance the cascade over force-loop samples ``k0 <= k < k1``; returns rows logged.
@@ -394,8 +399,9 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
     pm, pc, ph, pb : ndarray
         Mechanical, cylinder, valve and baseline parameters (see
         :func:`~activecab.simulation.plant.plant_derivatives`).
-    vstep : ndarray, shape (6,)
-        Exact spool step over one ROS2 step
+    vstep, vstep_fine : ndarray, shape (6,)
+        Exact spool step over one ROS2 step, and over one of the finer steps taken while a
+        cylinder is at or reaching an end stop (:data:`STOP_REFINE` per regular step)
         (:func:`activecab.hydraulics.valve.valve_step_matrices`).
     w_grid : ndarray, shape (M, 6)
         Lower-frame disturbance sampled every ``dt_w`` from t = 0.
@@ -440,7 +446,6 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
     n_sub = opt[Opt.N_SUB]
     jac_every = opt[Opt.JAC_EVERY]
     log_every = opt[Opt.LOG_EVERY]
-    h = ts_inner / n_sub
     mid = 0.5 * pc[Cyl.STROKE]
     ipo = opt[Opt.INNER_PER_OUTER]
     tick0 = -(-k0 // ipo)  # the first outer sample at or after k0
@@ -494,23 +499,29 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
                             f_ref_in, work, scratch)
 
         logging = t >= -1e-12 and (k % log_every) == 0
-        # near an end stop, or reaching one within this sample, the contact switches the
-        # plant's stiffness: fresh Jacobians every step (a stale one would meet the stop's
-        # stiffness explicitly)
+        # within 10 mm of an end stop, or reaching that within this sample, the nearly
+        # empty chamber and the stop's contact make the plant far stiffer, and switch it
+        # within a step: finer steps, each with a fresh Jacobian (a stale one would meet
+        # the stop's stiffness explicitly)
         cylinder_displacements(frame, w, pm, z)
         cylinder_velocities(frame, w, pm, zd4)
         near_stop = False
         for i in range(4):
-            if abs(z[i]) + abs(zd4[i]) * ts_inner > mid - 0.002:
+            if abs(z[i]) + abs(zd4[i]) * ts_inner > mid - 0.01:
                 near_stop = True
-        for j in range(n_sub):
-            tj = t + j * h
+        # (at 2 ms steps throughout, violent impacts at 2 m/s on the forest track went
+        # numerically through the stops)
+        n_loc = n_sub * STOP_REFINE if near_stop else n_sub
+        h_loc = ts_inner / n_loc
+        vst = vstep_fine if near_stop else vstep
+        for j in range(n_loc):
+            tj = t + j * h_loc
             for i in range(4):
                 xv0[i] = work[Work.SPOOL + 2 * i]
                 xv1[i], xvd1[i] = valve_advance(xv0[i], work[Work.SPOOL + 2 * i + 1], u[i],
-                                                vstep, ph)
+                                                vst, ph)
             lower_frame_at(tj, -t0, w_grid, a_grid, dt_w, w)
-            lower_frame_at(tj + h, -t0, w_grid, a_grid, dt_w, w1)
+            lower_frame_at(tj + h_loc, -t0, w_grid, a_grid, dt_w, w1)
             plant_derivatives(y, xv0, w, mode, pm, pc, ph, pb, f0, aux)
             if j == 0 and logging and n_log < log.shape[0]:
                 row = log[n_log]
@@ -532,12 +543,13 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
                     row[Log.Q_A + i] = aux[Aux.Q_A, i]
                     row[Log.Q_SUP + i] = aux[Aux.Q_PA, i] + aux[Aux.Q_PB, i]
                 n_log += 1
-            if (j == 0 and (k % jac_every) == 0) or near_stop:
+            if (j == 0 and (k % jac_every) == 0) or near_stop or work[Work.MAT_H] != h_loc:
                 for i in range(4):
                     forces4[i] = aux[Aux.FORCE, i]
                 _jacobian(y, xv0, w, mode, pm, pc, ph, pb, f0, forces4, yt, ft, aux_log, fw4,
                           df8, jac, wt, jw)
-                g = _GAMMA * h
+                g = _GAMMA * h_loc
+                work[Work.MAT_H] = h_loc
                 for r in range(_N):
                     for c in range(_N):
                         mat[r, c] = -g * jac[r, c]
@@ -568,13 +580,13 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, w_grid, a_grid, dt_w,
                 k1v[i] = f0[i] + tdr[i]
             lu_solve(mat, piv, k1v, _N)
             for i in range(_N):
-                yt[i] = y[i] + h * k1v[i]
+                yt[i] = y[i] + h_loc * k1v[i]
             plant_derivatives(yt, xv1, w1, mode, pm, pc, ph, pb, f1, aux_log)
             for i in range(_N):
                 k2v[i] = f1[i] - 2.0 * k1v[i] - tdr[i]
             lu_solve(mat, piv, k2v, _N)
             for i in range(_N):
-                y[i] += h * (1.5 * k1v[i] + 0.5 * k2v[i])
+                y[i] += h_loc * (1.5 * k1v[i] + 0.5 * k2v[i])
             _project(y, pc)
             for i in range(4):
                 work[Work.SPOOL + 2 * i] = xv1[i]
