@@ -77,9 +77,10 @@ class Settings:
         0.046, three times that, at 0.03 (0.25 ms) 1e-4: its a_w,z is then within 0.6 %
         of the converged value, against 13 % low at 2 ms.
     jac_every : int
-        Force-loop samples between Jacobian refreshes (50: every 0.1 s, and every step
-        near an end stop). ROS2 is second order with any iteration matrix; a fresher
-        Jacobian changed the seat's a_w by less than the sensors' quantisation does.
+        Force-loop samples between Jacobian refreshes (50: every 0.1 s; near an end stop
+        the kernel takes finer steps with a fresh Jacobian each). ROS2 is second order
+        with any iteration matrix; a fresher Jacobian changed the seat's a_w by less than
+        the sensors' quantisation does.
     log_every : int
         Force-loop samples between logged rows (2: 250 Hz, enough for the ISO 2631
         weightings up to 80 Hz).
