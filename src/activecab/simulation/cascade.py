@@ -69,7 +69,7 @@ class Settings:
         ROS2 steps per force-loop sample (the default 1 gives 2 ms steps; the spools move
         exactly in between). The integration is second order, the stiff pressure rows
         included: against 0.25 ms steps, 2 ms steps keep the seat's a_w within about
-        1.2 % on the forest track, 1 ms steps within 0.6 %.
+        1.7 % on the forest track, 1 ms steps within 0.8 %.
     locked_n_sub : int
         ROS2 steps per force-loop sample of the ``locked`` baseline (8: 0.25 ms). The
         sealed cabin rings on its oil columns at about 20 Hz with 1.6 % damping (the
