@@ -380,8 +380,7 @@ def controller_tick(k, truth_o, truth_i, opt, pm, pc, ts_inner, ctl, cs, imc, im
 
 @njit(cache=True)
 def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, vstep_fine, w_grid, a_grid, dt_w,
-                ts_inner,
-                ctl, cs, imc, imc_s, bank_o, st_o, bank_i, st_i, noise_o, noise_i,
+                ts_inner, ctl, cs, imc, imc_s, bank_o, st_o, bank_i, st_i, noise_o, noise_i,
                 incl_alpha, f_ref_in, work, mat, piv, jw, log, n_log):
     """Advance the cascade over force-loop samples ``k0 <= k < k1``; returns rows logged.
 
@@ -481,8 +480,8 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, vstep_fine, w_grid, a
         t = t0 + k * ts_inner
         a_l = lower_frame_at(t, -t0, w_grid, a_grid, dt_w, w)
         frame = y[:State.SIZE]
+        cylinder_displacements(frame, w, pm, z)
         if mode == 0:
-            cylinder_displacements(frame, w, pm, z)
             truth_o[0] = frame[State.R]
             truth_o[1] = frame[State.P]
             truth_o[2] = frame[State.PHI]
@@ -503,7 +502,6 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, vstep_fine, w_grid, a
         # empty chamber and the stop's contact make the plant far stiffer, and switch it
         # within a step: finer steps, each with a fresh Jacobian (a stale one would meet
         # the stop's stiffness explicitly)
-        cylinder_displacements(frame, w, pm, z)
         cylinder_velocities(frame, w, pm, zd4)
         near_stop = False
         for i in range(4):
@@ -515,12 +513,11 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, vstep_fine, w_grid, a
         h_loc = ts_inner / n_loc
         vst = vstep_fine if near_stop else vstep
         for j in range(n_loc):
-            tj = t + j * h_loc
+            tj = t + j * h_loc  # w holds the disturbance at tj: the sample's, then w1's
             for i in range(4):
                 xv0[i] = work[Work.SPOOL + 2 * i]
                 xv1[i], xvd1[i] = valve_advance(xv0[i], work[Work.SPOOL + 2 * i + 1], u[i],
                                                 vst, ph)
-            lower_frame_at(tj, -t0, w_grid, a_grid, dt_w, w)
             lower_frame_at(tj + h_loc, -t0, w_grid, a_grid, dt_w, w1)
             plant_derivatives(y, xv0, w, mode, pm, pc, ph, pb, f0, aux)
             if j == 0 and logging and n_log < log.shape[0]:
@@ -560,12 +557,11 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, vstep_fine, w_grid, a
             # first stage and taken off the second (the autonomised system's iteration
             # matrix); without it the stiff pressure rows are only first-order accurate.
             # The rates are those over the step, (w(t + h) - w(t)) / h and likewise x_v.
-            g = _GAMMA
             for i in range(_N):
                 acc = 0.0
                 for c in range(_NW):
                     acc += jw[i, c] * (w1[c] - w[c])
-                tdr[i] = g * acc
+                tdr[i] = _GAMMA * acc
             if mode == 0:
                 # the port flows are linear in x_v on either side of zero, so
                 # d P_A' / d x_v = beta / V_A q_a / x_v (and likewise for B)
@@ -573,7 +569,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, vstep_fine, w_grid, a
                     o = Plant.CYL + 2 * i
                     if abs(xv0[i]) > 1e-12:
                         v_a, v_b = working_volumes(aux[Aux.X, i], pc)
-                        rate = g * (xv1[i] - xv0[i]) / xv0[i] * pc[Cyl.BETA]
+                        rate = _GAMMA * (xv1[i] - xv0[i]) / xv0[i] * pc[Cyl.BETA]
                         tdr[o] += rate * aux[Aux.Q_A, i] / v_a
                         tdr[o + 1] += rate * aux[Aux.Q_B, i] / v_b
             for i in range(_N):
@@ -591,4 +587,6 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, vstep_fine, w_grid, a
             for i in range(4):
                 work[Work.SPOOL + 2 * i] = xv1[i]
                 work[Work.SPOOL + 2 * i + 1] = xvd1[i]
+            for i in range(_NW):
+                w[i] = w1[i]
     return n_log
