@@ -29,12 +29,12 @@ from activecab.hydraulics.cylinder import piston_force
 from activecab.hydraulics.locked import valve_closed_force
 from activecab.hydraulics.single import chamber_rhs_flows
 from activecab.hydraulics.valve import valve_advance, valve_step_matrices
-from activecab.mechanics.frame import State
+from activecab.mechanics.frame import Dist, State
 from activecab.mechanics.passive import passive_forces
 from activecab.params.flat import Cyl
 from activecab.params.schema import ParameterSet
 from activecab.simulation.cascade import Cascade, Settings
-from activecab.simulation.kernel import Log, Work, controller_tick
+from activecab.simulation.kernel import Log, Work, controller_tick, lower_frame_at
 from activecab.simulation.plant import Mode, Plant
 
 __all__ = ["DetailedCascade", "chambers_step", "MODEL_DETAILED"]
@@ -141,7 +141,13 @@ class DetailedCascade(Cascade):
         self.model = DetailedModel(params, Numerics(timestep=self.mujoco_dt))
         self.pressures = self.arrays.y[Plant.CYL:].copy()
         self._vstep_mj = valve_step_matrices(self.arrays.ph, self.mujoco_dt)
-        self._pos0 = motion.position[0].copy()
+        # settling: the simplified plant's lower frame (kernel.lower_frame_at) rests at
+        # this pose until -settle_s / 2, then ramps into the first motion
+        self._settle = max(self.settings.settle_s, 1e-9)
+        self._w = np.empty(Dist.SIZE)
+        lower_frame_at(-self._settle, self._settle, self.arrays.w, self.arrays.a, motion.dt,
+                       self._w)
+        self._rest = self._w[0::2].copy()
 
     def provenance(self) -> dict:
         """As :meth:`Cascade.provenance`, with the detailed plant named."""
@@ -153,18 +159,18 @@ class DetailedCascade(Cascade):
     def _lower(self, t: float):
         m = self.motion
         if t <= 0.0:
-            # settling: from rest at zero, smoothly, to where the simplified plant's lower
-            # frame rests (kernel.lower_frame_at), then the same linear ramp of the rates
-            # into the first motion, which it meets at t = 0 without a velocity step
-            half = 0.5 * max(self.settings.settle_s, 1e-9)
-            v0 = m.velocity[0]
-            start = self._pos0 - 0.5 * v0 * half
+            # settling: the MuJoCo linkage starts level at zero, so the lower frame first
+            # moves smoothly to the simplified plant's resting pose, then follows its ramp
+            # of the rates into the first motion (kernel.lower_frame_at), meeting it at
+            # t = 0 without a velocity step
+            half = 0.5 * self._settle
             if t <= -half:
-                s, ds, dds = _smooth((t + 2.0 * half) / half)
-                return start * s, start * ds / half, start * dds / half**2, 0.0
-            r = 1.0 + t / half
-            return (start + 0.5 * v0 * half * r * r, v0 * r, v0 / half,
-                    float(v0[0] / half))
+                s, ds, dds = _smooth((t + self._settle) / half)
+                r = self._rest
+                return r * s, r * ds / half, r * dds / half**2, 0.0
+            w = self._w
+            a_l = lower_frame_at(t, self._settle, self.arrays.w, self.arrays.a, m.dt, w)
+            return w[0::2].copy(), w[1::2].copy(), m.velocity[0] / half, float(a_l)
         i = min(int(t / m.dt), m.t.size - 2)
         f = t / m.dt - i
         lerp = lambda a: a[i] + f * (a[i + 1] - a[i])  # noqa: E731
