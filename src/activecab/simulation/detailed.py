@@ -35,6 +35,7 @@ from activecab.params.flat import Cyl
 from activecab.params.schema import ParameterSet
 from activecab.simulation.cascade import Cascade, Settings
 from activecab.simulation.kernel import Log, Work, controller_tick, lower_frame_at
+from activecab.simulation.sensors import first_outer_sample
 from activecab.simulation.plant import Mode, Plant
 
 __all__ = ["DetailedCascade", "chambers_step", "MODEL_DETAILED"]
@@ -179,7 +180,7 @@ class DetailedCascade(Cascade):
 
     def _advance(self, k_end: int) -> None:
         noise_o, noise_i = self._noise.block(self.k, k_end)
-        tick0 = -(-self.k // self.inner_per_outer)
+        tick0 = first_outer_sample(self.k, self.inner_per_outer)
         a, mdl, p = self.arrays, self.model, self.params
         mode = int(a.opt[0])
         mid = 0.5 * p.geometry.stroke

@@ -54,7 +54,7 @@ from activecab.mechanics.frame import (Dist, State, cylinder_displacements, cyli
 from activecab.mechanics.kinematics import pose_from_strokes
 from activecab.params.flat import Cyl, Mech
 from activecab.simulation.plant import Aux, Plant, plant_derivatives
-from activecab.simulation.sensors import sensors_measure
+from activecab.simulation.sensors import first_outer_sample, sensors_measure
 
 __all__ = ["Log", "Opt", "Work", "run_segment", "controller_tick", "lower_frame_at",
            "OUTER_CHANNELS", "INNER_CHANNELS", "STOP_REFINE"]
@@ -447,7 +447,7 @@ def run_segment(k0, k1, t0, y, opt, pm, pc, ph, pb, vstep, vstep_fine, w_grid, a
     log_every = opt[Opt.LOG_EVERY]
     mid = 0.5 * pc[Cyl.STROKE]
     ipo = opt[Opt.INNER_PER_OUTER]
-    tick0 = -(-k0 // ipo)  # the first outer sample at or after k0
+    tick0 = first_outer_sample(k0, ipo)  # the row of noise_o[0]
 
     w = np.empty(_NW)
     w1 = np.empty(_NW)

@@ -20,7 +20,8 @@ from numba import njit
 
 from activecab.params.schema import ParameterSet
 
-__all__ = ["SensorKind", "Chan", "channel_bank", "SensorNoise", "sensors_init",
+__all__ = ["SensorKind", "Chan", "channel_bank", "SensorNoise", "first_outer_sample",
+           "sensors_init",
            "sensors_measure"]
 
 
@@ -82,6 +83,23 @@ def channel_bank(params: ParameterSet, kinds, ts: float) -> np.ndarray:
     return bank
 
 
+@njit(cache=True)
+def first_outer_sample(k, inner_per_outer):
+    """Index of the first outer sample at or after force-loop sample ``k``.
+
+    Outer sample m is force-loop sample m ``inner_per_outer``; a segment starting at
+    ``k`` has its outer noise rows from this index on (:meth:`SensorNoise.block`).
+
+    Parameters
+    ----------
+    k : int
+        Force-loop sample.
+    inner_per_outer : int
+        Force-loop samples per outer sample.
+    """
+    return -(-k // inner_per_outer)
+
+
 class SensorNoise:
     """The standard-normal draws of a run's two sensor banks, in sample order.
 
@@ -117,10 +135,10 @@ class SensorNoise:
         -------
         outer : ndarray, shape (ticks, n_outer)
             One row per outer sample in the range; sample k's row is
-            ``k // inner_per_outer - ceil(k0 / inner_per_outer)``.
+            ``k // inner_per_outer - first_outer_sample(k0, inner_per_outer)``.
         inner : ndarray, shape (k1 - k0, n_inner)
         """
-        ticks = -(-k1 // self.ipo) - (-(-k0 // self.ipo))
+        ticks = first_outer_sample(k1, self.ipo) - first_outer_sample(k0, self.ipo)
         return (self._outer.standard_normal((ticks, self.n_outer)),
                 self._inner.standard_normal((k1 - k0, self.n_inner)))
 
