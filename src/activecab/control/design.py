@@ -47,7 +47,8 @@ import control
 import numpy as np
 from scipy.optimize import brentq
 
-from activecab.control.discrete import Pid, pid_coefficients, pid_poly, pid_tf
+from activecab.control.discrete import (Pid, backward_euler, pid_coefficients, pid_poly,
+                                        pid_tf)
 from activecab.errors import InputError
 from activecab.mechanics.linear import AXES, axis_plant
 from activecab.params.schema import ParameterSet
@@ -67,6 +68,7 @@ __all__ = [
     "axis_inertia",
     "bandwidth",
     "centring_feedback",
+    "centring_feedback_tf",
     "robustness",
     "transmissibility",
 ]
@@ -456,6 +458,23 @@ def centring_feedback(params: ParameterSet, axis: str, mode: str | None = None):
     return angle_feedback_gains(params, axis)
 
 
+def centring_feedback_tf(params: ParameterSet, axis: str,
+                         mode: str | None = None) -> control.TransferFunction:
+    """The :func:`centring_feedback` PD at the outer rate: K + D s / (T_f s + 1), backward
+    Euler (as :func:`activecab.control.outer.controller_step` realises it).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    axis : {"heave", "roll", "pitch"}
+    mode : {"frame", "cabin"}, optional
+        Centring strategy; default ``params.base``.
+    """
+    k, d, tf = centring_feedback(params, axis, mode)
+    return backward_euler(np.polyadd(k * np.array([tf, 1.0]), [d, 0.0]), [tf, 1.0],
+                          params.control.outer_ts)
+
+
 def robustness(params: ParameterSet, design: AxisDesign, kind: str = "open_loop",
                mode: str | None = None) -> dict[str, float]:
     """Stability of the discrete loop on another plant, with the centring feedback.
@@ -483,13 +502,10 @@ def robustness(params: ParameterSet, design: AxisDesign, kind: str = "open_loop"
         (the lower margin of a conditionally stable loop, or ``-inf``),
         ``phase_margin_deg``, ``open_loop_unstable_poles``.
     """
-    from activecab.control.discrete import backward_euler
-
     ts = params.control.outer_ts
     G = axis_plant(params, design.axis, kind)
     Gd = control.c2d(G, ts, "zoh")
-    k, d, tf = centring_feedback(params, design.axis, mode)
-    K = backward_euler(np.polyadd(k * np.array([tf, 1.0]), [d, 0.0]), [tf, 1.0], ts)
+    K = centring_feedback_tf(params, design.axis, mode)
     ng, dg = _poly(Gd, "num"), _poly(Gd, "den")
     ny, dc = _poly(design.C_y, "num"), _poly(design.C_y, "den")
     nk, dk = _poly(K, "num"), _poly(K, "den")
@@ -546,8 +562,7 @@ def transmissibility(params: ParameterSet, axis: str, f_hz, designs=None,
     complex or ndarray of complex
         Upper-frame over lower-frame motion (heave m/m, angles rad/rad).
     """
-    from activecab.control.discrete import (backward_euler, chain_tf,
-                                            heave_reference_filter, lowpass)
+    from activecab.control.discrete import chain_tf, heave_reference_filter, lowpass
 
     ctl = params.control
     ts = ctl.outer_ts
@@ -556,8 +571,7 @@ def transmissibility(params: ParameterSet, axis: str, f_hz, designs=None,
     s = 1j * w
     z = np.exp(s * ts)
     zoh = (1 - 1 / z) / (s * ts)
-    k_c, d_c, tf_c = centring_feedback(params, axis, mode)
-    K = backward_euler(np.polyadd(k_c * np.array([tf_c, 1.0]), [d_c, 0.0]), [tf_c, 1.0], ts)
+    K = centring_feedback_tf(params, axis, mode)
 
     def ev(sys):
         return _response(sys, w)

@@ -25,7 +25,7 @@ the spool in volts). The elements, each a python-control object:
   design.design_axis`), the heave reference filter H (accelerometer to band-passed
   displacement, :func:`activecab.control.discrete.heave_reference_filter`) and the
   position and accelerometer sensors' discrete low-passes, and the centring feedback K_c
-  (:func:`activecab.control.design.centring_feedback`: the four stroke PDs of the
+  (:func:`activecab.control.design.centring_feedback_tf`: the four stroke PDs of the
   ``frame`` configuration, none on heave with the cabin); U_z = -C_y (z_r + H a_l) -
   K_c z_r, the force reference U_z / 4 per cylinder held for 20 ms
   (:mod:`activecab.control.outer`).
@@ -57,8 +57,8 @@ import control
 import numpy as np
 from scipy.linalg import expm
 
-from activecab.control.design import AxisDesign, centring_feedback, design_axis
-from activecab.control.discrete import backward_euler, chain_tf, heave_reference_filter
+from activecab.control.design import AxisDesign, centring_feedback_tf, design_axis
+from activecab.control.discrete import chain_tf, heave_reference_filter
 from activecab.control.modal import modal_designs
 from activecab.errors import InputError
 from activecab.hydraulics.linear import linearize, operating_point
@@ -201,9 +201,7 @@ def outer_blocks(params: ParameterSet, design: AxisDesign | None = None,
     design = design_axis(params, "heave") if design is None else design
     sens = params.sensors
     on = sens.enabled
-    k, d, tf = centring_feedback(params, "heave")
-    K_c = backward_euler(np.polyadd(k * np.array([tf, 1.0]), [d, 0.0]), [tf, 1.0], ts)
-    return {"C_y": design.C_y, "K_c": K_c,
+    return {"C_y": design.C_y, "K_c": centring_feedback_tf(params, "heave"),
             "H": chain_tf(heave_reference_filter(ctl.heave_hp_hz, ctl.heave_lp_hz, ts)),
             "S_pos": _sensor(sens.position_bandwidth_hz if on else math.inf, ts, "pos"),
             "S_acc": _sensor(sens.accel_bandwidth_hz if on else math.inf, ts, "acc")}
@@ -561,8 +559,7 @@ def robust_pole_radius(params: ParameterSet, gains, omega_max: float) -> float:
     w = np.logspace(-2, math.log10(0.999 * math.pi / ts), 3000)
     zz = np.exp(1j * w * ts)
     pr = ss_response(P, zz) * np.squeeze(s_pos(zz))
-    k, d, tf = centring_feedback(params, "heave")
-    K_c = backward_euler(np.polyadd(k * np.array([tf, 1.0]), [d, 0.0]), [tf, 1.0], ts)
+    K_c = centring_feedback_tf(params, "heave")
     kc = np.atleast_1d(np.squeeze(K_c(zz)))
 
     def ms(omega):
