@@ -1,0 +1,54 @@
+"""The default scenario's results are those computed before the controller redesign.
+
+``data/default_summary_before_redesign.json`` was written by the code of commit 98dfedd
+(before laws, estimator and plants moved behind interfaces): ``summary.json`` of the
+default scenario (cabin, forest track at 1 m/s, 60 s, seed 0) for the locked, passive and
+active (``thesis`` law) variants, without the wall times. Every number must agree to
+1e-9 relative; strings and the warnings must be equal.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from activecab.params import default
+from activecab.simulation.scenario import load_scenario
+from activecab.studies.main_job import build_excitation, run_main_job
+
+REFERENCE = Path(__file__).with_name("data") / "default_summary_before_redesign.json"
+
+
+def _compare(ref, new, path, bad):
+    if isinstance(ref, dict):
+        missing = set(ref) - set(new)
+        if missing:
+            bad.append(f"{path}: keys missing {sorted(missing)}")
+        for k in ref:
+            if k in new:
+                _compare(ref[k], new[k], f"{path}.{k}", bad)
+    elif isinstance(ref, list):
+        if len(ref) != len(new):
+            bad.append(f"{path}: length {len(new)} != {len(ref)}")
+        for i, (a, b) in enumerate(zip(ref, new)):
+            _compare(a, b, f"{path}[{i}]", bad)
+    elif isinstance(ref, (int, float)) and not isinstance(ref, bool) and ref is not None:
+        if not math.isclose(float(new), float(ref), rel_tol=1e-9, abs_tol=1e-300):
+            bad.append(f"{path}: {new!r} != {ref!r}")
+    elif ref != new:
+        bad.append(f"{path}: {new!r} != {ref!r}")
+
+
+def test_default_scenario_summary_unchanged_by_the_redesign():
+    reference = json.loads(REFERENCE.read_text())
+    params = default("cabin")
+    scenario = load_scenario(None)
+    job = run_main_job(params, build_excitation(params, scenario),
+                       ("locked", "passive", "active"), seed=scenario.seed)
+    new = json.loads(json.dumps(job.summary, default=float))
+    for variant in ("locked", "passive", "active"):
+        new[variant].pop("wall_time_s", None)
+    bad: list[str] = []
+    _compare(reference, new, "summary", bad)
+    assert not bad, "\n".join(bad[:20])
