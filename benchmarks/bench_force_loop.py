@@ -18,7 +18,7 @@ import numpy as np
 
 from activecab.control.force import design_imc, new_controller_state, run_force_loops
 from activecab.hydraulics.linear import quarter_load
-from activecab.hydraulics.single import Log, One, load_array
+from activecab.hydraulics.single import Log, One, load_array, new_work
 from activecab.params import default
 from activecab.params.flat import cylinder_array, hydraulics_array
 from activecab.hydraulics.single import rest_state
@@ -47,7 +47,7 @@ def main() -> None:
         loads = np.tile(load_array(m, f_e), (4, 1))
         cs = new_controller_state(design, 4)
         log = np.zeros((n, 4, Log.SIZE))
-        work = np.zeros((4, 18, One.SIZE))
+        work = np.stack([new_work() for _ in range(4)])
         t0 = time.perf_counter()
         run_force_loops(y, design.packed, cs, ref, n_sub, ts / n_sub, c, h, loads, work, log,
                         jac_every)

@@ -103,6 +103,6 @@ def test_argparse_errors_exit_2():
 
 
 def test_outputs_are_ordinary_readable_files(tmp_path):
-    from activecab.report.files import write_text
+    from activecab.files import write_text
     path = write_text(tmp_path / "x.txt", "hello")
     assert path.stat().st_mode & 0o777 == 0o644

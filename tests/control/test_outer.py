@@ -9,7 +9,7 @@ from activecab.excitation.signals import sine
 from activecab.mechanics.frame import State, frame_rhs, static_forces
 from activecab.params import default
 from activecab.params.flat import mechanics_array
-from activecab.simulation.integrators import rk4_frame_step
+from activecab.mechanics.frame import rk4_frame_step
 from activecab.studies.design import sine_amplitude
 
 FRAME = default("frame")

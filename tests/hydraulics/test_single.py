@@ -38,7 +38,7 @@ def test_jacobian_once_per_sample_matches_every_step():
     """ROS2 is second order for any Jacobian: refreshing it once per 500 Hz sample changes
     the smooth closed-loop response by far less than the step error itself."""
     from activecab.control.force import new_controller_state, run_force_loops
-    from activecab.hydraulics.single import Log, One, load_array, rest_state
+    from activecab.hydraulics.single import Log, One, load_array, new_work, rest_state
     from activecab.params.flat import cylinder_array, hydraulics_array
     from activecab.studies.hydraulics import sine_reference
 
@@ -52,7 +52,7 @@ def test_jacobian_once_per_sample_matches_every_step():
         y = rest_state(P, m).reshape(1, One.SIZE)
         log = np.zeros((n, 1, Log.SIZE))
         run_force_loops(y, d.packed, new_controller_state(d, 1), ref, 20, d.ts / 20, c, h,
-                        load_array(m, m * 9.81).reshape(1, 2), np.zeros((1, 18, One.SIZE)),
+                        load_array(m, m * 9.81).reshape(1, 2), new_work()[None],
                         log, every)
         out.append(log[:, 0, Log.FORCE])
     assert np.max(np.abs(out[0] - out[1])) < 1e-4 * 1000.0

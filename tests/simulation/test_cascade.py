@@ -141,8 +141,9 @@ def test_step_api_runs_a_python_controller():
     ts = run_with_controller(cascade, ctrl)
     n_outer = int(round(1.0 / p.control.outer_ts)) + 1
     assert len(ctrl.calls) == n_outer
-    assert ctrl.calls[0][1] == {"gyro", "inclinometer", "positions", "accelerometer",
-                                "estimate"}
+    assert ctrl.calls[0][1] >= {"gyro", "inclinometer", "positions", "accelerometer",
+                                "accelerometer_upper", "pressures", "estimate", "gyro_r",
+                                "acc_upper", "p_b4"}
     late = ts.t > 2 * p.control.outer_ts
     assert np.allclose(ts["force_ref"][late], static_forces(p))
 

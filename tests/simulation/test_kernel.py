@@ -54,7 +54,7 @@ def test_grouped_jacobian_equals_the_full_one():
 def test_settling_ramps_the_lower_frame_into_its_first_motion():
     """At rest at the start of settling, then rates ramping linearly to the motion's first
     rates; positions are the integral of the rates and meet the first sample at t = 0."""
-    from activecab.simulation.kernel import lower_frame_at
+    from activecab.excitation.motion import lower_frame_at
 
     w_grid = np.array([[0.01, 0.15, 0.002, -0.03, -0.001, 0.02],
                        [0.01015, 0.16, 0.00197, -0.031, -0.00098, 0.021]])

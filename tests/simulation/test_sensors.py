@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from activecab.params import default, from_mapping
-from activecab.simulation.sensors import (SensorKind, SensorNoise, channel_bank, sensors_init,
+from activecab.sensors.models import (SensorKind, SensorNoise, channel_bank, sensors_init,
                                           sensors_measure)
 
 

@@ -35,7 +35,7 @@ def _run(args) -> int:
     result = compare_models(params, duration=args.duration)
     out = summary(result)
     if args.out:
-        from activecab.report.files import write_text
+        from activecab.files import write_text
         from activecab.report.model_figures import comparison_figures
 
         d = Path(args.out)

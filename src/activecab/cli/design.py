@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 
 from activecab.cli._common import add_params_options, dumps, params_from
-from activecab.report.files import atomic_path, write_text
+from activecab.files import atomic_path, write_text
 from activecab.studies.design import DesignStudy, run_design
 
 # the thesis' requirements (4.2.1-4.2.3, 4.3), printed next to the computed tables

@@ -9,10 +9,11 @@ from pathlib import Path
 
 from activecab.cli._common import add_params_options, dumps, params_from
 from activecab.comfort.report import comparison_rows
+from activecab.control.laws import get_law
 from activecab.errors import InputError
 from activecab.report import simulation_figures as sf
 from activecab.report.html import figure_html, table_html, write_report
-from activecab.report.files import write_text
+from activecab.files import write_text
 from activecab.simulation.cascade import CONTROLLERS, Settings
 from activecab.simulation.scenario import SCENARIOS, load_scenario
 from activecab.studies.main_job import build_excitation, run_main_job
@@ -34,7 +35,15 @@ def register(sub) -> None:
     parser.add_argument("--speed", type=float, default=None, metavar="M_PER_S")
     parser.add_argument("--seed", type=int, default=None,
                         help="seed of the synthetic terrain and of the sensor noise")
-    parser.add_argument("--controller", choices=(*CONTROLLERS, "all"), default="all")
+    parser.add_argument("--hardware", "--controller", dest="controller",
+                        choices=(*CONTROLLERS, "all"), default="all",
+                        help="the variants: valves locked, passive spring-dampers, active "
+                             "valves, or all three (default all; --controller is the old "
+                             "name)")
+    parser.add_argument("--law", default="thesis", metavar="NAME|MODULE:CLASS",
+                        help="the control law of the active variant: a registered law "
+                             "(thesis) or a Python class with update(t, measurements) -> "
+                             "forces (default thesis)")
     parser.add_argument("--plant", choices=("simplified", "detailed", "both"),
                         default="simplified",
                         help="the 3-DOF model, the MuJoCo linkage (slower), or both on the "
@@ -81,18 +90,22 @@ def _run(args) -> int:
                               columns=_columns(args.columns))
     controllers = CONTROLLERS if args.controller == "all" else (args.controller,)
     order = [c for c in ("locked", "passive", "active") if c in controllers]
-    print(f"simulating {', '.join(order)} on {motion.label} ({motion.t[-1]:.0f} s), "
+    law = f" (law {args.law})" if "active" in order else ""
+    print(f"simulating {', '.join(order)}{law} on {motion.label} ({motion.t[-1]:.0f} s), "
           f"parameter set {params.name!r}", file=sys.stderr)
     settings = Settings()
     first = "detailed" if args.plant == "detailed" else "simplified"
+    if ":" not in args.law:
+        get_law(args.law)  # refuse an unknown name before anything runs
     job = run_main_job(params, motion, order, seed=seed, settings=settings,
-                       progress=_Progress(), params_source=args.params, plant=first)
+                       progress=_Progress(), params_source=args.params, plant=first,
+                       law=args.law)
     detailed = None
     if args.plant == "both":
         print("and on the detailed (MuJoCo) plant", file=sys.stderr)
         detailed = run_main_job(params, motion, order, seed=seed, settings=settings,
                                 progress=_Progress(), params_source=args.params,
-                                plant="detailed")
+                                plant="detailed", law=args.law)
         job.summary["detailed"] = {c: detailed.summary[c] for c in order}
         job.summary["detailed"]["model"] = detailed.summary["model"]
         for ctrl, ts in detailed.runs.items():

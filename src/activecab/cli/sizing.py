@@ -15,7 +15,7 @@ from pathlib import Path
 
 from activecab.cli._common import add_params_options, dumps, params_from
 from activecab.params import CONFIGURATIONS, resolve
-from activecab.report.files import write_text
+from activecab.files import write_text
 
 _LPM, _BAR, _L = 60000.0, 1e-5, 1e3
 

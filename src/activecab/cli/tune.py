@@ -9,7 +9,7 @@ from pydantic import ValidationError
 
 from activecab.cli._common import add_params_options, dumps, params_from
 from activecab.errors import InputError
-from activecab.report.files import write_text
+from activecab.files import write_text
 from activecab.simulation.scenario import SCENARIOS, Scenario, load_scenario
 
 

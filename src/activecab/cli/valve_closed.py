@@ -15,7 +15,7 @@ from activecab.errors import InputError
 from activecab.excitation.motion import AXES
 from activecab.excitation.signals import sine
 from activecab.report.figures import save, valve_closed_figure
-from activecab.report.files import write_text
+from activecab.files import write_text
 from activecab.studies.valve_closed import MODEL, valve_closed_response
 
 

@@ -15,7 +15,9 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 
-from activecab.comfort import directive, iso2631, spectra
+import activecab.comfort.directive as directive
+import activecab.comfort.iso2631 as iso2631
+import activecab.comfort.spectra as spectra
 from activecab.comfort.seat import SeatMotion, seat_motion, seat_point
 from activecab.errors import InputError
 from activecab.params.schema import Comfort, Environment

@@ -52,6 +52,7 @@ from activecab.control.discrete import (Pid, backward_euler, pid_coefficients, p
 from activecab.errors import InputError
 from activecab.mechanics.linear import AXES, axis_plant
 from activecab.params.schema import ParameterSet
+from activecab.control.heave_plant import _sensor, lifted_plant, ss_response
 
 __all__ = [
     "AxisDesign",
@@ -232,7 +233,6 @@ def design_axis(params: ParameterSet, axis: str, plant=None) -> AxisDesign:
                          f"a bandwidth (rad/s) whose {axis} design is stable with this pole "
                          "pattern (control.pid_*)")
     if axis == "heave" and plant is None and ctl.heave_design_plant == "cascade":
-        from activecab.control.heave_loop import robust_pole_radius
         omega = robust_pole_radius(params, gains, omega)
     coef = gains(omega)
     C_y, C_r, L, S, T, T_ry = _loops(G, Gd, coef)
@@ -591,3 +591,65 @@ def transmissibility(params: ParameterSet, axis: str, f_hz, designs=None,
         out = (zoh * (cr * lp + kc) + kb + db * s) / (
             inertia * s**2 + zoh * (cy + kc) + kb + db * s - k_tip)
     return out if np.ndim(f_hz) else complex(out[0])
+
+
+def robust_pole_radius(params: ParameterSet, gains, omega_max: float) -> float:
+    """Largest pole radius w <= ``omega_max`` whose sPID meets the peak-sensitivity bound
+    ``control.heave_sensitivity_max_db`` on the cascade's actual heave loop.
+
+    The loop is the sPID's feedback part C_y (backward Euler) plus the centring feedback
+    K_c on :func:`lifted_plant` with the position sensor: the plant the heave loop really
+    acts on, force loop and 50 Hz hold included, instead of the ideal 1/(m s^2) of eq.
+    4.15. M_s = max |1/(1 + L)| grows with w near the thesis' design (the force loop's phase lag near the
+    crossover): w is stepped down from ``omega_max`` by 15 % until the bound holds and
+    then refined by Brent's method; the closed loop's stability is checked at the result.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        ``control.heave_sensitivity_max_db`` is the bound (dB).
+    gains : callable
+        ``gains(w)`` -> PID coefficient array (:class:`activecab.control.discrete.Pid`)
+        of the pole placement at radius w.
+    omega_max : float
+        Upper limit (rad/s): the thesis' design, which meets the bandwidth requirement.
+    """
+    from activecab.control.discrete import pid_poly
+    from scipy.optimize import brentq
+
+    ctl = params.control
+    ts = ctl.outer_ts
+    bound = 10 ** (ctl.heave_sensitivity_max_db / 20.0)
+    P = lifted_plant(params)
+    sens = params.sensors
+    s_pos = _sensor(sens.position_bandwidth_hz if sens.enabled else math.inf, ts, "pos")
+    w = np.logspace(-2, math.log10(0.999 * math.pi / ts), 3000)
+    zz = np.exp(1j * w * ts)
+    pr = ss_response(P, zz) * np.squeeze(s_pos(zz))
+    K_c = centring_feedback_tf(params, "heave")
+    kc = np.atleast_1d(np.squeeze(K_c(zz)))
+
+    def ms(omega):
+        ny, dc = pid_poly(gains(omega), "feedback")
+        L = pr * (np.polyval(ny, zz) / np.polyval(dc, zz) + kc)
+        return float(np.max(np.abs(1.0 / (1.0 + L))))
+
+    omega = hi = omega_max
+    if ms(hi) > bound:
+        lo = hi
+        while ms(lo) > bound:  # step down to the first radius that meets the bound
+            hi, lo = lo, 0.85 * lo
+            if lo < 0.02 * omega_max:
+                raise InputError("control.heave_sensitivity_max_db",
+                                 ctl.heave_sensitivity_max_db,
+                                 f"a peak-sensitivity bound (dB) some heave pole radius "
+                                 f"above {lo:.3g} rad/s meets on the cascade")
+        omega = float(brentq(lambda x: ms(x) - bound, lo, hi, xtol=1e-6))
+    ny, dc = pid_poly(gains(omega), "feedback")
+    L = control.series(P, control.ss(s_pos),
+                       control.ss(control.parallel(control.tf(ny, dc, ts), K_c)))
+    if not np.all(np.abs(control.feedback(L, 1).poles()) < 1.0):
+        raise InputError("control.heave_sensitivity_max_db", ctl.heave_sensitivity_max_db,
+                         f"a bound whose heave design is stable on the cascade (at "
+                         f"{omega:.3g} rad/s it is not)")
+    return omega

@@ -300,7 +300,7 @@ def run_force_loops(y, ctrl, cs, ref, n_sub, dt, c, h, loads, work, log, jac_eve
     c, h : ndarray
         Cylinder and valve parameters (shared by the cylinders).
     loads : ndarray (N, Load.SIZE)
-    work : ndarray (N, 18, One.SIZE)
+    work : ndarray (N, rows, One.SIZE)
         ROS2 scratch per cylinder.
     log : ndarray (K, N, Log.SIZE)
         Samples at the start of each interval, with the peak supply flows over it.

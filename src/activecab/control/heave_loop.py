@@ -55,130 +55,17 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
-from scipy.linalg import expm
 
-from activecab.control.design import AxisDesign, centring_feedback_tf, design_axis
+from activecab.control.design import (AxisDesign, centring_feedback_tf, design_axis,
+                                      robust_pole_radius)
 from activecab.control.discrete import chain_tf, heave_reference_filter
-from activecab.control.modal import modal_designs
-from activecab.errors import InputError
-from activecab.hydraulics.linear import linearize, operating_point
+from activecab.control.heave_plant import (_lift, _sensor, heave_plant, inner_loop, lifted_plant,
+                                           phase_average_hold, ss_response, upsample)
 from activecab.params.schema import ParameterSet
 
 __all__ = ["HeaveLoop", "heave_plant", "inner_loop", "outer_blocks", "heave_loop",
            "upsample", "phase_average_hold", "simulate_sine", "margins", "ss_response",
            "lifted_plant", "robust_pole_radius"]
-
-
-def heave_plant(params: ParameterSet, friction: bool = True) -> control.StateSpace:
-    """The continuous heave pattern of one cylinder (module docstring): (U, a_l) -> (F, z_r, a_u).
-
-    States (z_r, v_r, P_L, u_v, u_v'), deviations from rest; U and u_v in V, F in N.
-
-    Parameters
-    ----------
-    params : ParameterSet
-        Hydraulics (5.37-5.38 at the quarter load, mid-stroke) and valve (5.6).
-    friction : bool
-        Keep the seals' viscous friction ``hydraulics.viscous_friction`` (eq. 5.5).
-    """
-    m_q = params.mass / 4.0
-    lin = linearize(params, operating_point(params, mass=m_q))
-    hy = params.hydraulics
-    d = hy.viscous_friction if friction else 0.0
-    a_aa = hy.A_A
-    a21, a22 = lin.A[1, 0], lin.A[1, 1]
-    b2 = lin.B[1, 0]
-    w = 2.0 * math.pi * hy.valve_freq_hz
-    z = hy.valve_zeta
-    A = np.array([[0.0, 1.0, 0.0, 0.0, 0.0],
-                  [0.0, -d / m_q, a_aa / m_q, 0.0, 0.0],
-                  [0.0, a21, a22, b2, 0.0],
-                  [0.0, 0.0, 0.0, 0.0, 1.0],
-                  [0.0, 0.0, 0.0, -w * w, -2.0 * z * w]])
-    B = np.array([[0.0, 0.0], [0.0, -1.0], [0.0, 0.0], [0.0, 0.0], [w * w, 0.0]])
-    C = np.array([[0.0, 0.0, a_aa, 0.0, 0.0],
-                  [1.0, 0.0, 0.0, 0.0, 0.0],
-                  [0.0, -d / m_q, a_aa / m_q, 0.0, 0.0]])
-    D = np.zeros((3, 2))
-    return control.ss(A, B, C, D, inputs=["U", "a_l"], outputs=["F", "z_r", "a_u"],
-                      states=["z_r", "v_r", "P_L", "u_v", "u_v_dot"], name="heave_plant")
-
-
-def _sample(sys: control.StateSpace, ts: float) -> control.StateSpace:
-    """Sample ``sys`` at ``ts``: zero-order hold on input 0 (the held command), first-order
-    (triangle) hold on input 1 (a_l, continuous), as ``scipy.signal.cont2discrete``'s
-    ``foh``, so the disturbance is not delayed by half a sample.
-    """
-    A, B, C, D = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C, sys.D))
-    n = A.shape[0]
-    # zero-order hold for U
-    M = np.zeros((n + 1, n + 1))
-    M[:n, :n], M[:n, n] = A * ts, B[:, 0] * ts
-    E = expm(M)
-    Ad, bu = E[:n, :n], E[:n, n]
-    # first-order hold for a_l: x+ = Ad x + G0 w_k + G1 (w_{k+1} - w_k)
-    M2 = np.zeros((n + 2, n + 2))
-    M2[:n, :n], M2[:n, n] = A * ts, B[:, 1] * ts
-    M2[n, n + 1] = 1.0
-    E2 = expm(M2)
-    g0, g1 = E2[:n, n], E2[:n, n + 1]
-    # in the state xi = x - g1 w: xi+ = Ad xi + (g0 - g1 + Ad g1) w, y = C xi + (D + C g1) w
-    bw = g0 + Ad @ g1 - g1
-    Cd = C
-    Dd = np.column_stack([D[:, 0], D[:, 1] + C @ g1])
-    Bd = np.column_stack([bu, bw])
-    return control.ss(Ad, Bd, Cd, Dd, ts, inputs=sys.input_labels,
-                      outputs=sys.output_labels, name=f"{sys.name}_d")
-
-
-def _sensor(pole_hz: float, ts: float, name: str) -> control.TransferFunction:
-    """The discrete first-order sensor low-pass of :mod:`activecab.simulation.sensors`."""
-    a = math.exp(-2.0 * math.pi * pole_hz * ts)
-    return control.tf([1.0 - a, 0.0], [1.0, -a], ts, inputs="u", outputs="y", name=name)
-
-
-def inner_loop(params: ParameterSet, force_loop: str = "imc",
-               friction: bool = True) -> control.StateSpace:
-    """The 500 Hz force loop of the heave pattern, closed: (F_ref, a_l) -> (F, z_r, a_u).
-
-    Parameters
-    ----------
-    params : ParameterSet
-        Plant, sensors (``sensors.pressure_bandwidth_hz``) and the heave IMC design
-        (``control.imc_lambda_default``).
-    force_loop : {"imc", "ideal"}
-        ``"imc"``: the sampled plant under the heave IMC of 5.6; ``"ideal"``: the design
-        assumption F = F_ref on the mass alone (no friction, no oil column).
-    friction : bool
-        Keep the seals' viscous friction (eq. 5.5).
-    """
-    ts = params.control.inner_ts
-    if force_loop == "ideal":
-        m_q = params.mass / 4.0
-        # z_r'' = F / m_q - a_l; a_u = F / m_q
-        sysc = control.ss([[0.0, 1.0], [0.0, 0.0]], [[0.0, 0.0], [1.0 / m_q, -1.0]],
-                          [[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]],
-                          [[1.0, 0.0], [0.0, 0.0], [1.0 / m_q, 0.0]],
-                          inputs=["F_ref", "a_l"], outputs=["F", "z_r", "a_u"],
-                          name="ideal_actuator")
-        return _sample(sysc, ts)
-    if force_loop != "imc":
-        raise ValueError(f"force_loop must be 'imc' or 'ideal', not {force_loop!r}")
-    plant = _sample(heave_plant(params, friction), ts)
-    imc = modal_designs(params)[0]
-    c_eq = control.feedback(imc.gc_d, imc.gp_d, sign=+1)   # U = Gc/(1 - Gc Gp) e
-    c_eq = control.ss(c_eq)
-    c_eq = control.ss(c_eq.A, c_eq.B, c_eq.C, c_eq.D, ts, inputs="e", outputs="U",
-                      name="imc")
-    sens = params.sensors
-    p_sensor = _sensor(sens.pressure_bandwidth_hz if sens.enabled else math.inf, ts,
-                       "pressure_sensor")
-    p_sensor = control.tf(p_sensor.num, p_sensor.den, ts, inputs="F", outputs="F_m",
-                          name="pressure_sensor")
-    err = control.summing_junction(inputs=["F_ref", "-F_m"], output="e", dt=ts,
-                                   name="error")
-    return control.interconnect([plant, c_eq, p_sensor, err], inplist=["F_ref", "a_l"],
-                                outlist=["F", "z_r", "a_u"], dt=ts, name="inner_loop")
 
 
 def outer_blocks(params: ParameterSet, design: AxisDesign | None = None,
@@ -205,52 +92,6 @@ def outer_blocks(params: ParameterSet, design: AxisDesign | None = None,
             "H": chain_tf(heave_reference_filter(ctl.heave_hp_hz, ctl.heave_lp_hz, ts)),
             "S_pos": _sensor(sens.position_bandwidth_hz if on else math.inf, ts, "pos"),
             "S_acc": _sensor(sens.accel_bandwidth_hz if on else math.inf, ts, "acc")}
-
-
-def upsample(sys: control.TransferFunction, n: int) -> control.TransferFunction:
-    """G(z) at ``dt`` as G(z^n) at ``dt / n``: a block run at the slow rate, seen by the
-    fundamental of a signal at the fast rate.
-
-    Parameters
-    ----------
-    sys : control.TransferFunction
-        Discrete SISO system.
-    n : int
-        Rate ratio.
-    """
-    def spread(p):
-        p = np.atleast_1d(np.asarray(p, float))
-        out = np.zeros((p.size - 1) * n + 1)
-        out[::n] = p
-        return out
-    num = np.asarray(sys.num[0][0], float)
-    den = np.asarray(sys.den[0][0], float)
-    # equal lengths so that the relative degree (delay) is kept
-    k = max(num.size, den.size)
-    num = np.concatenate([np.zeros(k - num.size), num])
-    den = np.concatenate([np.zeros(k - den.size), den])
-    num, den = spread(num), spread(den)
-    while den[0] == 0.0:
-        if num[0] != 0.0:
-            raise ValueError("improper system")
-        num, den = num[1:], den[1:]
-    return control.tf(num, den, sys.dt / n)
-
-
-def phase_average_hold(n: int, dt: float) -> control.TransferFunction:
-    """Sampling every ``n`` samples then holding, averaged over the n phases (dt = fast rate).
-
-    (1 + z^-1 + ... + z^-(n-1)) / n: the fundamental's response of a sampler and
-    zero-order hold at n dt (aliases left out).
-
-    Parameters
-    ----------
-    n : int
-        Rate ratio.
-    dt : float
-        The fast sample time (s).
-    """
-    return control.tf(np.ones(n) / n, np.concatenate([[1.0], np.zeros(n - 1)]), dt)
 
 
 def margins(L: control.LTI, n: int = 20000) -> dict[str, float]:
@@ -368,14 +209,6 @@ class HeaveLoop:
         return margins(self.L_outer)
 
 
-def _lift(inner: control.StateSpace, n: int) -> control.StateSpace:
-    """The inner loop's input 0 held for n samples, outputs read every n: (A^n, sum A^j B)."""
-    A, B, C, D = (np.asarray(m, float) for m in (inner.A, inner.B, inner.C, inner.D))
-    An = np.linalg.matrix_power(A, n)
-    Bn = sum(np.linalg.matrix_power(A, j) for j in range(n)) @ B[:, :1]
-    return control.ss(An, Bn, C, D[:, :1], inner.dt * n)
-
-
 def heave_loop(params: ParameterSet, force_loop: str = "imc", friction: bool = True,
                design: AxisDesign | None = None) -> HeaveLoop:
     """Build the heave loop of the module docstring.
@@ -487,102 +320,3 @@ def simulate_sine(loop: HeaveLoop, params: ParameterSet, f_hz: float,
     return complex(cu[0], cu[1])  # a_l = sin: a_u = Re(h e^{jwt}) -> h = b_s + j b_c
 
 
-def ss_response(sys: control.StateSpace, z) -> np.ndarray:
-    """Frequency response C (z I - A)^-1 B + D of a SISO state-space model at the points z.
-
-    The same values as ``sys(z)``, by one batched solve instead of python-control's
-    point-by-point evaluation (which dominates the cascade design's cost otherwise).
-
-    Parameters
-    ----------
-    sys : control.StateSpace
-        A single-input, single-output model.
-    z : array_like of complex
-        Evaluation points (z = exp(j w T_s) for a discrete model, s = j w for a continuous
-        one).
-    """
-    z = np.atleast_1d(np.asarray(z, complex))
-    A, B, C, D = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C, sys.D))
-    n = A.shape[0]
-    rhs = np.broadcast_to(B.astype(complex), (z.size, n, 1))
-    x = np.linalg.solve(z[:, None, None] * np.eye(n) - A, rhs)
-    return (C @ x)[:, 0, 0] + D[0, 0]
-
-
-def lifted_plant(params: ParameterSet) -> control.StateSpace:
-    """The exact 50 Hz plant of the heave sPID: U_z (N, held) -> z_r (m) at the outer samples.
-
-    The 500 Hz closed force loop of :func:`inner_loop` (IMC, cylinder, valve, friction),
-    its reference U_z / 4 per cylinder held for ``outer_ts``, read every ``outer_ts``.
-
-    Parameters
-    ----------
-    params : ParameterSet
-    """
-    ctl = params.control
-    n = int(round(ctl.outer_ts / ctl.inner_ts))
-    lifted = _lift(inner_loop(params), n)
-    return control.ss(lifted.A, lifted.B / 4.0, lifted.C[1:2], lifted.D[1:2] / 4.0,
-                      lifted.dt)
-
-
-def robust_pole_radius(params: ParameterSet, gains, omega_max: float) -> float:
-    """Largest pole radius w <= ``omega_max`` whose sPID meets the peak-sensitivity bound
-    ``control.heave_sensitivity_max_db`` on the cascade's actual heave loop.
-
-    The loop is the sPID's feedback part C_y (backward Euler) plus the centring feedback
-    K_c on :func:`lifted_plant` with the position sensor: the plant the heave loop really
-    acts on, force loop and 50 Hz hold included, instead of the ideal 1/(m s^2) of eq.
-    4.15. M_s = max |1/(1 + L)| grows with w near the thesis' design (the force loop's phase lag near the
-    crossover): w is stepped down from ``omega_max`` by 15 % until the bound holds and
-    then refined by Brent's method; the closed loop's stability is checked at the result.
-
-    Parameters
-    ----------
-    params : ParameterSet
-        ``control.heave_sensitivity_max_db`` is the bound (dB).
-    gains : callable
-        ``gains(w)`` -> PID coefficient array (:class:`activecab.control.discrete.Pid`)
-        of the pole placement at radius w.
-    omega_max : float
-        Upper limit (rad/s): the thesis' design, which meets the bandwidth requirement.
-    """
-    from activecab.control.discrete import pid_poly
-    from scipy.optimize import brentq
-
-    ctl = params.control
-    ts = ctl.outer_ts
-    bound = 10 ** (ctl.heave_sensitivity_max_db / 20.0)
-    P = lifted_plant(params)
-    sens = params.sensors
-    s_pos = _sensor(sens.position_bandwidth_hz if sens.enabled else math.inf, ts, "pos")
-    w = np.logspace(-2, math.log10(0.999 * math.pi / ts), 3000)
-    zz = np.exp(1j * w * ts)
-    pr = ss_response(P, zz) * np.squeeze(s_pos(zz))
-    K_c = centring_feedback_tf(params, "heave")
-    kc = np.atleast_1d(np.squeeze(K_c(zz)))
-
-    def ms(omega):
-        ny, dc = pid_poly(gains(omega), "feedback")
-        L = pr * (np.polyval(ny, zz) / np.polyval(dc, zz) + kc)
-        return float(np.max(np.abs(1.0 / (1.0 + L))))
-
-    omega = hi = omega_max
-    if ms(hi) > bound:
-        lo = hi
-        while ms(lo) > bound:  # step down to the first radius that meets the bound
-            hi, lo = lo, 0.85 * lo
-            if lo < 0.02 * omega_max:
-                raise InputError("control.heave_sensitivity_max_db",
-                                 ctl.heave_sensitivity_max_db,
-                                 f"a peak-sensitivity bound (dB) some heave pole radius "
-                                 f"above {lo:.3g} rad/s meets on the cascade")
-        omega = float(brentq(lambda x: ms(x) - bound, lo, hi, xtol=1e-6))
-    ny, dc = pid_poly(gains(omega), "feedback")
-    L = control.series(P, control.ss(s_pos),
-                       control.ss(control.parallel(control.tf(ny, dc, ts), K_c)))
-    if not np.all(np.abs(control.feedback(L, 1).poles()) < 1.0):
-        raise InputError("control.heave_sensitivity_max_db", ctl.heave_sensitivity_max_db,
-                         f"a bound whose heave design is stable on the cascade (at "
-                         f"{omega:.3g} rad/s it is not)")
-    return omega

@@ -29,10 +29,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from enum import IntEnum
 
 import numpy as np
 
-from activecab.control.force import ImcDesign, design_imc
+from numba import njit
+
+from activecab.control.force import Imc, ImcDesign, design_imc, imc_step
 from activecab.hydraulics.linear import linearize, operating_point
 from activecab.hydraulics.single import actuator_rhs, static_pressures
 from activecab.mechanics.frame import static_forces
@@ -40,7 +43,7 @@ from activecab.params.flat import cylinder_array, hydraulics_array
 from activecab.params.schema import ParameterSet
 
 __all__ = ["MODES", "MODE_NAMES", "modal_masses", "modal_designs", "force_rate_gain",
-           "warp_gains"]
+           "warp_gains", "Warp", "force_loop_step"]
 
 MODE_NAMES = ("heave", "roll", "pitch", "warp")
 MODES = np.array([[1.0, 1.0, 1.0, 1.0],
@@ -107,3 +110,59 @@ def warp_gains(params: ParameterSet) -> tuple[float, float]:
     """
     kp = 2 * math.pi * params.control.warp_bandwidth_hz / force_rate_gain(params)
     return kp, kp * 2 * math.pi * params.control.warp_integral_hz
+
+
+class Warp(IntEnum):
+    """Entries of the warp loop's array: gains, set by :func:`warp_gains`, and integral."""
+
+    KP = 0      # proportional gain (V/N)
+    KI = 1      # integral gain (V/(N s))
+    I = 2       # integral of the warp force error (N s)
+    SIZE = 3
+
+
+_MODES = MODES  # a module-level array: numba freezes it into the compiled code
+
+
+@njit(cache=True)
+def force_loop_step(imc, imc_s, warp, ts, f_ref, f_meas, cmd):
+    """One force-loop sample of the four cylinders: valve commands from force errors.
+
+    Per mode j (:data:`MODES`) the error and the force along its pattern, each a quarter
+    of the pattern's sum; IMC (:func:`activecab.control.force.imc_step`) for heave, roll
+    and pitch, the PI loop of :func:`warp_gains` for the warp; the commands are the
+    patterns weighted by the modes' outputs, clipped to +/- U_max.
+
+    Parameters
+    ----------
+    imc, imc_s : ndarray, shape (3, L) and (3, n)
+        Packed IMC designs (:func:`modal_designs`) and states.
+    warp : ndarray, shape (3,)
+        The warp loop (:class:`Warp`); its integral is advanced.
+    ts : float
+        Force-loop sample time (s).
+    f_ref, f_meas : ndarray, shape (4,)
+        Force references and measured forces (N).
+    cmd : ndarray, shape (4,)
+        Receives the valve commands (V).
+    """
+    for i in range(4):
+        cmd[i] = 0.0
+    for j in range(4):
+        e_j = 0.0
+        y_j = 0.0
+        for i in range(4):
+            e_j += _MODES[j, i] * (f_ref[i] - f_meas[i])
+            y_j += _MODES[j, i] * f_meas[i]
+        e_j *= 0.25
+        y_j *= 0.25
+        if j < 3:
+            u_j = imc_step(imc[j], imc_s[j], y_j + e_j, y_j)
+        else:
+            warp[Warp.I] += e_j * ts
+            u_j = warp[Warp.KP] * e_j + warp[Warp.KI] * warp[Warp.I]
+        for i in range(4):
+            cmd[i] += _MODES[j, i] * u_j
+    u_max = imc[0, Imc.U_MAX]
+    for i in range(4):
+        cmd[i] = min(max(cmd[i], -u_max), u_max)

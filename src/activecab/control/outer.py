@@ -54,10 +54,10 @@ from activecab.excitation.motion import LowerFrameMotion
 from activecab.mechanics.frame import Dist, State, cylinder_displacements
 from activecab.params.flat import Mech, mechanics_array
 from activecab.params.schema import ParameterSet
-from activecab.simulation.integrators import rk4_frame_step
+from activecab.mechanics.frame import rk4_frame_step
 
 __all__ = ["Ctl", "CState", "controller_array", "controller_state", "controller_reset",
-           "controller_step",
+           "controller_step", "thesis_forces", "thesis_reset",
            "run_closed_loop", "ClosedLoopRun", "simulate"]
 
 
@@ -156,16 +156,35 @@ def controller_reset(ctl, cs, x, w, p, z):
     z : ndarray, shape (4,)
         Cylinder displacements from mid-stroke (m).
     """
-    phi_l = x[State.PHI] - x[State.PHI_D]
-    theta_l = x[State.THETA] - x[State.THETA_D]
+    thesis_reset(ctl, cs, x[State.PHI], x[State.THETA], x[State.Z_E] - w[Dist.Z_L],
+                 x[State.PHI_D], x[State.THETA_D], z)
+
+
+@njit(cache=True)
+def thesis_reset(ctl, cs, phi, theta, z_rel, phi_d, theta_d, z):
+    """:func:`controller_reset` on the measured quantities.
+
+    Parameters
+    ----------
+    ctl, cs : ndarray
+        Coefficients and state, reset in place.
+    phi, theta : float
+        Upper frame's roll and pitch (rad).
+    z_rel : float
+        Heave of the upper over the lower frame (m).
+    phi_d, theta_d : float
+        Roll and pitch of the upper over the lower frame (rad).
+    z : ndarray, shape (4,)
+        Cylinder displacements from mid-stroke (m).
+    """
+    phi_l = phi - phi_d
+    theta_l = theta - theta_d
     pid_reset(ctl[Ctl.PID_HEAVE:Ctl.PID_HEAVE + Pid.SIZE],
-              cs[CState.PID_HEAVE:CState.PID_HEAVE + PidState.SIZE], 0.0,
-              x[State.Z_E] - w[Dist.Z_L])
+              cs[CState.PID_HEAVE:CState.PID_HEAVE + PidState.SIZE], 0.0, z_rel)
     pid_reset(ctl[Ctl.PID_ROLL:Ctl.PID_ROLL + Pid.SIZE],
-              cs[CState.PID_ROLL:CState.PID_ROLL + PidState.SIZE], phi_l, x[State.PHI])
+              cs[CState.PID_ROLL:CState.PID_ROLL + PidState.SIZE], phi_l, phi)
     pid_reset(ctl[Ctl.PID_PITCH:Ctl.PID_PITCH + Pid.SIZE],
-              cs[CState.PID_PITCH:CState.PID_PITCH + PidState.SIZE], theta_l,
-              x[State.THETA])
+              cs[CState.PID_PITCH:CState.PID_PITCH + PidState.SIZE], theta_l, theta)
     lp = ctl[Ctl.REF_LP:Ctl.REF_LP + 4]
     chain_reset(lp, cs[CState.REF_ROLL:CState.REF_ROLL + 2], phi_l)
     chain_reset(lp, cs[CState.REF_PITCH:CState.REF_PITCH + 2], theta_l)
@@ -174,8 +193,8 @@ def controller_reset(ctl, cs, x, w, p, z):
     d = ctl[Ctl.D_FILT:Ctl.D_FILT + 4]
     for i in range(4):
         chain_reset(d, cs[CState.D_STROKE + 2 * i:CState.D_STROKE + 2 * i + 2], z[i])
-    chain_reset(d, cs[CState.D_ROLL:CState.D_ROLL + 2], x[State.PHI_D])
-    chain_reset(d, cs[CState.D_PITCH:CState.D_PITCH + 2], x[State.THETA_D])
+    chain_reset(d, cs[CState.D_ROLL:CState.D_ROLL + 2], phi_d)
+    chain_reset(d, cs[CState.D_PITCH:CState.D_PITCH + 2], theta_d)
 
 
 @njit(cache=True)
@@ -204,14 +223,41 @@ def controller_step(ctl, cs, x, w, a_l, z, p, F):
     F : ndarray, shape (4,)
         Receives the cylinder forces (N).
     """
-    phi, theta = x[State.PHI], x[State.THETA]
-    phi_d, theta_d = x[State.PHI_D], x[State.THETA_D]
+    return thesis_forces(ctl, cs, x[State.PHI], x[State.THETA], x[State.R], x[State.P],
+                         x[State.Z_E] - w[Dist.Z_L], x[State.PHI_D], x[State.THETA_D], a_l,
+                         z, p, F)
+
+
+@njit(cache=True)
+def thesis_forces(ctl, cs, phi, theta, r, q, z_rel, phi_d, theta_d, a_l, z, p, F):
+    """Steps 1-5 on the measured quantities: the four cylinder forces ``F`` (N).
+
+    Parameters
+    ----------
+    ctl, cs : ndarray
+        Coefficients (:func:`controller_array`) and state (:class:`CState`).
+    phi, theta : float
+        Upper frame's roll and pitch (rad).
+    r, q : float
+        Its body roll and pitch rates (rad/s).
+    z_rel : float
+        Heave of the upper over the lower frame (m).
+    phi_d, theta_d : float
+        Roll and pitch of the upper over the lower frame (rad).
+    a_l : float
+        Lower-frame heave acceleration (m/s^2).
+    z : ndarray, shape (4,)
+        Cylinder displacements from mid-stroke (m).
+    p : ndarray
+        Mechanical parameters.
+    F : ndarray, shape (4,)
+        Receives the cylinder forces (N).
+    """
     lp = ctl[Ctl.REF_LP:Ctl.REF_LP + 4]
     r_phi = chain_step(lp, cs[CState.REF_ROLL:CState.REF_ROLL + 2], phi - phi_d)
     r_theta = chain_step(lp, cs[CState.REF_PITCH:CState.REF_PITCH + 2], theta - theta_d)
     z_hat = chain_step(ctl[Ctl.HEAVE_REF:Ctl.HEAVE_REF + 12],
                        cs[CState.HEAVE_REF:CState.HEAVE_REF + 6], a_l)
-    z_rel = x[State.Z_E] - w[Dist.Z_L]
     # reference -z_hat of 4.3, moved onto the measurement (see step 1)
     u_z = pid_step(ctl[Ctl.PID_HEAVE:Ctl.PID_HEAVE + Pid.SIZE],
                    cs[CState.PID_HEAVE:CState.PID_HEAVE + PidState.SIZE], 0.0,
@@ -230,7 +276,6 @@ def controller_step(ctl, cs, x, w, a_l, z, p, F):
     m, g, s = p[Mech.MASS], p[Mech.G], p[Mech.STATIC_MOMENT]
     if ctl[Ctl.FL] > 0.5:
         c = math.cos(phi_d) * math.cos(theta_d)
-        r, q = x[State.R], x[State.P]
         u_z = (u_z + m * g * math.cos(phi) * math.cos(theta) - s * (r * r + q * q)) / c
         t_phi -= (g * s * math.cos(theta) + p[Mech.COEFF_ROD]) * math.sin(phi)
         t_theta -= (g * s + p[Mech.COEFF_ROD]) * math.sin(theta)

@@ -11,10 +11,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from activecab.mechanics.frame import Dist
 
-__all__ = ["LowerFrameMotion", "AXES"]
+__all__ = ["LowerFrameMotion", "AXES", "lower_frame_at"]
 
 AXES = ("heave", "roll", "pitch")
 
@@ -60,3 +61,49 @@ class LowerFrameMotion:
         """The disturbance at time ``t`` (s), linearly interpolated."""
         w = self.disturbance()
         return np.array([np.interp(t, self.t, w[:, j]) for j in range(Dist.SIZE)])
+
+
+@njit(cache=True)
+def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, w):
+    """Lower-frame disturbance at time ``t`` into ``w``; returns its heave acceleration.
+
+    From t = 0 on, the motion's samples, linearly interpolated. While the suspension
+    settles (t < 0) the lower frame rests until -t_settle / 2, then its heave, roll and
+    pitch rates ramp linearly from zero to the motion's first rates, arriving at its first
+    pose at t = 0: a run starts without a velocity step (which would strike the cabin
+    with an impulse no terrain makes).
+
+    Parameters
+    ----------
+    t : float
+        Time (s).
+    t_settle : float
+        Length of the settling phase before t = 0 (s).
+    w_grid : ndarray, shape (M, 6)
+        Disturbance (:class:`~activecab.mechanics.frame.Dist`) every ``dt_w`` from t = 0.
+    a_grid : ndarray, shape (M,)
+        Heave acceleration on the same grid (m/s^2).
+    dt_w : float
+        Sample time of the grid (s).
+    w : ndarray, shape (6,)
+        Receives the disturbance.
+    """
+    n = w_grid.shape[0]
+    if t <= 0.0:
+        ramp = 0.5 * t_settle
+        s = 1.0 if ramp <= 0.0 else max(0.0, 1.0 + t / ramp)  # 0 until -ramp, 1 at t = 0
+        for j in range(0, Dist.SIZE, 2):  # (position, rate) pairs
+            v0 = w_grid[0, j + 1]
+            w[j] = w_grid[0, j] - 0.5 * v0 * ramp * (1.0 - s * s)
+            w[j + 1] = v0 * s
+        return w_grid[0, Dist.Z_L_DOT] / ramp if ramp > 0.0 and s > 0.0 else 0.0
+    s = t / dt_w
+    i = int(s)
+    if i >= n - 1:
+        for j in range(Dist.SIZE):
+            w[j] = w_grid[n - 1, j]
+        return a_grid[n - 1]
+    f = s - i
+    for j in range(Dist.SIZE):
+        w[j] = w_grid[i, j] + f * (w_grid[i + 1, j] - w_grid[i, j])
+    return a_grid[i] + f * (a_grid[i + 1] - a_grid[i])

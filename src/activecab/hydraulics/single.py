@@ -27,7 +27,6 @@ by 4.
 
 from __future__ import annotations
 
-import math
 from enum import IntEnum
 
 import numpy as np
@@ -37,7 +36,7 @@ from activecab.hydraulics.cylinder import (clamp_pressure, clamp_stroke, end_sto
                                            piston_force, pressure_rates)
 from activecab.hydraulics.orifice import leakage
 from activecab.hydraulics.valve import clamp_spool, valve_flows, valve_rhs
-from activecab.linalg import lu_factor, lu_solve
+from activecab.numerics.ros2 import iteration_matrix, ros2_first, ros2_second
 from activecab.params.flat import Cyl, Hyd
 from activecab.params.schema import ParameterSet
 
@@ -218,10 +217,7 @@ def single_rhs(y, u, c, h, load, out):
 
 def new_work() -> np.ndarray:
     """Scratch array for :func:`ros2_step` (allocate once per cylinder, reuse)."""
-    return np.zeros((18, One.SIZE))
-
-
-_GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
+    return np.zeros((19, One.SIZE))  # row 18: ROS2's time-derivative term, zero here
 
 
 @njit(cache=True)
@@ -290,30 +286,18 @@ def _factor(y, u, dt, c, h, load, work):
         single_rhs(yt, u, c, h, load, ft)
         for i in range(n):
             jac[i, j] = (ft[i] - f0[i]) / eps
-    gdt = _GAMMA * dt
-    for i in range(n):
-        for j in range(n):
-            w[i, j] = -gdt * jac[i, j]
-        w[i, i] += 1.0
-    lu_factor(w, piv, n)
+    iteration_matrix(jac, dt, w, piv, n)
 
 
 @njit(cache=True)
 def _ros2_stages(y, u, dt, c, h, load, work):
     n = One.SIZE
-    f0, k1, k2, yt, ft, piv = work[0], work[1], work[2], work[3], work[4], work[17]
+    f0, k1, k2, yt, ft, piv, d = (work[0], work[1], work[2], work[3], work[4], work[17],
+                                  work[18])
     w = work[11:17]
-    for i in range(n):
-        k1[i] = f0[i]
-    lu_solve(w, piv, k1, n)
-    for i in range(n):
-        yt[i] = y[i] + dt * k1[i]
+    ros2_first(w, piv, f0, d, dt, y, k1, yt, n)
     single_rhs(yt, u, c, h, load, ft)
-    for i in range(n):
-        k2[i] = ft[i] - 2.0 * k1[i]
-    lu_solve(w, piv, k2, n)
-    for i in range(n):
-        y[i] += dt * (1.5 * k1[i] + 0.5 * k2[i])
+    ros2_second(w, piv, ft, k1, d, dt, y, k2, n)
     y[One.X], y[One.V] = clamp_stroke(y[One.X], y[One.V], c)
     y[One.PA] = clamp_pressure(y[One.PA], c)
     y[One.PB] = clamp_pressure(y[One.PB], c)

@@ -46,12 +46,14 @@ from enum import IntEnum
 import numpy as np
 from numba import njit
 
+from activecab.numerics.rk4 import rk4_combine, rk4_point
 from activecab.mechanics.kinematics import body_rates, euler_rates, pose_to_strokes, stroke_rates
 from activecab.params.flat import Mech
 from activecab.params.schema import ParameterSet
 
 __all__ = [
     "State",
+    "rk4_frame_step",
     "Dist",
     "frame_derivatives",
     "frame_rhs",
@@ -281,3 +283,40 @@ def mechanical_energy(x, params: ParameterSet) -> np.ndarray:
     elastic = 0.5 * (b.k_roll * x[..., State.PHI_D] ** 2 + b.k_pitch * x[..., State.THETA_D] ** 2)
     return kinetic + elastic
 
+
+
+@njit(cache=True)
+def rk4_frame_step(x, F, w0, wm, w1, p, h, work, out):
+    """One RK4 step (:mod:`activecab.numerics.rk4`) of :func:`frame_derivatives`.
+
+    The cylinder forces are held over the step (zero-order hold of a controller) and the
+    lower-frame disturbance is given at the start, middle and end of the step. Nothing is
+    allocated: the caller passes a (5, 8) scratch array.
+
+    Parameters
+    ----------
+    x : ndarray, shape (8,)
+        State at t (:class:`State`).
+    F : ndarray, shape (4,)
+        Cylinder forces (N), held over the step.
+    w0, wm, w1 : ndarray, shape (6,)
+        Lower-frame disturbance at t, t + h/2 and t + h.
+    p : ndarray
+        Mechanical parameters (:func:`activecab.params.flat.mechanics_array`).
+    h : float
+        Step (s).
+    work : ndarray, shape (5, 8)
+        Scratch space.
+    out : ndarray, shape (8,)
+        Receives the state at t + h (may be ``x`` itself).
+    """
+    k1, k2, k3, k4, tmp = work[0], work[1], work[2], work[3], work[4]
+    frame_derivatives(x, F, w0, p, k1)
+    rk4_point(x, k1, 0.5, h, tmp)
+    frame_derivatives(tmp, F, wm, p, k2)
+    rk4_point(x, k2, 0.5, h, tmp)
+    frame_derivatives(tmp, F, wm, p, k3)
+    rk4_point(x, k3, 1.0, h, tmp)
+    frame_derivatives(tmp, F, w1, p, k4)
+    rk4_combine(x, k1, k2, k3, k4, h, out)
+    return out

@@ -12,6 +12,7 @@ from enum import IntEnum
 
 import numpy as np
 
+from activecab.params.derived import real_valve_cd
 from activecab.params.schema import ParameterSet
 
 __all__ = ["Mech", "mechanics_array", "Cyl", "cylinder_array", "Fwd", "forwarder_array",
@@ -122,8 +123,6 @@ def hydraulics_array(params: ParameterSet, law: int = 0) -> np.ndarray:
         its discharge coefficient calibrated by
         :func:`activecab.hydraulics.orifice.real_valve_cd`.
     """
-    from activecab.hydraulics.real_valve import real_valve_cd
-
     h = params.hydraulics
     p = np.zeros(Hyd.SIZE)
     p[Hyd.K_V], p[Hyd.U_MAX], p[Hyd.X_VMAX] = h.K_v, h.U_max, h.x_v_max

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from activecab import __version__  # noqa: E402
-from activecab.report.files import atomic_path  # noqa: E402
+from activecab.files import atomic_path  # noqa: E402
 
 __all__ = ["stamp", "save", "valve_closed_figure"]
 

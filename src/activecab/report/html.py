@@ -9,7 +9,7 @@ from pathlib import Path
 
 from activecab import __version__
 from activecab.report.figures import plt
-from activecab.report.files import write_text
+from activecab.files import write_text
 
 __all__ = ["figure_html", "table_html", "write_report"]
 

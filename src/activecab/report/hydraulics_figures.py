@@ -1,7 +1,7 @@
 """Figures of the chapter-5 hydraulic studies, each stamped with its provenance.
 
 Made from a :class:`~activecab.studies.hydraulics.HydraulicsReport`; every figure file goes
-through :func:`activecab.report.files.atomic_path`.
+through :func:`activecab.files.atomic_path`.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from activecab import __version__  # noqa: E402
-from activecab.report.files import atomic_path  # noqa: E402
+from activecab.files import atomic_path  # noqa: E402
 from activecab.studies.hydraulics import HydraulicsReport  # noqa: E402
 
 __all__ = ["hydraulics_figures"]

@@ -10,7 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from activecab.report.files import atomic_path  # noqa: E402
+from activecab.files import atomic_path  # noqa: E402
 
 __all__ = ["comparison_figures"]
 

@@ -1,19 +1,21 @@
-"""Wiring the cascade: plant, sensors and controllers around the compiled loop.
+"""The driver of a run: plant, sensors, estimator and law around the compiled loop.
 
-:class:`Cascade` builds every flat array once from a parameter set and a lower-frame motion
-(:mod:`activecab.excitation`), then advances the compiled loop
-(:func:`activecab.simulation.kernel.run_segment`) batch-wise (:meth:`Cascade.run`, with
-progress) or one outer sample at a time with a controller of the caller's
-(:meth:`Cascade.step`, :func:`run_with_controller`). :func:`simulate` is the one-call
-form. The result is a :class:`~activecab.simulation.results.TimeSeries` with units and
-provenance.
+:class:`Cascade` builds every array of a run once from a parameter set and a lower-frame
+motion (:mod:`activecab.excitation`): the plant's parameters and initial state, the
+sensor banks and their noise, the estimator (:mod:`activecab.control.estimators`), the
+law (:mod:`activecab.control.laws`), the modal force loops and the log. A plant of the
+registry (:mod:`activecab.simulation.plants`: the 3-DOF model or the MuJoCo linkage)
+advances it; the driver runs batch-wise (:meth:`Cascade.run`, with progress) or one outer
+sample at a time with a Python controller (:meth:`Cascade.step`,
+:func:`run_with_controller`). :func:`simulate` is the one-call form. The result is a
+:class:`~activecab.simulation.results.TimeSeries` with units and provenance.
 
-Controllers (``controller``):
+A run is a **hardware** mode and, for ``active``, a **law**:
 
 ``active``
-    The thesis' cascade: outer loops and allocation at 50 Hz (chapter 4), IMC force loops
-    at 500 Hz (5.6), second-order valves, nonlinear cylinders with variable volumes and
-    end stops (chapter 5).
+    Valves driven by the cascade: the law at 50 Hz (default ``thesis``: the outer loops
+    and allocation of chapter 4), IMC force loops at 500 Hz (5.6), second-order valves,
+    nonlinear cylinders with variable volumes and end stops (chapter 5).
 ``locked``
     Every valve closed: sealed chambers (3.10.1); the cabin follows the lower frame.
 ``passive``
@@ -24,17 +26,20 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Protocol
 
 import numpy as np
 
 from activecab import __version__
+from activecab.control.estimate import ESTIMATE_UNITS, Est
+from activecab.control.estimators import get_estimator
 from activecab.control.force import new_controller_state
-from activecab.control.outer import controller_array, controller_reset, controller_state
-from activecab.control.modal import modal_designs, warp_gains
+from activecab.control.interface import Law
+from activecab.control.laws import DEFAULT_LAW, get_law
+from activecab.control.modal import Warp, modal_designs, warp_gains
 from activecab.errors import InputError
-from activecab.excitation.motion import LowerFrameMotion
+from activecab.excitation.motion import LowerFrameMotion, lower_frame_at
 from activecab.hydraulics.linear import operating_point
 from activecab.hydraulics.locked import holding_pressures
 from activecab.hydraulics.single import static_pressures
@@ -43,20 +48,22 @@ from activecab.mechanics.frame import Dist, State, cylinder_displacements, stati
 from activecab.mechanics.passive import passive_elements
 from activecab.params.flat import cylinder_array, hydraulics_array, mechanics_array
 from activecab.params.schema import ParameterSet
-from activecab.simulation.kernel import (INNER_CHANNELS, OUTER_CHANNELS, STOP_REFINE, Log, Opt,
-                                         Work, lower_frame_at, run_segment)
+from activecab.sensors.channels import CHANNELS, Meas, bank_channels
+from activecab.sensors.models import SensorNoise, channel_bank
+from activecab.simulation.kernel import (STOP_REFINE, ControlArrays, Drive, Log, Opt,
+                                         PlantArrays, Sensing, truth_3dof)
 from activecab.simulation.plant import Mode, Plant, cylinder_index
+from activecab.simulation.plants import plant_class
+from activecab.simulation.plants.simplified import MODEL
 from activecab.simulation.results import TimeSeries
-from activecab.simulation.sensors import (SensorKind, SensorNoise, channel_bank,
-                                          sensors_init)
 
-__all__ = ["CONTROLLERS", "Settings", "Cascade", "OuterController", "simulate",
+__all__ = ["HARDWARE", "CONTROLLERS", "Settings", "Cascade", "OuterController", "simulate",
            "run_with_controller", "MODEL"]
 
-CONTROLLERS = ("active", "passive", "locked")
+HARDWARE = ("active", "passive", "locked")
+CONTROLLERS = HARDWARE  # the name of the hardware modes before laws had a registry
 
-MODEL = ("3-DOF nonlinear frame (3.15-3.36) on four nonlinear cylinders (variable volumes, "
-         "end stops, 5.5-5.7) with second-order valves (5.6); ROS2 integration")
+_BANKS = {b: bank_channels(b) for b in ("outer", "pressure", "upper")}
 
 
 @dataclass(frozen=True)
@@ -93,6 +100,17 @@ class Settings:
         the inclinometer dominates, above it the integrated gyro.
     feedback_linearisation : bool
         Outer-loop feedback linearisation (3.6, 3.9).
+    heave_drift_hz : float
+        Drift-removal corner of the absolute heave estimate (Hz): the upper frame's
+        accelerometer is integrated twice through leaky integrators of this corner
+        (:mod:`activecab.control.estimators.complementary`).
+    stroke_rate_hz : float
+        Corner of the estimator's filtered differentiation of the cylinder positions
+        (Hz): the stroke velocities of the estimate.
+    estimator : str
+        The state estimator (:mod:`activecab.control.estimators`).
+    log_estimate : bool
+        Log the state estimate beside the true states (series ``est_*``).
     """
 
     n_sub: int = 1
@@ -102,10 +120,18 @@ class Settings:
     settle_s: float = 2.0
     estimator_tau_s: float = 1.0
     feedback_linearisation: bool = True
+    heave_drift_hz: float = 0.1
+    stroke_rate_hz: float = 20.0
+    estimator: str = "complementary"
+    log_estimate: bool = False
 
 
 class OuterController(Protocol):
-    """A caller's outer-loop controller for :func:`run_with_controller`."""
+    """A Python outer-loop law for :func:`run_with_controller` (do-mpc's ``make_step``).
+
+    Called at every outer sample (50 Hz) from t = 0 on; the settling before is run by the
+    compiled default law. Its forces act from the next force-loop sample on.
+    """
 
     def update(self, t: float, measurements: dict) -> np.ndarray:
         """Return the four cylinder force references (N) for the next outer sample.
@@ -115,61 +141,50 @@ class OuterController(Protocol):
         t : float
             Time of the outer sample (s).
         measurements : dict
-            ``gyro`` (r, p in rad/s), ``inclinometer`` (phi, theta in rad), ``positions``
-            (four cylinder positions in m from fully retracted), ``accelerometer`` (the
-            lower frame's vertical specific force, m/s^2), and ``estimate`` (the state
-            estimate of :class:`~activecab.mechanics.frame.State` the built-in loops use).
+            The measurement vector by channel name (lower case, e.g. ``gyro_r``,
+            ``pos_1``, ``acc_upper``, ``p_a1``; :data:`activecab.sensors.channels.CHANNELS`
+            gives units and sensors), grouped too: ``gyro`` (r, p in rad/s),
+            ``inclinometer`` (phi, theta in rad), ``positions`` (four, m from fully
+            retracted), ``accelerometer`` (the lower frame's vertical specific force,
+            m/s^2), ``accelerometer_upper`` (the upper frame's, along its body z),
+            ``pressures`` (P_A, P_B of each cylinder, Pa), and ``estimate``: the state
+            estimate by name (:mod:`activecab.control.estimate`, lower case: ``z_abs``,
+            ``v_abs`` (the upper frame's absolute heave velocity, m/s), ``phi``, ``theta``,
+            ``r``, ``p``, ``z_rel``, ``phi_d``, ``theta_d``, ``a_lower``, and the four
+            ``strokes``, ``stroke_rates`` and ``forces``).
         """
         ...
 
 
-@dataclass
-class _Arrays:
-    y: np.ndarray
-    opt: np.ndarray
-    pm: np.ndarray
-    pc: np.ndarray
-    ph: np.ndarray
-    pb: np.ndarray
-    w: np.ndarray
-    a: np.ndarray
-    ctl: np.ndarray
-    cs: np.ndarray
-    imc: np.ndarray
-    imc_s: np.ndarray
-    bank_o: np.ndarray
-    st_o: np.ndarray
-    bank_i: np.ndarray
-    st_i: np.ndarray
-    work: np.ndarray
-    mat: np.ndarray
-    piv: np.ndarray
-    jw: np.ndarray
-    f_ref_in: np.ndarray = field(default_factory=lambda: np.zeros(4))
-
-
 class Cascade:
-    """The integrated simulation, ready to run.
+    """A run, ready to go: hardware, law, estimator and plant on one motion.
 
     Parameters
     ----------
     params : ParameterSet
     motion : LowerFrameMotion
         The lower frame's motion from t = 0.
-    controller : {"active", "passive", "locked"}
+    hardware : {"active", "passive", "locked"}
     seed : int
         Seed of the sensor noise.
     settings : Settings, optional
+    law : str or Law
+        The outer-loop law of an ``active`` run (:mod:`activecab.control.laws`).
+    plant : {"simplified", "detailed"}
+        The plant (:mod:`activecab.simulation.plants`).
     """
 
     def __init__(self, params: ParameterSet, motion: LowerFrameMotion,
-                 controller: str = "active", seed: int = 0,
-                 settings: Settings | None = None):
-        if controller not in CONTROLLERS:
-            raise InputError("--controller", controller, f"one of {', '.join(CONTROLLERS)}")
-        self.params, self.motion, self.controller = params, motion, controller
+                 hardware: str = "active", seed: int = 0,
+                 settings: Settings | None = None, law: str | Law = DEFAULT_LAW,
+                 plant: str = "simplified"):
+        if hardware not in HARDWARE:
+            raise InputError("--hardware", hardware, f"one of {', '.join(HARDWARE)}")
+        self.params, self.motion, self.hardware = params, motion, hardware
+        self.law = law if isinstance(law, Law) else get_law(law)
         self.seed = int(seed)
         self.settings = s = settings or Settings()
+        self.estimator = get_estimator(s.estimator, "Settings.estimator")
         ctl = params.control
         self.ts = ctl.inner_ts
         ratio = ctl.outer_ts / ctl.inner_ts
@@ -181,16 +196,22 @@ class Cascade:
         self.n_total = int(math.floor(motion.t[-1] / self.ts + 1e-9)) + 1
         self.k = 0  # next force-loop sample, counted from the start of settling
         self._build()
+        self.plant = plant_class(plant)(self)
         n_rows = (self.n_total + s.log_every - 1) // s.log_every
-        self.log = np.zeros((n_rows, Log.SIZE))
+        self.log = np.zeros((n_rows, Log.SIZE + (Est.SIZE if s.log_estimate else 0)))
         self.n_log = 0
         self.wall_time_s = 0.0
+
+    @property
+    def controller(self) -> str:
+        """The hardware mode (the name before laws had a registry)."""
+        return self.hardware
 
     # ---- construction ---------------------------------------------------------------
     def _build(self) -> None:
         p, s = self.params, self.settings
         mode = {"active": Mode.ACTIVE, "locked": Mode.LOCKED, "passive": Mode.PASSIVE}[
-            self.controller]
+            self.hardware]
         pm, pc, ph = mechanics_array(p), cylinder_array(p), hydraulics_array(p)
         f0 = static_forces(p)
         pb = np.zeros(16)
@@ -203,6 +224,7 @@ class Cascade:
         w = np.ascontiguousarray(self.motion.disturbance())
         a = np.ascontiguousarray(self.motion.acceleration[:, 0])
         t_settle = self.n_settle * self.ts
+        self.drive = Drive(w=w, a=a, dt=float(self.motion.dt), t_settle=float(t_settle))
         w_start = np.empty(Dist.SIZE)  # where the lower frame rests at the start of settling
         lower_frame_at(-t_settle, t_settle, w, a, self.motion.dt, w_start)
         y = np.zeros(Plant.SIZE)
@@ -215,6 +237,9 @@ class Cascade:
                     static_pressures(p, f0[i] / p.hydraulics.A_A)
             else:
                 y[cylinder_index(i, Plant.PA)], y[cylinder_index(i, Plant.PB)] = pa0[i], pb0[i]
+        self.y0 = y
+        self.spool0 = np.zeros(8)
+        self.spool0[0::2] = p.hydraulics.K_v * op.u
 
         opt = np.zeros(Opt.SIZE, dtype=np.int64)
         opt[Opt.MODE] = int(mode)
@@ -224,46 +249,58 @@ class Cascade:
         opt[Opt.JAC_EVERY] = s.jac_every
         opt[Opt.DELAY] = p.sensors.compute_delay_steps
         opt[Opt.LOG_EVERY] = s.log_every
-        opt[Opt.BUILTIN_OUTER] = 1
-        opt[Opt.SENSORS] = 1 if p.sensors.enabled else 0
+        self.opt = opt
+        self.plant_arrays = PlantArrays(
+            pm=pm, pc=pc, ph=ph, pb=pb, vstep=valve_step_matrices(ph, self.ts / n_sub),
+            vstep_fine=valve_step_matrices(ph, self.ts / (n_sub * STOP_REFINE)))
 
-        ctl_arr = controller_array(p, s.feedback_linearisation)
-        cs = controller_state()
+        # sensors: the true values at rest, the banks settled on them
         z = np.empty(4)
         cylinder_displacements(y[:State.SIZE], w_start, pm, z)
-        controller_reset(ctl_arr, cs, y[:State.SIZE], w_start, pm, z)
+        truth = np.zeros(Meas.SIZE)
+        truth_3dof(y, z, 0.0, 0.0, pc, pm, truth)
+        ts_o = p.control.outer_ts
+        banks, states = {}, {}
+        for name, rate in (("outer", ts_o), ("pressure", self.ts), ("upper", ts_o)):
+            i0, n = _BANKS[name]
+            banks[name] = channel_bank(p, [c.kind for c in CHANNELS[i0:i0 + n]], rate)
+            states[name] = truth[i0:i0 + n].copy()
+        empty = np.zeros((0, 1))
+        self.sensing = Sensing(bank_o=banks["outer"], st_o=states["outer"],
+                               bank_i=banks["pressure"], st_i=states["pressure"],
+                               bank_u=banks["upper"], st_u=states["upper"],
+                               noise_o=empty, noise_i=empty, noise_u=empty)
+        self._noise = SensorNoise(self.seed, _BANKS["outer"][1], _BANKS["pressure"][1],
+                                  self.inner_per_outer, _BANKS["upper"][1])
+
+        # estimator and law, at rest on the first measurement
+        est_coef, est_state = self.estimator.build(p, s)
+        meas = truth.copy()
+        est = np.zeros(Est.SIZE)
+        self.estimator.reset(est_coef, est_state, meas, pm, est)
+        law = self.law if mode == Mode.ACTIVE else get_law(DEFAULT_LAW)
+        if mode == Mode.ACTIVE:
+            built = law.build(p, s)
+            law_coef, law_state = np.ascontiguousarray(built.coef), built.state.copy()
+            law.reset(law_coef, law_state, meas, est, pm)
+            self.law_info = built.info
+        else:  # the law is never called: the kernel needs a function of its type
+            law_coef, law_state, self.law_info = np.zeros(1), np.zeros(1), {}
+        self.law_step = law.step
+
         designs = modal_designs(p)  # the IMC filter of control.imc_lambda_default
         self.imc_design = designs[0]
-        imc = np.vstack([d.packed for d in designs])
-        imc_s = np.vstack([new_controller_state(d, 1) for d in designs])
-
-        ts_o = p.control.outer_ts
-        bank_o = channel_bank(p, [SensorKind.GYRO] * 2 + [SensorKind.INCLINATION] * 2
-                              + [SensorKind.POSITION] * 4 + [SensorKind.ACCEL], ts_o)
-        bank_i = channel_bank(p, [SensorKind.PRESSURE] * INNER_CHANNELS, self.ts)
-        truth_o = np.array([0.0, 0.0, y[State.PHI], y[State.THETA], *(0.5 * p.geometry.stroke
-                            + z), p.environment.g])
-        st_o, st_i = np.empty(OUTER_CHANNELS), np.empty(INNER_CHANNELS)
-        sensors_init(bank_o, truth_o, st_o)
-        sensors_init(bank_i, y[Plant.CYL:].copy(), st_i)
-        work = np.zeros(Work.SIZE)
-        work[Work.U:Work.U + 4] = op.u
-        work[Work.UBUF:Work.UBUF + 44] = op.u
-        work[Work.F_REF:Work.F_REF + 4] = f0
-        work[Work.PHI_HAT], work[Work.THETA_HAT] = y[State.PHI], y[State.THETA]
-        work[Work.KP_W], work[Work.KI_W] = warp_gains(p)
-        work[Work.SPOOL:Work.SPOOL + 8:2] = p.hydraulics.K_v * op.u
-        self._vstep = valve_step_matrices(ph, self.ts / n_sub)
-        self._vstep_fine = valve_step_matrices(ph, self.ts / (n_sub * STOP_REFINE))
-        self.arrays = _Arrays(y=y, opt=opt, pm=pm, pc=pc, ph=ph, pb=pb, w=w, a=a,
-                              ctl=ctl_arr, cs=cs, imc=imc, imc_s=imc_s,
-                              bank_o=bank_o, st_o=st_o, bank_i=bank_i, st_i=st_i, work=work,
-                              mat=np.zeros((Plant.SIZE, Plant.SIZE)),
-                              piv=np.zeros(Plant.SIZE),
-                              jw=np.zeros((Plant.SIZE, Dist.SIZE)))
-        self._alpha = s.estimator_tau_s / (s.estimator_tau_s + ts_o)
-        self._noise = SensorNoise(self.seed, OUTER_CHANNELS, INNER_CHANNELS,
-                                  self.inner_per_outer)
+        warp = np.zeros(Warp.SIZE)
+        warp[Warp.KP], warp[Warp.KI] = warp_gains(p)
+        delay = int(opt[Opt.DELAY])
+        self.ctl = ControlArrays(
+            truth=truth, meas=meas, est=est, est_coef=est_coef, est_state=est_state,
+            law_coef=law_coef, law_state=law_state,
+            imc=np.ascontiguousarray(np.vstack([d.packed for d in designs])),
+            imc_s=np.ascontiguousarray(np.vstack([new_controller_state(d, 1)
+                                                  for d in designs])),
+            warp=warp, f_ref=f0.copy(), f_override=np.zeros(4), u=np.full(4, op.u),
+            ubuf=np.full((delay + 1, 4), op.u), f_meas=np.zeros(4), cmd=np.zeros(4))
 
     # ---- running --------------------------------------------------------------------
     @property
@@ -277,19 +314,12 @@ class Cascade:
         return (self.k - self.n_settle) * self.ts
 
     def _advance(self, k_end: int) -> None:
-        noise_o, noise_i = self._noise.block(self.k, k_end)
-        a = self.arrays
+        noise = self._noise.block(self.k, k_end)
         t0 = time.perf_counter()
-        self.n_log = run_segment(self.k, k_end, -self.n_settle * self.ts, a.y, a.opt, a.pm,
-                                 a.pc, a.ph, a.pb, self._vstep, self._vstep_fine, a.w, a.a,
-                                 self.motion.dt,
-                                 self.ts, a.ctl, a.cs, a.imc, a.imc_s, a.bank_o, a.st_o,
-                                 a.bank_i, a.st_i, noise_o, noise_i, self._alpha,
-                                 a.f_ref_in, a.work, a.mat, a.piv, a.jw, self.log,
-                                 self.n_log)
+        self.n_log = self.plant.advance(self, k_end, noise)
         self.wall_time_s += time.perf_counter() - t0
         self.k = k_end
-        if not np.all(np.isfinite(a.y)):
+        if not self.plant.finite():
             raise FloatingPointError(f"the simulation diverged before t = {self.time:.3f} s")
 
     def run(self, until: float | None = None,
@@ -316,29 +346,37 @@ class Cascade:
         return self
 
     def measurements(self) -> dict:
-        """The outer-loop measurements of the last outer sample (see :class:`OuterController`)."""
-        m = self.arrays.work[Work.MEAS:Work.MEAS + OUTER_CHANNELS]
-        return {"gyro": m[0:2].copy(), "inclinometer": m[2:4].copy(),
-                "positions": m[4:8].copy(), "accelerometer": float(m[8]),
-                "estimate": self.arrays.work[Work.XMEAS:Work.XMEAS + State.SIZE].copy()}
+        """The measurements and the estimate of the last outer sample (see :class:`OuterController`)."""
+        m, e = self.ctl.meas.copy(), self.ctl.est.copy()
+        out = {c.name.lower(): float(m[i]) for i, c in enumerate(CHANNELS)}
+        out.update(gyro=m[Meas.GYRO_R:Meas.GYRO_P + 1], inclinometer=m[Meas.INCL_PHI:
+                   Meas.INCL_THETA + 1], positions=m[Meas.POS_1:Meas.POS_1 + 4],
+                   accelerometer=float(m[Meas.ACC_LOWER]),
+                   accelerometer_upper=float(m[Meas.ACC_UPPER]),
+                   pressures=m[Meas.P_A1:Meas.P_A1 + 8])
+        est = {name.lower(): float(e[int(Est[name])]) for name in ESTIMATE_UNITS
+               if name not in ("S1", "SD1", "F1")}
+        est.update(strokes=e[Est.S1:Est.S1 + 4], stroke_rates=e[Est.SD1:Est.SD1 + 4],
+                   forces=e[Est.F1:Est.F1 + 4])
+        out["estimate"] = est
+        return out
 
     def step(self, forces=None) -> Cascade:
-        """Advance one outer sample; ``forces`` (N, four) replace the built-in outer loops.
+        """Advance one outer sample; ``forces`` (N, four) replace the law's.
 
         Parameters
         ----------
         forces : array_like, shape (4,), optional
-            Force references for this outer sample; ``None`` keeps the built-in loops.
+            Force references for this outer sample; ``None`` keeps the law.
         """
-        a = self.arrays
         if forces is not None:
             f = np.asarray(forces, float)
             if f.shape != (4,) or not np.all(np.isfinite(f)):
                 raise InputError("forces", forces, "four finite cylinder forces (N)")
-            a.f_ref_in[:] = f
-            a.opt[Opt.BUILTIN_OUTER] = 0
+            self.ctl.f_override[:] = f
+            self.opt[Opt.OVERRIDE] = 1
         else:
-            a.opt[Opt.BUILTIN_OUTER] = 1
+            self.opt[Opt.OVERRIDE] = 0
         self._advance(min(self.k + self.inner_per_outer, self.samples))
         return self
 
@@ -350,7 +388,7 @@ class Cascade:
     # ---- results --------------------------------------------------------------------
     def result(self) -> TimeSeries:
         """The logged time series with units and provenance."""
-        L = self.log[:self.n_log]
+        L = self.plant.finish(self.log[:self.n_log])
         ts = TimeSeries(L[:, Log.T].copy(), attrs=self.provenance())
         f = lambda i: L[:, Log.FRAME + i]  # noqa: E731
         d = lambda i: L[:, Log.DFRAME + i]  # noqa: E731
@@ -383,40 +421,60 @@ class Cascade:
         ts.add("q_a", L[:, Log.Q_A:Log.Q_A + 4], "m^3/s", f"flows into A; {four}")
         ts.add("q_supply", L[:, Log.Q_SUP:Log.Q_SUP + 4], "m^3/s",
                f"flows drawn from the supply; {four}")
+        if L.shape[1] >= Log.SIZE + Est.SIZE:
+            e = L[:, Log.SIZE:]
+            for name, unit in ESTIMATE_UNITS.items():
+                i = int(Est[name])
+                wide = name in ("S1", "SD1", "F1")
+                ts.add(f"est_{name.lower().rstrip('1')}", e[:, i:i + 4] if wide else e[:, i],
+                       unit, f"state estimate {name} (control.estimate)"
+                       + (f"; {four}" if wide else ""))
         return ts
 
     def provenance(self) -> dict:
-        """Parameter set, excitation, model, controller and settings of this run."""
+        """Parameter set, excitation, model, hardware, law, estimator and settings of this run."""
         s = self.settings
         return {"params": self.params.name, "params_base": self.params.base,
                 "excitation": self.motion.label, "excitation_meta": self.motion.meta,
-                "model": MODEL, "controller": self.controller, "sensor_seed": self.seed,
+                "model": self.plant.model, "plant": self.plant.name,
+                "controller": self.hardware, "hardware": self.hardware,
+                "law": self.law.name if self.hardware == "active" else None,
+                "estimator": self.estimator.name,
+                "sensor_seed": self.seed,
                 "sensors": "on" if self.params.sensors.enabled else "off",
                 "imc_lambda_s": self.imc_design.lam,
                 "settings": {"n_sub": s.n_sub, "locked_n_sub": s.locked_n_sub,
                              "jac_every": s.jac_every,
                              "log_every": s.log_every, "settle_s": s.settle_s,
-                             "feedback_linearisation": s.feedback_linearisation},
+                             "feedback_linearisation": s.feedback_linearisation,
+                             "heave_drift_hz": s.heave_drift_hz},
                 "package": f"activecab {__version__}"}
 
 
 def simulate(params: ParameterSet, motion: LowerFrameMotion, controller: str = "active",
              seed: int = 0, settings: Settings | None = None,
-             progress: Callable[[float, float], None] | None = None) -> tuple[TimeSeries, float]:
-    """Run one controller on a motion; returns the time series and the wall time (s).
+             progress: Callable[[float, float], None] | None = None,
+             law: str | Law = DEFAULT_LAW, plant: str = "simplified"
+             ) -> tuple[TimeSeries, float]:
+    """Run one variant on a motion; returns the time series and the wall time (s).
 
     Parameters
     ----------
     params : ParameterSet
     motion : LowerFrameMotion
     controller : {"active", "passive", "locked"}
+        The hardware mode.
     seed : int
         Sensor-noise seed.
     settings : Settings, optional
     progress : callable, optional
         ``progress(t, t_end)``.
+    law : str or Law
+        The law of an active run.
+    plant : {"simplified", "detailed"}
     """
-    cascade = Cascade(params, motion, controller, seed, settings).run(progress=progress)
+    cascade = Cascade(params, motion, controller, seed, settings, law=law,
+                      plant=plant).run(progress=progress)
     return cascade.result(), cascade.wall_time_s
 
 
@@ -425,7 +483,7 @@ def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSe
 
     The controller sees the measurements of outer sample k and its forces act from sample
     k + 1 (one sample of computation delay, as on a real controller); the settling phase
-    uses the built-in loops.
+    uses the run's compiled law.
 
     Parameters
     ----------
@@ -433,7 +491,7 @@ def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSe
         Freshly built, not yet run.
     controller : OuterController
     """
-    cascade.run(until=-cascade.ts)  # settle with the built-in loops
+    cascade.run(until=-cascade.ts)  # settle with the compiled law
     while not cascade.done:
         forces = controller.update(cascade.time, cascade.measurements())
         cascade.step(forces)

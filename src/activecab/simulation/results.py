@@ -15,7 +15,7 @@ import numpy as np
 from scipy.io import netcdf_file
 
 from activecab.errors import InputError
-from activecab.report.files import atomic_path
+from activecab.files import atomic_path
 
 __all__ = ["Series", "TimeSeries", "read_netcdf"]
 

@@ -514,7 +514,7 @@ def write_flow_dir(directory: str | Path, series: FlowSeries,
     summary : dict, optional
         Provenance to write beside the flows.
     """
-    from activecab.report.files import write_text
+    from activecab.files import write_text
 
     directory = Path(directory)
     cols = ["time_s", *FLOW_COLUMNS]

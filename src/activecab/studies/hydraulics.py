@@ -421,7 +421,7 @@ def run_closed_loop(params: ParameterSet, design: ImcDesign, f0: float, freq_hz:
     n_sub = max(1, round(ts / dt))
     log = np.zeros((n, 1, Log.SIZE))
     run_force_loops(y, design.packed, cs, ref, n_sub, ts / n_sub, c, h,
-                    load_array(m, f_e).reshape(1, Load.SIZE), np.zeros((1, 18, One.SIZE)),
+                    load_array(m, f_e).reshape(1, Load.SIZE), new_work()[None],
                     log, n_sub)
     data = {k.name.lower(): log[:, 0, k].copy() for k in Log if k is not Log.SIZE}
     data["ref"] = ref[:, 0]

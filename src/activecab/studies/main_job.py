@@ -16,7 +16,9 @@ from activecab import excitation
 from activecab.errors import InputError
 from activecab.excitation.motion import LowerFrameMotion
 from activecab.params.schema import ParameterSet
-from activecab.simulation.cascade import CONTROLLERS, MODEL, Cascade, Settings
+from activecab.control.laws import DEFAULT_LAW
+from activecab.simulation.cascade import CONTROLLERS, Cascade, Settings, run_with_controller
+from activecab.simulation.plants import plant_class, plant_names
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.scenario import Scenario
 from activecab.simulation.summary import comfort_of, summarize
@@ -78,13 +80,52 @@ def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None =
                             seed=scenario.seed if seed is None else seed)
 
 
-PLANTS = ("simplified", "detailed")
+PLANTS = plant_names()
+
+
+def python_law_from(spec: str, params: ParameterSet, option: str = "--law"):
+    """A Python law named ``module:Class``: the class instantiated.
+
+    The class is called with the parameter set if its constructor takes one argument,
+    else with none.
+
+    Parameters
+    ----------
+    spec : str
+        ``module:Class`` (the module importable from the current folder or the path).
+    params : ParameterSet
+    option : str
+        How the user named it (for the error message).
+    """
+    import importlib
+    import inspect
+    import sys
+
+    module_name, _, cls_name = spec.partition(":")
+    if "" not in sys.path:
+        sys.path.insert(0, "")
+    try:
+        cls = getattr(importlib.import_module(module_name), cls_name)
+    except (ImportError, AttributeError) as err:
+        raise InputError(option, spec, f"a registered law or module:Class of an importable "
+                         f"module ({err})") from None
+    try:
+        takes = len([q for q in inspect.signature(cls).parameters.values()
+                     if q.default is q.empty and q.kind in (q.POSITIONAL_ONLY,
+                                                            q.POSITIONAL_OR_KEYWORD)])
+    except (TypeError, ValueError):
+        takes = 0
+    obj = cls(params) if takes == 1 else cls()
+    if not callable(getattr(obj, "update", None)):
+        raise InputError(option, spec, "a class with update(t, measurements) -> forces")
+    return obj
 
 
 def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CONTROLLERS,
                  seed: int = 0, settings: Settings | None = None,
                  progress: Callable[[str, float, float], None] | None = None,
-                 params_source: str | None = None, plant: str = "simplified") -> MainJob:
+                 params_source: str | None = None, plant: str = "simplified",
+                 law: str = DEFAULT_LAW) -> MainJob:
     """Run each controller on the motion and summarise.
 
     Parameters
@@ -101,23 +142,29 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
     params_source : str, optional
         File the parameters came from, for the provenance.
     plant : {"simplified", "detailed"}
-        The 3-DOF model (:class:`~activecab.simulation.cascade.Cascade`) or the MuJoCo
-        linkage (:class:`~activecab.simulation.detailed.DetailedCascade`).
+        The 3-DOF model or the MuJoCo linkage (:mod:`activecab.simulation.plants`).
+    law : str or object
+        The law of the ``active`` variant: a registry name (:mod:`activecab.control.laws`),
+        ``module:Class`` or an object with ``update(t, measurements) -> forces`` (a Python
+        law, :class:`~activecab.simulation.cascade.OuterController`, run one outer sample
+        at a time).
     """
     if plant not in PLANTS:
         raise InputError("--plant", plant, f"one of {', '.join(PLANTS)}")
-    if plant == "detailed":
-        from activecab.simulation.detailed import MODEL_DETAILED, DetailedCascade
-        make, model = DetailedCascade, MODEL_DETAILED
-    else:
-        make, model = Cascade, MODEL
+    model = plant_class(plant).model
     runs, per, comfort = {}, {}, {}
     wall0 = time.perf_counter()
     sim_wall = 0.0
+    python_law = python_law_from(law, params) if isinstance(law, str) and ":" in law else (
+        None if isinstance(law, str) else law)
     for ctrl in controllers:
-        cascade = make(params, motion, ctrl, seed, settings)
-        cascade.run(progress=None if progress is None else
-                    (lambda t, t_end, c=ctrl: progress(c, t, t_end)))
+        if python_law is not None and ctrl == "active":
+            cascade = Cascade(params, motion, ctrl, seed, settings, plant=plant)
+            run_with_controller(cascade, python_law)
+        else:
+            cascade = Cascade(params, motion, ctrl, seed, settings, law=law, plant=plant)
+            cascade.run(progress=None if progress is None else
+                        (lambda t, t_end, c=ctrl: progress(c, t, t_end)))
         sim_wall += cascade.wall_time_s
         runs[ctrl] = cascade.result()
         comfort[ctrl] = comfort_of(runs[ctrl], params)
@@ -132,6 +179,7 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         "params": {"name": params.name, "base": params.base, "file": params_source},
         "model": model,
         "plant": plant,
+        "law": law if isinstance(law, str) else type(law).__name__,
         "sensor_seed": seed,
         **per,
         "wall_time_s": time.perf_counter() - wall0,

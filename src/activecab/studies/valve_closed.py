@@ -19,6 +19,7 @@ from activecab.excitation.motion import AXES, LowerFrameMotion
 from activecab.hydraulics.locked import holding_pressures, oil_column_stiffness, valve_closed_force
 from activecab.mechanics.frame import (Dist, State, cylinder_displacements,
                                        cylinder_velocities, frame_derivatives, static_forces)
+from activecab.numerics.rk4 import rk4_combine, rk4_point
 from activecab.params.flat import cylinder_array, mechanics_array
 from activecab.params.schema import ParameterSet
 
@@ -80,7 +81,7 @@ def _rhs(x, w, pm, pc, x0, pa0, pb0, z, zd, F, dx):
 
 @njit(cache=True)
 def _integrate(x_init, w, n_sub, h, pm, pc, x0, pa0, pb0, xs, zs, fs):
-    """Fixed-step RK4 with ``n_sub`` steps per disturbance sample (linear interpolation)."""
+    """Fixed-step RK4 (:mod:`activecab.numerics.rk4`) with ``n_sub`` steps per disturbance sample (linear interpolation)."""
     n = w.shape[0]
     x = x_init.copy()
     k1 = np.empty(8)
@@ -108,19 +109,15 @@ def _integrate(x_init, w, n_sub, h, pm, pc, x0, pa0, pb0, xs, zs, fs):
             _rhs(x, wa, pm, pc, x0, pa0, pb0, z, zd, F, k1)
             for i in range(6):
                 wa[i] = w[k, i] + sm * (w[k + 1, i] - w[k, i])
-            for i in range(8):
-                tmp[i] = x[i] + 0.5 * h * k1[i]
+            rk4_point(x, k1, 0.5, h, tmp)
             _rhs(tmp, wa, pm, pc, x0, pa0, pb0, z, zd, F, k2)
-            for i in range(8):
-                tmp[i] = x[i] + 0.5 * h * k2[i]
+            rk4_point(x, k2, 0.5, h, tmp)
             _rhs(tmp, wa, pm, pc, x0, pa0, pb0, z, zd, F, k3)
             for i in range(6):
                 wa[i] = w[k, i] + s1 * (w[k + 1, i] - w[k, i])
-            for i in range(8):
-                tmp[i] = x[i] + h * k3[i]
+            rk4_point(x, k3, 1.0, h, tmp)
             _rhs(tmp, wa, pm, pc, x0, pa0, pb0, z, zd, F, k4)
-            for i in range(8):
-                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            rk4_combine(x, k1, k2, k3, k4, h, x)
 
 
 def _sine_fit(t, y, freq_hz):

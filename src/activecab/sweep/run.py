@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Callable, Iterator
 
 from activecab.errors import InputError
-from activecab.report.files import atomic_path
+from activecab.files import atomic_path
 from activecab.sweep.spec import SweepSpec, output_value, points
 
 __all__ = ["Task", "SweepResult", "tasks", "point_key", "run_point", "run_sweep",
@@ -75,6 +75,7 @@ class Task:
     outputs: tuple
     settle_s: float
     origin: str = "<sweep>"
+    law: str = "thesis"
 
     @property
     def key(self) -> str:
@@ -94,6 +95,8 @@ def point_key(task: Task) -> str:
             "scenario": task.scenario, "controllers": list(task.controllers),
             "outputs": list(task.outputs), "settle_s": task.settle_s,
             "version": __version__}
+    if task.law != "thesis":  # points of the default law keep their earlier keys
+        body["law"] = task.law
     text = json.dumps(body, sort_keys=True, separators=(",", ":"), default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
@@ -128,7 +131,7 @@ def tasks(spec: SweepSpec) -> list[Task]:
     for i, inputs in enumerate(points(spec)):
         task = Task(i, inputs, dict(spec.fixed), base, scenario.model_dump(),
                     tuple(spec.sweep.controllers), tuple(spec.sweep.outputs),
-                    spec.sweep.settle_s, spec.source)
+                    spec.sweep.settle_s, spec.source, spec.sweep.law)
         if task.key not in seen:
             seen.add(task.key)
             out.append(task)
@@ -186,7 +189,8 @@ def run_point(task: Task) -> dict:
         motion = build_excitation(params, scenario)
         summaries = {}
         for ctrl in task.controllers:
-            cascade = Cascade(params, motion, ctrl, scenario.seed, settings).run()
+            cascade = Cascade(params, motion, ctrl, scenario.seed, settings,
+                              law=task.law).run()
             ts = cascade.result()
             for name in ("z_e", "phi", "theta", "x_cyl"):
                 if not np.all(np.isfinite(ts[name])):

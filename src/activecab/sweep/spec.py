@@ -140,6 +140,7 @@ class SweepTable(_Strict):
     seed: int = Field(0, ge=0)
     controllers: Annotated[list[Literal["active", "passive", "locked"]],
                            Field(min_length=1)] = ["active"]
+    law: str = "thesis"
     outputs: Annotated[list[str], Field(min_length=1)]
     params: str | None = None
     scenario: str | None = None
@@ -261,6 +262,10 @@ def parse_spec(data: dict, origin: str = "<mapping>", base_dir: str | Path = "."
                              "swept in [parameters]")
     for key in spec.sweep.outputs:
         _check_output(origin, key, spec.sweep.controllers)
+    from activecab.control.laws import LAWS
+    if spec.sweep.law not in LAWS:
+        raise InputError(f"{origin}: sweep.law", spec.sweep.law,
+                         f"a registered law ({', '.join(LAWS)})")
     s = spec.sweep
     if s.sampling == "grid":
         for name, axis in spec.parameters.items():

@@ -19,7 +19,7 @@ import numpy as np
 from activecab.mechanics.frame import static_forces
 from activecab.mechanics.multibody.model import DetailedModel, Numerics
 from activecab.params.schema import ParameterSet
-from activecab.report.files import write_bytes
+from activecab.files import write_bytes
 
 __all__ = ["gl_status", "render_frame", "write_png", "write_animation", "ANIMATION_MOTION"]
 

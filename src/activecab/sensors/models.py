@@ -22,7 +22,7 @@ from activecab.params.schema import ParameterSet
 
 __all__ = ["SensorKind", "Chan", "channel_bank", "SensorNoise", "first_outer_sample",
            "sensors_init",
-           "sensors_measure"]
+           "sensors_measure", "sensors_measure_at"]
 
 
 class SensorKind(IntEnum):
@@ -101,11 +101,13 @@ def first_outer_sample(k, inner_per_outer):
 
 
 class SensorNoise:
-    """The standard-normal draws of a run's two sensor banks, in sample order.
+    """The standard-normal draws of a run's sensor banks, in sample order.
 
-    The outer bank (read every ``inner_per_outer`` force-loop samples) and the inner bank
-    (read every sample) have separate streams spawned from ``seed``, so the noise a sample
-    sees does not depend on how the run is cut into segments.
+    The outer bank (read every ``inner_per_outer`` force-loop samples), the inner bank
+    (read every sample) and the optional second outer bank (``n_upper`` channels, read at
+    the outer samples: the upper frame's accelerometer) have separate streams spawned
+    from ``seed``, so the noise a sample sees does not depend on how the run is cut into
+    segments, nor on whether the second outer bank exists.
 
     Parameters
     ----------
@@ -115,15 +117,20 @@ class SensorNoise:
         Channels of the outer and inner banks.
     inner_per_outer : int
         Force-loop samples per outer sample.
+    n_upper : int
+        Channels of the second outer bank (0: none).
     """
 
-    def __init__(self, seed: int, n_outer: int, n_inner: int, inner_per_outer: int):
-        outer, inner = np.random.SeedSequence(int(seed)).spawn(2)
+    def __init__(self, seed: int, n_outer: int, n_inner: int, inner_per_outer: int,
+                 n_upper: int = 0):
+        outer, inner, upper = np.random.SeedSequence(int(seed)).spawn(3)
         self._outer = np.random.Generator(np.random.PCG64(outer))
         self._inner = np.random.Generator(np.random.PCG64(inner))
+        self._upper = np.random.Generator(np.random.PCG64(upper))
         self.n_outer, self.n_inner, self.ipo = n_outer, n_inner, inner_per_outer
+        self.n_upper = n_upper
 
-    def block(self, k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
+    def block(self, k0: int, k1: int) -> tuple[np.ndarray, ...]:
         """Noise for the force-loop samples ``k0 <= k < k1``.
 
         Parameters
@@ -137,10 +144,15 @@ class SensorNoise:
             One row per outer sample in the range; sample k's row is
             ``k // inner_per_outer - first_outer_sample(k0, inner_per_outer)``.
         inner : ndarray, shape (k1 - k0, n_inner)
+        upper : ndarray, shape (ticks, n_upper)
+            Only when ``n_upper`` > 0; rows as ``outer``.
         """
         ticks = first_outer_sample(k1, self.ipo) - first_outer_sample(k0, self.ipo)
-        return (self._outer.standard_normal((ticks, self.n_outer)),
-                self._inner.standard_normal((k1 - k0, self.n_inner)))
+        out = (self._outer.standard_normal((ticks, self.n_outer)),
+               self._inner.standard_normal((k1 - k0, self.n_inner)))
+        if self.n_upper:
+            out += (self._upper.standard_normal((ticks, self.n_upper)),)
+        return out
 
 
 @njit(cache=True)
@@ -178,14 +190,36 @@ def sensors_measure(bank, truth, state, noise, out):
     out : ndarray, shape (K,)
         Receives the measurements.
     """
+    sensors_measure_at(bank, truth, state, noise, out, 0)
+    return out
+
+
+@njit(cache=True)
+def sensors_measure_at(bank, truth, state, noise, out, offset):
+    """:func:`sensors_measure` on the channels ``offset .. offset + K`` of longer vectors.
+
+    Parameters
+    ----------
+    bank : ndarray, shape (K, 5)
+        From :func:`channel_bank`.
+    truth : ndarray
+        True values; channel k of the bank reads ``truth[offset + k]``.
+    state : ndarray, shape (K,)
+        Filter states, updated in place.
+    noise : ndarray, shape (K,)
+        Standard-normal draws for this sample.
+    out : ndarray
+        Receives channel k in ``out[offset + k]``.
+    offset : int
+        Index of the bank's first channel in ``truth`` and ``out``.
+    """
     for k in range(bank.shape[0]):
         a = bank[k, Chan.POLE]
-        state[k] = a * state[k] + (1.0 - a) * truth[k]
+        state[k] = a * state[k] + (1.0 - a) * truth[offset + k]
         y = state[k]
         if bank[k, Chan.NOISE] > 0.0:
             y += bank[k, Chan.NOISE] * noise[k]
         res = bank[k, Chan.RESOLUTION]
         if res > 0.0:
             y = res * math.floor(y / res + 0.5)
-        out[k] = min(max(y, bank[k, Chan.LOW]), bank[k, Chan.HIGH])
-    return out
+        out[offset + k] = min(max(y, bank[k, Chan.LOW]), bank[k, Chan.HIGH])

@@ -1,0 +1,104 @@
+"""The small interfaces of the cascade's blocks: estimators and outer-loop laws.
+
+Both are compiled functions of flat arrays with fixed signatures (:data:`LAW_STEP`,
+:data:`ESTIMATOR_STEP`), so the simulation kernel is compiled once and calls any of
+them through a function pointer (numba's first-class function type); a new law or
+estimator is a module defining one :class:`Law` or :class:`Estimator` plus one line in
+its registry (:mod:`activecab.control.laws`, :mod:`activecab.control.estimators`). The
+calls happen at the outer rate (50 Hz): the pointer costs about 10 ns a call.
+
+A law's ``step`` maps the measurement vector (:data:`activecab.sensors.channels.Meas`)
+and the state estimate (:data:`activecab.control.estimate.Est`) to the four cylinder force
+references (N), which the force loops then track; laws that compute a net force and two
+torques use the shared allocation (:func:`activecab.control.allocation.closed_form_kernel`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+from numba import types
+
+__all__ = ["ARRAY", "LAW_STEP", "ESTIMATOR_STEP", "Law", "Estimator", "BuiltLaw"]
+
+ARRAY = types.float64[::1]
+#: ``step(coef, state, meas, est, pm, forces)``: the law's coefficients and state, the
+#: measurement vector, the estimate, the mechanical parameters
+#: (:func:`activecab.params.flat.mechanics_array`) and the four force references it writes.
+LAW_STEP = types.void(ARRAY, ARRAY, ARRAY, ARRAY, ARRAY, ARRAY)
+#: ``step(coef, state, meas, pm, est)``: the estimator's coefficients and state, the
+#: measurement vector, the mechanical parameters and the estimate it writes.
+ESTIMATOR_STEP = types.void(ARRAY, ARRAY, ARRAY, ARRAY, ARRAY)
+
+
+@dataclass(frozen=True)
+class BuiltLaw:
+    """A law's arrays for one run: coefficients (its design) and its state.
+
+    Attributes
+    ----------
+    coef : ndarray
+    state : ndarray
+    info : dict
+        What the design found (gains, margins), for the provenance.
+    """
+
+    coef: np.ndarray
+    state: np.ndarray
+    info: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Law:
+    """An outer-loop control law of the registry.
+
+    Attributes
+    ----------
+    name : str
+        Registry name (command line, scenario and sweep files, reports).
+    description : str
+        One line: what it is, with its source.
+    build : callable
+        ``build(params, options) -> BuiltLaw``: the design from a parameter set;
+        ``options`` is the run's :class:`~activecab.simulation.cascade.Settings`.
+    reset : callable
+        Compiled ``reset(coef, state, meas, est, pm)``: the law at rest on the first
+        measurement and estimate.
+    step : callable
+        Compiled with the signature :data:`LAW_STEP`.
+    design_keys : tuple of str
+        Parameter keys (``section.key``) its design reads: what ``activecab tune``
+        searches.
+    """
+
+    name: str
+    description: str
+    build: Callable
+    reset: Callable
+    step: Callable
+    design_keys: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Estimator:
+    """A state estimator of the registry.
+
+    Attributes
+    ----------
+    name : str
+    description : str
+    build : callable
+        ``build(params, options) -> (coef, state)``.
+    reset : callable
+        Compiled ``reset(coef, state, meas, pm, est)``: settled on the first measurement.
+    step : callable
+        Compiled with the signature :data:`ESTIMATOR_STEP`.
+    """
+
+    name: str
+    description: str
+    build: Callable
+    reset: Callable
+    step: Callable

@@ -1,0 +1,59 @@
+"""The registry of outer-loop control laws: name -> module defining ``LAW``.
+
+A new law is a module of this package defining a :class:`~activecab.control.interface.Law`
+named ``LAW`` (its design, its state, a compiled ``reset`` and a compiled ``step`` with
+the signature :data:`~activecab.control.interface.LAW_STEP`) and one line in :data:`LAWS`;
+laws of other packages (or a notebook) join with :func:`register_law`. The simulation
+kernel calls any of them compiled. Python laws (``update(t, measurements) -> forces``)
+are not registered: :func:`activecab.simulation.cascade.run_with_controller` runs them.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from activecab.control.interface import Law
+from activecab.errors import InputError
+
+__all__ = ["LAWS", "DEFAULT_LAW", "get_law", "register_law", "law_names"]
+
+LAWS: dict[str, str | Law] = {
+    "thesis": "activecab.control.laws.thesis",
+}
+
+DEFAULT_LAW = "thesis"
+
+
+def register_law(law: Law) -> Law:
+    """Add a law to the registry (under ``law.name``); returns it.
+
+    Parameters
+    ----------
+    law : Law
+    """
+    if not isinstance(law, Law):
+        raise TypeError(f"register_law takes a Law, not {type(law).__name__}")
+    LAWS[law.name] = law
+    return law
+
+
+def law_names() -> tuple[str, ...]:
+    """The registered names, in registry order."""
+    return tuple(LAWS)
+
+
+def get_law(name: str, option: str = "--law") -> Law:
+    """The law registered as ``name``.
+
+    Parameters
+    ----------
+    name : str
+    option : str
+        How the caller's user named the choice (for the error message).
+    """
+    entry = LAWS.get(name)
+    if entry is None:
+        raise InputError(option, name, f"one of {', '.join(LAWS)}")
+    if isinstance(entry, str):
+        entry = LAWS[name] = importlib.import_module(entry).LAW
+    return entry
