@@ -81,3 +81,25 @@ def test_tracking_on_the_nonlinear_model():
         assert 0.95 < tr.gain < 1.05
         assert -20.0 < tr.phase_deg < 0.0
         assert tr.max_abs_voltage_v < P.hydraulics.U_max
+
+
+def test_the_force_loops_lambda_is_derived_from_the_bandwidth():
+    """Derived, never stored: a sweep over control.inner_bandwidth_hz changes the
+    simulated force loop; the fast solution meets the bandwidth on python-control's loop."""
+    from activecab.control.force import bandwidth_hz, closed_loop, default_lambda
+    from activecab.excitation.signals import sine
+    from activecab.params import from_mapping
+    from activecab.simulation.cascade import Cascade, Settings
+
+    lam15 = default_lambda(P)
+    assert bandwidth_hz(closed_loop(design_imc(P, lam=lam15), P)) == pytest.approx(15.0,
+                                                                                    abs=1e-3)
+    slow = from_mapping({"control": {"inner_bandwidth_hz": 10.0}})
+    lam10 = default_lambda(slow)
+    assert lam10 > 1.3 * lam15
+    assert bandwidth_hz(closed_loop(design_imc(slow, lam=lam10), slow)) == pytest.approx(
+        10.0, abs=1e-3)
+    run = Cascade(slow, sine("heave", 0.001, 1.0, 0.1), "active", settings=Settings(settle_s=0.1))
+    assert run.imc_design.lam == lam10
+    pinned = from_mapping({"control": {"force_loop_lambda": 0.012}})
+    assert default_lambda(pinned) == 0.012

@@ -5,6 +5,13 @@
 default scenario (cabin, forest track at 1 m/s, 60 s, seed 0) for the locked, passive and
 active (``thesis`` law) variants, without the wall times. Every number must agree to
 1e-9 relative; strings and the warnings must be equal.
+
+That code stored the force loops' IMC time constant as a parameter
+(``control.imc_lambda_default = 0.00679`` s, rounded); it is now derived from
+``control.inner_bandwidth_hz`` (6.7924 ms with the cabin), so the test pins the earlier
+value through ``control.force_loop_lambda``: what it checks is that the redesign of the
+controller architecture changed no result. (With the derived value the default active
+run's A(8) moves from 0.41734 to 0.41758 m/s^2.)
 """
 
 from __future__ import annotations
@@ -13,7 +20,7 @@ import json
 import math
 from pathlib import Path
 
-from activecab.params import default
+from activecab.params import from_mapping
 from activecab.simulation.scenario import load_scenario
 from activecab.studies.main_job import build_excitation, run_main_job
 
@@ -42,7 +49,7 @@ def _compare(ref, new, path, bad):
 
 def test_default_scenario_summary_unchanged_by_the_redesign():
     reference = json.loads(REFERENCE.read_text())
-    params = default("cabin")
+    params = from_mapping({"name": "cabin", "control": {"force_loop_lambda": 0.00679}})
     scenario = load_scenario(None)
     job = run_main_job(params, build_excitation(params, scenario),
                        ("locked", "passive", "active"), seed=scenario.seed)

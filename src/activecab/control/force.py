@@ -18,8 +18,8 @@ sqrt(2^(1/3) - 1) = 0.51, so 5.6's lambda = 0.012 s gives about 6.8 Hz, not the 
 thesis expects (1/(2 pi lambda) = 13.3 Hz is the corner of one factor only).
 :func:`bandwidth_hz` measures the -3 dB bandwidth of the sampled closed loop with the
 70 Hz valve that the model omits; :func:`lambda_for_bandwidth` solves for the lambda that
-meets ``control.inner_bandwidth_hz`` (the cascade's rule, 4.2.2), which is
-``control.imc_lambda_default``.
+meets ``control.inner_bandwidth_hz`` (the cascade's rule, 4.2.2): :func:`default_lambda`,
+computed for each parameter set.
 
 The kernels :func:`imc_step` and :func:`run_force_loops` are numba functions over flat
 arrays so that the integrated simulation calls the same code.
@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from enum import IntEnum
 
 import control
@@ -43,7 +44,7 @@ from activecab.params.flat import Cyl
 from activecab.params.schema import ParameterSet
 
 __all__ = ["Imc", "ImcDesign", "design_imc", "closed_loop", "bandwidth_hz",
-           "lambda_for_bandwidth", "imc_step", "run_force_loops", "filter_bandwidth_hz",
+           "lambda_for_bandwidth", "default_lambda", "imc_step", "run_force_loops", "filter_bandwidth_hz",
            "new_controller_state"]
 
 
@@ -107,8 +108,9 @@ def design_imc(params: ParameterSet, lam: float | None = None, order: int | None
     ----------
     params : ParameterSet
     lam : float, optional
-        Filter time constant (s); default ``control.imc_lambda_default`` (use
-        ``control.imc_lambda`` for the thesis' printed design).
+        Filter time constant (s); default :func:`default_lambda`, which meets
+        ``control.inner_bandwidth_hz`` (use ``control.imc_lambda`` for the thesis' printed
+        design).
     order : int, optional
         Filter order; default ``control.imc_order``.
     plant : LinearHydraulics, optional
@@ -116,7 +118,7 @@ def design_imc(params: ParameterSet, lam: float | None = None, order: int | None
         quarter load.
     """
     ctl = params.control
-    lam = ctl.imc_lambda_default if lam is None else lam
+    lam = default_lambda(params) if lam is None else lam
     order = ctl.imc_order if order is None else order
     plant = linearize(params) if plant is None else plant
     gp = plant.tf
@@ -194,6 +196,13 @@ def lambda_for_bandwidth(params: ParameterSet, target_hz: float | None = None,
     """The filter time constant whose sampled closed loop has the -3 dB bandwidth
     ``target_hz`` (default ``control.inner_bandwidth_hz``), by Brent's method.
 
+    The loop is that of :func:`closed_loop`, evaluated on a frequency grid without
+    building it: Tustin's discretisation of Gc = Gp^-1 Gf is the substitution
+    s = (2 / T) (z - 1) / (z + 1), and the zero-order-hold models of the process and of
+    the true plant do not depend on lambda, so T(z) = Gc P / (1 - Gc Gp + Gc P) costs a
+    few array operations per lambda (:func:`bandwidth_hz` of :func:`closed_loop` agrees,
+    tested). The bandwidth is found as :func:`bandwidth_hz` finds it.
+
     Parameters
     ----------
     params : ParameterSet
@@ -203,13 +212,63 @@ def lambda_for_bandwidth(params: ParameterSet, target_hz: float | None = None,
         Include the spool dynamics (as :func:`closed_loop`).
     """
     target = params.control.inner_bandwidth_hz if target_hz is None else target_hz
-    plant = linearize(params)
+    order = params.control.imc_order
+    ts = params.control.inner_ts
+    gp = linearize(params).tf
+    num, den = np.asarray(gp.num[0][0], float), np.asarray(gp.den[0][0], float)
+    gp_c = control.tf(num, den)
+    gp_d = control.sample_system(control.ss(gp_c), ts, method="zoh")
+    true = gp_c * valve_tf(params, unit_gain=True) if with_valve else gp_c
+    p_d = control.sample_system(control.ss(true), ts, method="zoh")
 
-    def err(lam):
-        d = design_imc(params, lam=lam, plant=plant)
-        return bandwidth_hz(closed_loop(d, params, with_valve)) - target
+    def parts(f):
+        z = np.exp(2j * math.pi * np.atleast_1d(f) * ts)
+        s_t = (2.0 / ts) * (z - 1.0) / (z + 1.0)
+        return (s_t, np.polyval(den, s_t) / np.polyval(num, s_t),
+                np.atleast_1d(np.squeeze(gp_d(z))), np.atleast_1d(np.squeeze(p_d(z))))
 
-    return float(brentq(err, 1e-3, 0.05, xtol=1e-7))
+    f_hi = 0.5 / ts
+    grid = np.concatenate([[1e-4], np.geomspace(1e-3, f_hi * 0.999, 2000)])
+    grid_parts = parts(grid)
+
+    def mag(lam, pr):
+        s_t, inv_gp, g_d, q_d = pr
+        gc = inv_gp / (lam * s_t + 1.0) ** order
+        return np.abs(gc * q_d / (1.0 - gc * g_d + gc * q_d))
+
+    def bandwidth(lam):
+        m = mag(lam, grid_parts)
+        level = m[0] / math.sqrt(2.0)
+        below = np.nonzero(m[1:] < level)[0]
+        if below.size == 0:
+            return float("nan")
+        i = below[0]
+        lo, hi = grid[1:][max(i - 1, 0)], grid[1:][i]
+        return float(brentq(lambda f: mag(lam, parts(f))[0] - level, lo, hi, xtol=1e-6))
+
+    return float(brentq(lambda lam: bandwidth(lam) - target, 1e-3, 0.05, xtol=1e-7))
+
+
+@lru_cache(maxsize=256)
+def _default_lambda(params_json: str) -> float:
+    return lambda_for_bandwidth(ParameterSet.model_validate_json(params_json))
+
+
+def default_lambda(params: ParameterSet) -> float:
+    """The IMC time constant of the simulated force loops: :func:`lambda_for_bandwidth`.
+
+    Derived, never stored: it follows ``control.inner_bandwidth_hz``, the filter order,
+    the sample time and everything the linearised cylinder depends on, unless
+    ``control.force_loop_lambda`` pins it. Cached per
+    distinct parameter set within a process (``functools.lru_cache``: a sweep designs
+    each set once).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    """
+    pinned = params.control.force_loop_lambda
+    return pinned if pinned is not None else _default_lambda(params.model_dump_json())
 
 
 @njit(cache=True)

@@ -96,7 +96,7 @@ def inner_loop(params: ParameterSet, force_loop: str = "imc",
     ----------
     params : ParameterSet
         Plant, sensors (``sensors.pressure_bandwidth_hz``) and the heave IMC design
-        (``control.imc_lambda_default``).
+        (:func:`activecab.control.force.default_lambda`).
     force_loop : {"imc", "ideal"}
         ``"imc"``: the sampled plant under the heave IMC of 5.6; ``"ideal"``: the design
         assumption F = F_ref on the mass alone (no friction, no oil column).

@@ -70,7 +70,7 @@ def modal_designs(params: ParameterSet, lam: float | None = None) -> list[ImcDes
     Parameters
     ----------
     lam : float, optional
-        Filter time constant (s); default ``control.imc_lambda_default``.
+        Filter time constant (s); default :func:`activecab.control.force.default_lambda`.
     """
     base = operating_point(params)
     designs = []

@@ -213,7 +213,11 @@ def dumps_toml(params: ParameterSet) -> str:
             continue
         lines.append(f"\n[{section}]")
         for key in type(model).model_fields:
-            lines.append(f"{key} = {_toml_value(getattr(model, key))}")
+            value = getattr(model, key)
+            if value is None:  # unset (TOML has no null): the default, derived
+                lines.append(f"# {key}: unset (derived)")
+                continue
+            lines.append(f"{key} = {_toml_value(value)}")
     return "\n".join(lines) + "\n"
 
 

@@ -15,7 +15,7 @@ rear-left, 4 rear-right.
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, model_validator
@@ -260,6 +260,11 @@ class Control(_Section):
     inner_bandwidth_hz: float = quantity(15.0, "Hz", "given", "4.2.2, 5.6", gt=0)
     imc_order: int = quantity(3, "1", "given", "5.6: IMC filter order", ge=1, le=6)
     imc_lambda: float = quantity(0.012, "s", "given", "5.6: printed IMC time constant", gt=0)
+    force_loop_lambda: Annotated[float, Field(gt=0)] | None = quantity(
+        None, "s", "derived", "IMC time constant of the simulated force loops; unset (the "
+        "default): solved so that the sampled loop with the valve reaches "
+        "inner_bandwidth_hz at -3 dB (activecab.control.force.default_lambda: 6.792 ms "
+        "with the cabin, 6.802 ms for the frame); set it to pin a design")
     # ---- control allocation (4.1 and beyond) -------------------------------------------
     alloc_force_margin: float = quantity(0.0, "1", "estimate", "fraction of each cylinder's "
                                          "force range (P_s A_A - P_t A_B down to P_t A_A - "
@@ -318,11 +323,6 @@ class Control(_Section):
                                         "thesis), as the force loops' 15 Hz", gt=0)
     warp_integral_hz: float = quantity(2.0, "Hz", "estimate", "integral corner of the warp "
                                        "force loop", ge=0)
-    imc_lambda_default: float = quantity(
-        0.00679, "s", "derived", "IMC time constant of the default force loop: solved "
-        "(activecab.control.force.lambda_for_bandwidth) so that the sampled loop with the "
-        "70 Hz valve, cabin configuration, reaches inner_bandwidth_hz at -3 dB; 5.6's "
-        "0.012 s gives 6.8 Hz (filter alone), 8.1 Hz (sampled loop with the valve)", gt=0)
     tracking_amplitude: float = quantity(1000.0, "N", "estimate", "sine amplitude of the "
                                          "1 Hz / 2 Hz tracking test (figs. 5.24-5.27 lost); "
                                          "keeps the quarter mass within +/-0.05 m at 1 Hz",

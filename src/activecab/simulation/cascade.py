@@ -288,7 +288,7 @@ class Cascade:
             law_coef, law_state, self.law_info = np.zeros(1), np.zeros(1), {}
         self.law_step = law.step
 
-        designs = modal_designs(p)  # the IMC filter of control.imc_lambda_default
+        designs = modal_designs(p)  # the IMC filter of control.force.default_lambda
         self.imc_design = designs[0]
         warp = np.zeros(Warp.SIZE)
         warp[Warp.KP], warp[Warp.KI] = warp_gains(p)

@@ -448,7 +448,7 @@ def _tracking(params, design, f0, freq_hz, periods=2.0, dt=DT_DEFAULT) -> Tracki
 
 def force_loop(params: ParameterSet, lam: float | None = None,
                freqs_hz=(1.0, 2.0), amplitude: float | None = None) -> ForceLoop:
-    """Design the IMC loop with ``lam`` (default ``control.imc_lambda_default``), measure its
+    """Design the IMC loop with ``lam`` (default :func:`activecab.control.force.default_lambda`), measure its
     bandwidth and its tracking on the nonlinear one-cylinder model (figs. 5.23-5.27).
 
     The bandwidth is that of the sampled linear loop with the valve
