@@ -2,17 +2,15 @@
 
 from __future__ import annotations
 
-import html
 import sys
 import time
 from pathlib import Path
 
 from activecab.cli._common import add_params_options, dumps, params_from
-from activecab.comfort.report import comparison_rows
 from activecab.errors import InputError
-from activecab.report import simulation_figures as sf
-from activecab.report.html import figure_html, table_html, write_report
 from activecab.report.files import write_text
+from activecab.report.simulation_report import write_flows as _write_flows
+from activecab.report.simulation_report import write_simulation_report as _report
 from activecab.simulation.cascade import CONTROLLERS, Settings
 from activecab.simulation.scenario import SCENARIOS, load_scenario
 from activecab.studies.main_job import build_excitation, run_main_job
@@ -130,16 +128,6 @@ def _columns(text: str | None) -> dict[str, str] | None:
     return out
 
 
-def _write_flows(out: Path, ts, summary) -> None:
-    """The active run's supply flows for ``activecab sizing --from DIR``."""
-    from activecab.sizing.flow import FlowSeries, write_flow_dir
-    signed = ts["q_a"]  # + into A (extension), - into B
-    import numpy as np
-    q = np.where(signed >= 0, ts["q_supply"], -ts["q_supply"])
-    write_flow_dir(out, FlowSeries(ts.t, q, force=ts["force"], label="activecab simulate",
-                                   meta={"excitation": summary["excitation"]}))
-
-
 def _print_table(job) -> None:
     s = job.summary
     names = list(job.runs)
@@ -158,62 +146,3 @@ def _print_table(job) -> None:
     speed = s["sim_seconds_per_wall_second"]
     print(f"\nsimulated {speed:,.0f} s per wall-clock second "
           f"(total {s['wall_time_s']:.1f} s); directive: action 0.5, limit 1.15 m/s^2")
-
-
-def _report(path: Path, job, params, detailed=None) -> None:
-    runs = job.runs
-    s = job.summary
-    header, rows = comparison_rows(job.comfort)
-    warned = [w for c in runs for w in s[c].get("warnings", [])]
-    sections = [("Warnings", "<ul>" + "".join(f"<li>{html.escape(w)}</li>" for w in warned)
-                 + "</ul>")] if warned else []
-    sections += [("Ride comfort at the seat (ISO 2631-1, 2002/44/EC)",
-                 table_html(header, rows, "Seat accelerations as an accelerometer fixed to "
-                            "the cabin measures them: translation from heave, roll and pitch "
-                            "about O, and the gravity component of the tilt.")),
-                ("Stroke, flow, power",
-                 table_html(["quantity", *runs],
-                            [["max |stroke| per cylinder (mm)",
-                              *[", ".join(f"{v:.1f}" for v in s[c]["stroke"]["max_abs_mm"])
-                                for c in runs]],
-                             ["mean total supply flow (l/min)",
-                              *[f"{s[c]['flow']['mean_total_lpm']:.1f}" for c in runs]],
-                             ["peak total supply flow (l/min)",
-                              *[f"{s[c]['flow']['peak_total_lpm']:.1f}" for c in runs]],
-                             ["mean supply power (kW)",
-                              *[f"{s[c]['power']['mean_supply_kw']:.2f}" for c in runs]]],
-                            "Thesis (its measured track): 35 mm of +/-100 mm, mean flow "
-                            "188.88 l/min; pump 220-280 l/min.")),
-                ("Motion", figure_html(sf.motion_figure(runs), "Accelerations, 20 s window")),
-                ("Low-frequency components", figure_html(sf.lowpass_figure(runs),
-                                                         "Below 3 Hz (fig. 6.3)")),
-                ("Spectra", figure_html(sf.psd_figure(runs), "Welch PSDs")),
-                ("Transmissibility", figure_html(sf.transmissibility_figure(runs),
-                                                 "Lower to upper frame, per axis"))]
-    if "active" in runs:
-        a = runs["active"]
-        sections += [("Strokes (active)", figure_html(
-                          sf.stroke_figure(a, 0.5 * params.geometry.stroke), "fig. 6.4")),
-                     ("Flows (active)", figure_html(
-                          sf.flow_figure(a, tuple(s["active"]["flow"]["pump_lpm"])), "fig. 6.6")),
-                     ("Force tracking (active)", figure_html(sf.force_figure(a), "fig. 6.5"))]
-    if detailed is not None:
-        both = {**{f"{c} (3-DOF)": ts for c, ts in runs.items()},
-                **{f"{c} (MuJoCo)": ts for c, ts in detailed.runs.items()}}
-        res = {**{f"{c} (3-DOF)": r for c, r in job.comfort.items()},
-               **{f"{c} (MuJoCo)": r for c, r in detailed.comfort.items()}}
-        h2, r2 = comparison_rows(res)
-        sections += [("The two plants on the same excitation",
-                      table_html(h2, r2, "3-DOF model against the MuJoCo linkage, same "
-                                 "controllers and hydraulics")
-                      + figure_html(sf.transmissibility_figure(
-                          {"active": runs["active"], "active (MuJoCo)":
-                           detailed.runs["active"]} if "active" in runs else both),
-                          "Transmissibility on both plants"))]
-    exc = s["excitation"]
-    write_report(path, "activecab: closed-loop simulation",
-                 {"parameter set": f"{params.name} (base {params.base})",
-                  "excitation": f"{exc['label']} (kind {exc['kind']}, seed {exc['seed']})",
-                  "model": s["model"], "controllers": ", ".join(runs),
-                  "sensor noise seed": s["sensor_seed"]},
-                 sections)
