@@ -7,6 +7,54 @@ Packages follow the physics and the cascade: :mod:`activecab.params`,
 :mod:`activecab.excitation`, :mod:`activecab.comfort`, :mod:`activecab.sizing`,
 :mod:`activecab.simulation`, :mod:`activecab.report` and the command line
 :mod:`activecab.cli`.
+
+For scripts and notebooks (:mod:`activecab.api`)::
+
+    import activecab
+    p = activecab.load_params("cabin")             # or a TOML file
+    r = activecab.simulate(p, duration=20.0, seed=1)
+    r["active"].summary["comfort"]["aw_z"], r["active"].units["comfort.aw_z"]
+    r["active"].to_xarray(); r["active"].to_pandas(); r.report("report.html")
+
+The names below are imported on first use, so that ``import activecab`` stays cheap (no
+compiled kernels, matplotlib or python-control until a function needs them).
 """
 
+from __future__ import annotations
+
+import importlib
+
 __version__ = "0.1.0"
+
+# public name -> module defining it (imported on first access)
+_LAZY = {
+    "simulate": "activecab.api",
+    "load_params": "activecab.api",
+    "law_names": "activecab.api",
+    "resolve_law": "activecab.api",
+    "summary_units": "activecab.api",
+    "SimulationResult": "activecab.api",
+    "VariantResult": "activecab.api",
+    "VARIANTS": "activecab.api",
+    "OuterController": "activecab.simulation.cascade",
+    "Settings": "activecab.simulation.cascade",
+    "Scenario": "activecab.simulation.scenario",
+    "load_scenario": "activecab.simulation.scenario",
+    "ParameterSet": "activecab.params",
+    "InputError": "activecab.errors",
+}
+
+__all__ = ["__version__", *_LAZY]
+
+
+def __getattr__(name: str):
+    target = _LAZY.get(name)
+    if target is None:
+        raise AttributeError(f"module 'activecab' has no attribute {name!r}")
+    value = getattr(importlib.import_module(target), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

@@ -1,2 +1,47 @@
 """The integrated simulation: time integration of the plant and the closed loop, sensors,
-results (thesis chapters 3-6)."""
+results (thesis chapters 3-6).
+
+The names below are imported on first use (the compiled kernels load with
+:mod:`~activecab.simulation.cascade`): :class:`Cascade` (step-wise or batch runs),
+:class:`Settings`, the :class:`OuterController` protocol of a Python outer-loop law and
+:func:`run_with_controller`, the result types :class:`TimeSeries` and
+:func:`read_netcdf`, :func:`summarize`, and the notebook API's :class:`SimulationResult`
+and :class:`VariantResult` (:func:`activecab.simulate` runs the variants;
+:func:`activecab.simulation.cascade.simulate` runs one controller and returns its
+:class:`TimeSeries`).
+"""
+
+from __future__ import annotations
+
+import importlib
+
+_LAZY = {
+    "Cascade": "activecab.simulation.cascade",
+    "CONTROLLERS": "activecab.simulation.cascade",
+    "OuterController": "activecab.simulation.cascade",
+    "Settings": "activecab.simulation.cascade",
+    "run_with_controller": "activecab.simulation.cascade",
+    "TimeSeries": "activecab.simulation.results",
+    "CORNERS": "activecab.simulation.results",
+    "read_netcdf": "activecab.simulation.results",
+    "summarize": "activecab.simulation.summary",
+    "Scenario": "activecab.simulation.scenario",
+    "load_scenario": "activecab.simulation.scenario",
+    "SimulationResult": "activecab.api",
+    "VariantResult": "activecab.api",
+}
+
+__all__ = list(_LAZY)
+
+
+def __getattr__(name: str):
+    target = _LAZY.get(name)
+    if target is None:
+        raise AttributeError(f"module 'activecab.simulation' has no attribute {name!r}")
+    value = getattr(importlib.import_module(target), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

@@ -2,7 +2,10 @@
 
 Written as NetCDF (classic format through SciPy, no further dependency), which keeps each
 variable's unit and description and the run's provenance as attributes and opens in xarray,
-netCDF4, MATLAB or ncdump. Files are written to a temporary name and renamed.
+netCDF4, MATLAB or ncdump. Files are written to a temporary name and renamed. In memory,
+:meth:`TimeSeries.to_xarray` and :meth:`TimeSeries.to_pandas` give the same data as an
+``xarray.Dataset`` (a ``cylinder`` dimension) or a ``pandas.DataFrame`` (xarray and pandas
+are imported only then).
 """
 
 from __future__ import annotations
@@ -17,7 +20,10 @@ from scipy.io import netcdf_file
 from activecab.errors import InputError
 from activecab.report.files import atomic_path
 
-__all__ = ["Series", "TimeSeries", "read_netcdf"]
+__all__ = ["CORNERS", "Series", "TimeSeries", "read_netcdf"]
+
+CORNERS = ("FL", "FR", "RL", "RR")
+"""The corners of cylinders 1-4: front-left, front-right, rear-left, rear-right."""
 
 
 @dataclass(frozen=True)
@@ -67,6 +73,66 @@ class TimeSeries:
     def __getitem__(self, name: str) -> np.ndarray:
         return self.series[name].values
 
+    def to_xarray(self):
+        """The series as an ``xarray.Dataset``.
+
+        One ``time`` coordinate (s); series of four columns share a ``cylinder`` dimension
+        labelled 1-4 with the corners ``FL``, ``FR``, ``RL``, ``RR`` as the coordinate
+        ``corner``; other second dimensions are ``<name>_index``. Every variable has
+        ``units`` and ``long_name`` attributes; the provenance is in ``Dataset.attrs``
+        (nested values as JSON text, as in the NetCDF file, so that ``to_netcdf`` works).
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        import xarray as xr
+
+        data, cylinders = {}, False
+        for name, s in self.series.items():
+            attrs = {"units": s.unit, "long_name": s.description or name}
+            if s.values.ndim == 1:
+                dims = ("time",)
+            elif s.values.shape[1] == len(CORNERS):
+                dims, cylinders = ("time", "cylinder"), True
+            else:
+                dims = ("time", f"{name}_index")
+            data[name] = (dims, s.values, attrs)
+        coords = {"time": ("time", self.t, {"units": "s", "long_name": "time"})}
+        if cylinders:
+            coords["cylinder"] = ("cylinder", np.arange(1, len(CORNERS) + 1),
+                                  {"units": "1", "long_name": "cylinder (1 front-left, "
+                                   "2 front-right, 3 rear-left, 4 rear-right)"})
+            coords["corner"] = ("cylinder", np.array(CORNERS),
+                                {"long_name": "corner of the cylinder"})
+        return xr.Dataset(data, coords=coords, attrs=_flat_attrs(self.attrs))
+
+    def to_pandas(self):
+        """The series as a ``pandas.DataFrame`` indexed by time (s).
+
+        One column per scalar series (``phi``) and per cylinder of the four-column ones
+        (``x_cyl_1`` ... ``x_cyl_4``, cylinders 1 FL, 2 FR, 3 RL, 4 RR); other second
+        dimensions likewise by index from 1. ``DataFrame.attrs`` holds ``units`` (column
+        to unit) and ``provenance`` (the run's attributes).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        import pandas as pd
+
+        columns, units = {}, {}
+        for name, s in self.series.items():
+            if s.values.ndim == 1:
+                columns[name], units[name] = s.values, s.unit
+                continue
+            for j in range(s.values.shape[1]):
+                key = f"{name}_{j + 1}"
+                columns[key], units[key] = s.values[:, j], s.unit
+        df = pd.DataFrame(columns, index=pd.Index(self.t, name="time"))
+        df.attrs = {"units": units, "provenance": dict(self.attrs)}
+        return df
+
     def write_netcdf(self, path: str | Path) -> Path:
         """Write the dataset as NetCDF (classic, 64-bit offsets) atomically.
 
@@ -96,6 +162,16 @@ class TimeSeries:
             finally:
                 f.close()
         return Path(path)
+
+
+def _flat_attrs(attrs: dict) -> dict:
+    """Provenance as NetCDF-storable attributes: text and numbers kept, the rest JSON."""
+    return {k: v if isinstance(v, (str, int, float)) and not isinstance(v, bool)
+            else json.dumps(v, default=_plain) for k, v in attrs.items()}
+
+
+def _plain(obj):
+    return obj.tolist() if hasattr(obj, "tolist") else str(obj)
 
 
 def read_netcdf(path: str | Path) -> TimeSeries:

@@ -1,0 +1,768 @@
+"""The Python API for scripts and notebooks: one call runs the main job and returns results.
+
+In the manner of python-control and do-mpc: :func:`simulate` takes a parameter set (or a
+file, or a configuration name), a scenario or an excitation, the variants, the outer-loop
+law, the duration and the seed, and returns a :class:`SimulationResult`. Per variant
+(``result["active"]``, a :class:`VariantResult`) it holds the ``summary.json`` numbers with
+their units, the time series as xarray (``to_xarray``) or pandas (``to_pandas``) objects;
+:meth:`SimulationResult.report` writes the same ``report.html`` as ``activecab simulate``
+and :meth:`SimulationResult.save` the whole output folder.
+
+>>> import activecab
+>>> r = activecab.simulate("cabin", duration=5.0, seed=1)        # doctest: +SKIP
+>>> r["active"].summary["comfort"]["aw_z"], r["active"].units["comfort.aw_z"]  # doctest: +SKIP
+(0.21..., 'm/s^2')
+
+Outer-loop laws (``law=``): a name of the registry (:func:`law_names`; ``"thesis"`` is the
+thesis' cascade of chapter 4), a Python object with ``update(t, measurements) -> forces``
+(the :class:`~activecab.simulation.cascade.OuterController` protocol), a class with such a
+method, or ``"module:Class"`` naming one. A class is instantiated with the parameter set
+when its ``__init__`` takes one required argument besides ``self``, and with no argument
+otherwise. A Python law drives the ``active`` variant through
+:class:`~activecab.simulation.cascade.Cascade` and
+:func:`~activecab.simulation.cascade.run_with_controller` (the settling phase uses the
+built-in loops); ``locked`` and ``passive`` have no outer loop and are run as always.
+
+Importing this module is cheap: the compiled kernels, matplotlib, xarray and pandas are
+imported when a function needs them.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import sys
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Callable, Mapping
+
+from activecab.errors import InputError
+from activecab.params import CONFIGURATIONS, ParameterSet, default, from_mapping, load
+from activecab.simulation.scenario import SCENARIOS, Scenario, load_scenario
+
+if TYPE_CHECKING:  # pragma: no cover
+    from activecab.simulation.cascade import Settings
+    from activecab.simulation.results import TimeSeries
+
+__all__ = ["VARIANTS", "THESIS_LAW", "simulate", "load_params", "law_names",
+           "resolve_law", "summary_units", "SimulationResult", "VariantResult"]
+
+VARIANTS = ("locked", "passive", "active")
+"""The variants of the main job: valves closed, spring-damper, the active cascade."""
+
+THESIS_LAW = "thesis"
+"""The built-in outer-loop law: the thesis' roll, pitch and heave loops (chapter 4)."""
+
+_PLANTS = ("simplified", "detailed", "both")
+
+
+# ---- parameters and laws ----------------------------------------------------------------
+def load_params(path_or_name: str | Path | ParameterSet | Mapping | None = None
+                ) -> ParameterSet:
+    """A parameter set from a configuration name, a TOML file or a mapping.
+
+    ``"cabin"`` (the default) and ``"frame"`` are the thesis' configurations
+    (:func:`activecab.params.default`); any other string or path is a TOML file of
+    overrides on its ``base`` (:func:`activecab.params.load`); a mapping is the parsed
+    content of such a file (:func:`activecab.params.from_mapping`); a
+    :class:`~activecab.params.ParameterSet` is returned as it is.
+
+    Parameters
+    ----------
+    path_or_name : str, Path, ParameterSet or mapping, optional
+
+    Returns
+    -------
+    ParameterSet
+
+    Raises
+    ------
+    InputError
+        A missing or invalid file, an unknown key, an impossible value.
+    """
+    if path_or_name is None:
+        return default("cabin")
+    if isinstance(path_or_name, ParameterSet):
+        return path_or_name
+    if isinstance(path_or_name, Mapping):
+        return from_mapping(dict(path_or_name), origin="<mapping>")
+    if isinstance(path_or_name, str) and path_or_name in CONFIGURATIONS:
+        return default(path_or_name)
+    if isinstance(path_or_name, (str, Path)):
+        return load(path_or_name)
+    raise InputError("params", path_or_name, f"a configuration name ({', '.join(CONFIGURATIONS)}"
+                     "), a TOML file, a mapping or a ParameterSet")
+
+
+def _laws_module():
+    """The registry of laws (:mod:`activecab.control.laws`) if this version has it."""
+    try:
+        return importlib.import_module("activecab.control.laws")
+    except ImportError:
+        return None
+
+
+def law_names() -> tuple[str, ...]:
+    """The names of the registered outer-loop laws (``law=`` of :func:`simulate`).
+
+    From the registry :mod:`activecab.control.laws` (``LAWS``) when it exists, else the
+    thesis' law alone.
+
+    Returns
+    -------
+    tuple of str
+    """
+    mod = _laws_module()
+    names = tuple(getattr(mod, "LAWS", ())) if mod is not None else ()
+    return names or (THESIS_LAW,)
+
+
+def _is_python_law(obj) -> bool:
+    return not isinstance(obj, (str, type)) and callable(getattr(obj, "update", None))
+
+
+def _instantiate(cls: type, params: ParameterSet, where: str):
+    """``cls(params)`` when ``__init__`` takes one required argument, else ``cls()``."""
+    try:
+        sig = inspect.signature(cls)
+    except (TypeError, ValueError):
+        sig = None
+    required = [] if sig is None else [
+        p for p in sig.parameters.values()
+        if p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    if len(required) > 1:
+        raise InputError(where, cls.__name__, "a class whose __init__ takes no argument or "
+                         "one (the parameter set)")
+    obj = cls(params) if required else cls()
+    if not _is_python_law(obj):
+        raise InputError(where, cls.__name__, "a class with a method update(t, measurements) "
+                         "-> four forces (N)")
+    return obj
+
+
+def resolve_law(law: Any, params: ParameterSet | None = None) -> tuple[str, object | None]:
+    """The name of an outer-loop law and, for a Python law, the object to run.
+
+    Parameters
+    ----------
+    law : str, class or object
+        A registered name (:func:`law_names`), ``"module:Class"``, a class, or an object
+        with ``update(t, measurements) -> forces`` (the
+        :class:`~activecab.simulation.cascade.OuterController` protocol).
+    params : ParameterSet, optional
+        Passed to a class whose ``__init__`` takes one required argument.
+
+    Returns
+    -------
+    name : str
+        The registered name, ``"module:Class"``, or the object's class as
+        ``module.Class``.
+    controller : object or None
+        ``None`` for a registered (compiled) law, else the object with ``update``.
+
+    Raises
+    ------
+    InputError
+        An unknown name, a module or class that cannot be imported, a class without
+        ``update``.
+    """
+    params = params if params is not None else default("cabin")
+    if _is_python_law(law):
+        return f"{type(law).__module__}.{type(law).__qualname__}", law
+    if isinstance(law, type):
+        return f"{law.__module__}.{law.__qualname__}", _instantiate(law, params, "law")
+    if not isinstance(law, str):
+        raise InputError("law", law, _law_allowed())
+    if ":" in law:
+        module, _, attr = law.partition(":")
+        try:
+            cls = getattr(importlib.import_module(module), attr)
+        except (ImportError, AttributeError) as err:
+            raise InputError("law", law, f"module:Class of an importable module ({err})"
+                             ) from None
+        if not isinstance(cls, type):
+            if _is_python_law(cls):
+                return law, cls
+            raise InputError("law", law, "module:Class naming a class with update(t, "
+                             "measurements)")
+        return law, _instantiate(cls, params, "law")
+    names = law_names()
+    if law not in names:
+        raise InputError("law", law, _law_allowed(names))
+    if law == THESIS_LAW:
+        return law, None
+    mod = _laws_module()
+    entry = mod.get_law(law) if hasattr(mod, "get_law") else mod.LAWS[law]
+    if _is_python_law(entry):
+        return law, entry
+    if isinstance(entry, type) and callable(getattr(entry, "update", None)):
+        return law, _instantiate(entry, params, "law")
+    if _main_job_takes_law():
+        return law, None  # run by the compiled loop through run_main_job(law=...)
+    raise InputError("law", law, "a law this version's simulate() can run "
+                     f"({THESIS_LAW!r} or a Python law)")
+
+
+def _law_allowed(names: tuple[str, ...] | None = None) -> str:
+    names = names or law_names()
+    return (f"one of {', '.join(names)}, 'module:Class', or an object with "
+            "update(t, measurements) -> forces")
+
+
+def _main_job_takes_law() -> bool:
+    from activecab.studies.main_job import run_main_job
+    return "law" in inspect.signature(run_main_job).parameters
+
+
+# ---- units of the summary ---------------------------------------------------------------
+_ROT = ("roll", "pitch", "yaw")
+_SUFFIX_UNITS = (("_mm", "mm"), ("_lpm", "l/min"), ("_kw", "kW"), ("_n", "N"),
+                 ("_deg", "deg"), ("_fraction", "1"), ("_s", "s"), ("_hz", "Hz"))
+_TOP_UNITS = {"excitation.speed": "m/s", "excitation.duration": "s", "sensor_seed": "1",
+              "excitation.seed": "1", "sim_seconds_per_wall_second": "1"}
+
+
+def _leaf_unit(key: str, value) -> str:
+    """The unit of one summary leaf (dotted key); ``""`` for text and flags."""
+    if isinstance(value, bool) or isinstance(value, str) or value is None:
+        return ""
+    if isinstance(value, list) and (not value or isinstance(value[0], str)):
+        return ""
+    if key in _TOP_UNITS:
+        return _TOP_UNITS[key]
+    section, _, name = key.rpartition(".")
+    section = section.rpartition(".")[2]
+    if section == "comfort":
+        kind, _, axis = name.partition("_")
+        if kind in ("crest",):
+            return "1"
+        if kind in ("aw", "mtvv"):
+            return "rad/s^2" if axis in _ROT else "m/s^2"
+        if kind in ("vtv", "a8"):
+            return "m/s^2"
+        if kind == "vdv":
+            return "m/s^1.75"
+    if section == "band_rms":
+        return "rad/s^2" if name.partition("_")[0] in _ROT else "m/s^2"
+    for suffix, unit in _SUFFIX_UNITS:
+        if name.endswith(suffix):
+            return unit
+    return "1"
+
+
+def summary_units(summary: Mapping, prefix: str = "") -> dict[str, str]:
+    """The unit of every leaf of a (nested) summary, by dotted key.
+
+    ``comfort.aw_z`` is ``m/s^2``, ``comfort.vdv_z`` ``m/s^1.75``, ``stroke.max_abs_mm``
+    ``mm``, ``flow.mean_total_lpm`` ``l/min``, ``power.mean_supply_kw`` ``kW``, fractions
+    and crest factors ``1``; text, flags and warnings ``""``. Lists (one value per
+    cylinder) have the unit of their elements.
+
+    Parameters
+    ----------
+    summary : mapping
+        A variant's summary or the whole ``summary.json`` content.
+    prefix : str
+        Dotted prefix of the keys (used in the recursion).
+
+    Returns
+    -------
+    dict of str to str
+    """
+    out = {}
+    for key, value in summary.items():
+        dotted = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            out.update(summary_units(value, f"{dotted}."))
+        else:
+            out[dotted] = _leaf_unit(dotted, value)
+    return out
+
+
+def _get(d: Mapping, dotted: str):
+    for part in dotted.split("."):
+        d = d[part]
+    return d
+
+
+# ---- results ----------------------------------------------------------------------------
+class VariantResult:
+    """One variant of a :class:`SimulationResult`: summary, units and time series.
+
+    Parameters
+    ----------
+    name : str
+        ``locked``, ``passive`` or ``active``.
+    summary : dict
+        The variant's part of ``summary.json`` (``comfort``, ``band_rms``, ``stroke``,
+        ``flow``, ``power``, ``force``, ``warnings``, ``motion``, ``wall_time_s``).
+    timeseries : TimeSeries
+        The logged run (250 Hz) with units and provenance.
+    comfort : ComfortResult, optional
+        The seat comfort (:func:`activecab.simulation.summary.comfort_of`).
+
+    Attributes
+    ----------
+    units : dict of str to str
+        The unit of each leaf of ``summary`` by dotted key (:func:`summary_units`).
+    """
+
+    def __init__(self, name: str, summary: dict, timeseries: TimeSeries, comfort=None):
+        self.name = name
+        self.summary = summary
+        self.timeseries = timeseries
+        self.comfort = comfort
+        self.units = summary_units(summary)
+
+    def __repr__(self) -> str:
+        c = self.summary.get("comfort", {})
+        return (f"<VariantResult {self.name}: a_w,z {c.get('aw_z', float('nan')):.3f} m/s^2, "
+                f"A(8) {c.get('a8', float('nan')):.3f} m/s^2, "
+                f"{self.timeseries.t.size} samples>")
+
+    @property
+    def t(self):
+        """Time of the samples (s)."""
+        return self.timeseries.t
+
+    def value(self, key: str):
+        """One summary value by dotted key, e.g. ``"comfort.aw_z"``.
+
+        Parameters
+        ----------
+        key : str
+        """
+        try:
+            return _get(self.summary, key)
+        except (KeyError, TypeError):
+            raise InputError("key", key, "a dotted key of the summary, e.g. "
+                             "comfort.aw_z or stroke.max_abs_mm") from None
+
+    def to_xarray(self):
+        """The time series as an ``xarray.Dataset``.
+
+        A ``time`` coordinate (s), a ``cylinder`` dimension labelled 1-4 with the corners
+        FL, FR, RL, RR as the coordinate ``corner``, ``units`` and ``long_name`` on every
+        variable, the provenance in ``attrs`` (see
+        :meth:`activecab.simulation.results.TimeSeries.to_xarray`) and ``attrs["variant"]``.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        ds = self.timeseries.to_xarray()
+        ds.attrs["variant"] = self.name
+        return ds
+
+    def to_pandas(self):
+        """The time series as a ``pandas.DataFrame`` indexed by time (s).
+
+        One column per scalar series and per cylinder (``x_cyl_1`` ... ``x_cyl_4``); units
+        in ``DataFrame.attrs["units"]`` (see
+        :meth:`activecab.simulation.results.TimeSeries.to_pandas`).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        return self.timeseries.to_pandas()
+
+    def write_netcdf(self, path: str | Path) -> Path:
+        """Write the time series as NetCDF (the ``<variant>.nc`` of ``activecab simulate``).
+
+        Parameters
+        ----------
+        path : str or Path
+        """
+        return self.timeseries.write_netcdf(path)
+
+
+TABLE_KEYS = ("comfort.aw_z", "comfort.aw_x", "comfort.aw_y", "comfort.a8", "comfort.vdv_z",
+              "band_rms.z_1_3hz", "stroke.max_abs_mm", "flow.mean_total_lpm",
+              "flow.peak_total_lpm")
+
+
+class SimulationResult:
+    """The variants of one excitation: what ``activecab simulate`` writes, in memory.
+
+    Parameters
+    ----------
+    job : MainJob
+        :func:`activecab.studies.main_job.run_main_job`'s result.
+    params : ParameterSet
+    detailed : SimulationResult, optional
+        The same variants on the detailed (MuJoCo) plant (``plant="both"``).
+
+    Attributes
+    ----------
+    summary : dict
+        The content of ``summary.json``: ``excitation``, ``params``, ``model``, ``plant``,
+        ``sensor_seed``, one entry per variant, ``wall_time_s``,
+        ``sim_seconds_per_wall_second``; with a law other than the thesis' also ``law``
+        (``name``, ``kind``), with ``plant="both"`` also ``detailed``.
+    variants : tuple of str
+    params : ParameterSet
+    motion : LowerFrameMotion
+        The excitation the variants ran on.
+    units : dict of str to str
+        The unit of each leaf of ``summary`` (:func:`summary_units`).
+    """
+
+    def __init__(self, job, params: ParameterSet, detailed: SimulationResult | None = None):
+        self.job = job
+        self.params = params
+        self.detailed = detailed
+        self.summary = job.summary
+        self.motion = job.motion
+        self.variants = tuple(job.runs)
+        self._variants = {c: VariantResult(c, job.summary[c], ts, job.comfort.get(c))
+                          for c, ts in job.runs.items()}
+        self.units = summary_units(job.summary)
+
+    def __getitem__(self, variant: str) -> VariantResult:
+        try:
+            return self._variants[variant]
+        except KeyError:
+            raise InputError("variant", variant, f"one of {', '.join(self.variants)}"
+                             ) from None
+
+    def __iter__(self):
+        return iter(self.variants)
+
+    def __len__(self) -> int:
+        return len(self.variants)
+
+    def __contains__(self, variant) -> bool:
+        return variant in self._variants
+
+    def __repr__(self) -> str:
+        rows = ", ".join(f"{c} a_w,z {self[c].summary['comfort']['aw_z']:.3f}"
+                         for c in self.variants)
+        return (f"<SimulationResult {self.summary['params']['name']!r} on "
+                f"{self.summary['excitation']['label']!r}: {rows} m/s^2>")
+
+    def items(self):
+        """``(variant, VariantResult)`` pairs in run order."""
+        return self._variants.items()
+
+    @property
+    def law(self) -> str:
+        """The outer-loop law of the active variant (``"thesis"`` unless told)."""
+        return self.summary.get("law", {}).get("name", THESIS_LAW)
+
+    def table(self, keys=TABLE_KEYS):
+        """Summary values side by side: one row per key, one column per variant, and units.
+
+        A per-cylinder list (``stroke.max_abs_mm``) shows its largest element.
+
+        Parameters
+        ----------
+        keys : sequence of str
+            Dotted keys of the variants' summaries; default the printed table of
+            ``activecab simulate``.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        import pandas as pd
+
+        rows = {}
+        for key in keys:
+            values = [self[c].value(key) for c in self.variants]
+            rows[key] = [max(v) if isinstance(v, list) else v for v in values] + [
+                self[self.variants[0]].units.get(key, "")]
+        return pd.DataFrame.from_dict(rows, orient="index", columns=[*self.variants, "unit"])
+
+    def to_xarray(self):
+        """All variants as one ``xarray.Dataset`` with a leading ``variant`` dimension.
+
+        The variants share the time grid (same excitation, same logging rate); variables
+        and coordinates are those of :meth:`VariantResult.to_xarray`, the attributes those
+        the variants share (the controller differs and is dropped; see
+        ``ds.attrs["variants"]``). For one variant's own attributes use
+        ``result[variant].to_xarray()``.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        import pandas as pd
+        import xarray as xr
+
+        parts = [self[c].to_xarray() for c in self.variants]
+        ds = xr.concat(parts, dim=pd.Index(list(self.variants), name="variant"),
+                       combine_attrs="drop_conflicts")
+        ds.attrs.pop("variant", None)
+        ds.attrs["variants"] = ", ".join(self.variants)
+        return ds
+
+    def to_pandas(self):
+        """All variants' time series side by side: columns ``(variant, series)``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns a two-level index (variant, column of
+            :meth:`VariantResult.to_pandas`); ``attrs["units"]`` by column name.
+        """
+        import pandas as pd
+
+        frames = {c: self[c].to_pandas() for c in self.variants}
+        df = pd.concat(frames, axis=1, names=["variant", "series"])
+        df.attrs = {"units": next(iter(frames.values())).attrs["units"]} if frames else {}
+        return df
+
+    def report(self, path: str | Path = "report.html") -> Path:
+        """Write the self-contained ``report.html`` of ``activecab simulate``.
+
+        Parameters
+        ----------
+        path : str or Path
+            The HTML file; an existing folder gets ``report.html`` inside.
+
+        Returns
+        -------
+        Path
+        """
+        from activecab.report.simulation_report import write_simulation_report
+
+        path = Path(path)
+        if path.is_dir():
+            path = path / "report.html"
+        return write_simulation_report(path, self.job, self.params,
+                                       None if self.detailed is None else self.detailed.job)
+
+    def save(self, out: str | Path, report: bool = True) -> Path:
+        """Write the output folder of ``activecab simulate``.
+
+        ``summary.json``, ``<variant>.nc`` (and ``<variant>_detailed.nc``), ``flows.csv``
+        when ``active`` ran, and ``report.html``.
+
+        Parameters
+        ----------
+        out : str or Path
+            The folder (created if needed).
+        report : bool
+            Also write ``report.html``.
+
+        Returns
+        -------
+        Path
+            The folder.
+        """
+        from activecab.cli._common import dumps
+        from activecab.report.files import write_text
+        from activecab.report.simulation_report import write_flows
+
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        if self.detailed is not None:
+            for c, v in self.detailed.items():
+                v.write_netcdf(out / f"{c}_detailed.nc")
+        write_text(out / "summary.json", dumps(self.summary) + "\n")
+        for c, v in self.items():
+            v.write_netcdf(out / f"{c}.nc")
+        if "active" in self:
+            write_flows(out, self["active"].timeseries, self.summary)
+        if report:
+            self.report(out / "report.html")
+        return out
+
+
+# ---- running ----------------------------------------------------------------------------
+def _scenario(scenario) -> Scenario:
+    if scenario is None or isinstance(scenario, Scenario):
+        return scenario or SCENARIOS["forest"]
+    if isinstance(scenario, Mapping):
+        try:
+            return Scenario.model_validate(dict(scenario))
+        except Exception as err:  # pydantic's ValidationError
+            raise InputError("scenario", dict(scenario), f"a valid scenario ({err})") from None
+    if isinstance(scenario, (str, Path)):
+        return load_scenario(str(scenario))
+    raise InputError("scenario", scenario, f"a built-in name ({', '.join(SCENARIOS)}), a TOML "
+                     "file, a mapping or a Scenario")
+
+
+def _variants(variants) -> tuple[str, ...]:
+    if isinstance(variants, str):
+        variants = VARIANTS if variants == "all" else (variants,)
+    order = tuple(dict.fromkeys(variants))
+    bad = [v for v in order if v not in VARIANTS]
+    if bad or not order:
+        raise InputError("variants", bad[0] if bad else variants,
+                         f"some of {', '.join(VARIANTS)} (or 'all')")
+    return order
+
+
+class _StderrProgress:
+    """A line per variant on stderr, and one every 5 s of wall time."""
+
+    def __init__(self):
+        self.last: dict[str, float] = {}
+
+    def __call__(self, variant: str, t: float, t_end: float) -> None:
+        frac = max(0.0, min(1.0, t / t_end)) if t_end > 0 else 1.0
+        if frac >= 1.0 or time.monotonic() - self.last.get(variant, 0.0) > 5.0:
+            self.last[variant] = time.monotonic()
+            print(f"  {variant}: {100 * frac:.0f}% ({max(t, 0):.0f}/{t_end:.0f} s simulated)",
+                  file=sys.stderr, flush=True)
+
+
+def _run_job(params, motion, order, seed, settings, progress, params_source, plant,
+             law_name, controller):
+    """run_main_job, with a Python law on the active variant or a registered one."""
+    from activecab.studies.main_job import run_main_job
+
+    kwargs = dict(seed=seed, settings=settings, progress=progress,
+                  params_source=params_source, plant=plant)
+    if controller is None:
+        if law_name != THESIS_LAW:
+            kwargs["law"] = law_name  # a registered compiled law (activecab.control.laws)
+        job = run_main_job(params, motion, order, **kwargs)
+        if law_name != THESIS_LAW:
+            job.summary.setdefault("law", {"name": law_name, "kind": "registered"})
+        return job
+
+    from activecab.simulation.cascade import Cascade, Settings, run_with_controller
+    from activecab.simulation.summary import comfort_of, summarize
+
+    wall0 = time.perf_counter()
+    job = run_main_job(params, motion, [c for c in order if c != "active"], **kwargs)
+    if "active" in order:
+        if plant == "detailed":
+            from activecab.simulation.detailed import DetailedCascade as make
+        else:
+            make = Cascade
+        cascade = make(params, motion, "active", seed, settings)
+        if progress is not None:
+            progress("active", 0.0, float(motion.t[-1]))
+        ts = run_with_controller(cascade, controller)
+        if progress is not None:
+            progress("active", float(motion.t[-1]), float(motion.t[-1]))
+        ts.attrs["law"] = law_name
+        comfort = comfort_of(ts, params)
+        per = summarize(ts, params, "active", comfort)
+        per["wall_time_s"] = cascade.wall_time_s
+        job.runs["active"], job.comfort["active"] = ts, comfort
+        job.summary["active"] = per
+    s = job.summary
+    sim_wall = sum(s[c]["wall_time_s"] for c in order)
+    simulated = len(order) * (motion.t[-1] + (settings or Settings()).settle_s)
+    job.summary = {**{k: s[k] for k in ("excitation", "params", "model", "plant",
+                                        "sensor_seed")},
+                   "law": {"name": law_name, "kind": "python"},
+                   **{c: s[c] for c in order},
+                   "wall_time_s": time.perf_counter() - wall0,
+                   "sim_seconds_per_wall_second": simulated / sim_wall if sim_wall > 0
+                   else None}
+    job.runs = {c: job.runs[c] for c in order}
+    job.comfort = {c: job.comfort[c] for c in order}
+    return job
+
+
+def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
+             law=THESIS_LAW, duration: float | None = None, speed: float | None = None,
+             seed: int | None = None, plant: str = "simplified",
+             progress: bool | Callable[[str, float, float], None] = False,
+             columns: dict[str, str] | None = None,
+             settings: Settings | None = None) -> SimulationResult:
+    """Run the main job (thesis chapter 6): the variants on one excitation.
+
+    The same run as ``activecab simulate`` with the same options: the same
+    ``summary.json`` numbers, time series and report.
+
+    Parameters
+    ----------
+    params : str, Path, ParameterSet or mapping, optional
+        A configuration name (``"cabin"``, the default, or ``"frame"``), a TOML parameter
+        file, a mapping of overrides or a parameter set (:func:`load_params`).
+    scenario : str, Path, Scenario or mapping, optional
+        The built-in ``"forest"`` (default), a scenario TOML file, or its ``[scenario]``
+        table as a mapping (``duration``, ``speed``, ``seed``, ``excitation``).
+    excitation : str, Path or LowerFrameMotion, optional
+        A measured CSV of the lower frame's motion instead of the synthetic track, or a
+        motion already built (:func:`activecab.excitation.build`; then ``duration``,
+        ``speed`` and ``seed`` do not change it, ``seed`` still seeds the sensor noise).
+    variants : sequence of str or str
+        Some of ``"locked"``, ``"passive"``, ``"active"`` (in this order by default), or
+        ``"all"``.
+    law : str, class or object
+        The outer-loop law of the active variant: ``"thesis"`` (the default, chapter 4),
+        another name of :func:`law_names`, ``"module:Class"``, a class, or an object with
+        ``update(t, measurements) -> forces`` (see :func:`resolve_law`).
+    duration : float, optional
+        Simulated seconds (default the scenario's, 60 s for ``forest``).
+    speed : float, optional
+        Driving speed of the synthetic track (m/s).
+    seed : int, optional
+        Terrain and sensor-noise seed (default the scenario's).
+    plant : {"simplified", "detailed", "both"}
+        The 3-DOF model, the MuJoCo linkage, or both (the detailed runs under
+        ``summary["detailed"]`` and :attr:`SimulationResult.detailed`).
+    progress : bool or callable
+        ``True`` prints progress lines on stderr; a callable is called as
+        ``progress(variant, t, t_end)``.
+    columns : dict, optional
+        Column names of a measured file (:func:`activecab.excitation.measured.load_csv`).
+    settings : Settings, optional
+        Numerical settings (:class:`activecab.simulation.cascade.Settings`).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    InputError
+        Invalid parameters, scenario, excitation, variant, law or plant.
+
+    Examples
+    --------
+    >>> import activecab
+    >>> r = activecab.simulate(duration=5.0, seed=3)                 # doctest: +SKIP
+    >>> r.table()                                                    # doctest: +SKIP
+    >>> ds = r["active"].to_xarray()                                 # doctest: +SKIP
+    >>> r.report("report.html")                                      # doctest: +SKIP
+    """
+    p = load_params(params)
+    params_source = (str(params) if isinstance(params, (str, Path))
+                     and str(params) not in CONFIGURATIONS else None)
+    sc = _scenario(scenario)
+    order = _variants(variants)
+    if plant not in _PLANTS:
+        raise InputError("plant", plant, f"one of {', '.join(_PLANTS)}")
+    law_name, controller = resolve_law(law, p)
+    if controller is not None and "active" not in order:
+        raise InputError("variants", list(order), "include 'active': a Python law drives "
+                         "the active variant")
+    from activecab.excitation.motion import LowerFrameMotion
+    from activecab.studies.main_job import build_excitation
+
+    if isinstance(excitation, LowerFrameMotion):
+        if duration is not None or speed is not None:
+            raise InputError("duration/speed", (duration, speed), "not with a motion "
+                             "already built (build it with them instead)")
+        motion = excitation
+    elif excitation is None or isinstance(excitation, (str, Path)):
+        motion = build_excitation(p, sc, csv=None if excitation is None else str(excitation),
+                                  duration=duration, speed=speed, seed=seed, columns=columns)
+    else:
+        raise InputError("excitation", excitation, "a CSV file or a LowerFrameMotion")
+    sensor_seed = sc.seed if seed is None else seed
+    report = (_StderrProgress() if progress is True else
+              progress if callable(progress) else None)
+    first = "detailed" if plant == "detailed" else "simplified"
+    job = _run_job(p, motion, order, sensor_seed, settings, report, params_source, first,
+                   law_name, controller)
+    detailed = None
+    if plant == "both":
+        if controller is not None and not _is_python_law(law):
+            law_name, controller = resolve_law(law, p)  # a fresh instance for the 2nd plant
+        djob = _run_job(p, motion, order, sensor_seed, settings, report, params_source,
+                        "detailed", law_name, controller)
+        job.summary["detailed"] = {c: djob.summary[c] for c in order}
+        job.summary["detailed"]["model"] = djob.summary["model"]
+        detailed = SimulationResult(djob, p)
+    return SimulationResult(job, p, detailed)
