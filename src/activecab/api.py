@@ -601,11 +601,16 @@ class _StderrProgress:
 
     def __init__(self):
         self.last: dict[str, float] = {}
+        self.done: set[str] = set()
 
     def __call__(self, variant: str, t: float, t_end: float) -> None:
         frac = max(0.0, min(1.0, t / t_end)) if t_end > 0 else 1.0
+        if variant in self.done:
+            return
         if frac >= 1.0 or time.monotonic() - self.last.get(variant, 0.0) > 5.0:
             self.last[variant] = time.monotonic()
+            if frac >= 1.0:
+                self.done.add(variant)
             print(f"  {variant}: {100 * frac:.0f}% ({max(t, 0):.0f}/{t_end:.0f} s simulated)",
                   file=sys.stderr, flush=True)
 
