@@ -765,6 +765,8 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
     if plant == "both":
         if controller is not None and not _is_python_law(law):
             law_name, controller = resolve_law(law, p)  # a fresh instance for the 2nd plant
+        if progress is True:
+            report = _StderrProgress()
         djob = _run_job(p, motion, order, sensor_seed, settings, report, params_source,
                         "detailed", law_name, controller)
         job.summary["detailed"] = {c: djob.summary[c] for c in order}
