@@ -63,7 +63,7 @@ if __name__ == "__main__":
     mine = activecab.simulate(duration=duration, seed=1, variants=["active"],
                               law="centring_law:CentringPD")
     for label, r in (("passive", thesis["passive"]), ("thesis' cascade", thesis["active"]),
-                     ("centring PD", mine["active"])):
+                     (mine.law, mine["active"])):
         s = r.summary
-        print(f"{label:<16} a_w,z {s['comfort']['aw_z']:.3f} m/s^2, A(8) "
+        print(f"{label:<22} a_w,z {s['comfort']['aw_z']:.3f} m/s^2, A(8) "
               f"{s['comfort']['a8']:.3f} m/s^2, max stroke {max(s['stroke']['max_abs_mm']):.0f} mm")

@@ -1,6 +1,6 @@
 """The main job from a script: the three variants on one scenario, their numbers and files.
 
-    python examples/simulate.py [OUT]          # default OUT: out/example
+    python examples/simulate.py [OUT] [--no-report]     # default OUT: out/example
 
 What ``activecab simulate --params examples/params_template.toml --scenario
 examples/scenario.toml --out OUT`` does, from Python: the locked, passive and active
@@ -18,7 +18,9 @@ import activecab
 
 HERE = Path(__file__).resolve().parent
 DURATION = float(os.environ.get("ACTIVECAB_EXAMPLE_DURATION", "20"))
-OUT = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("out/example")
+ARGS = [a for a in sys.argv[1:] if a != "--no-report"]
+OUT = Path(ARGS[0]) if ARGS else Path("out/example")
+REPORT = "--no-report" not in sys.argv
 
 params = activecab.load_params(HERE / "params_template.toml")  # the defaults, named
 result = activecab.simulate(params, scenario=HERE / "scenario.toml", duration=DURATION,
@@ -37,5 +39,6 @@ df = active.to_pandas()  # one column per series and cylinder
 print(f"peak supply flow of cylinder 1: {df['q_supply_1'].max() * 6e4:.1f} l/min "
       f"(series in {df.attrs['units']['q_supply_1']})")
 
-result.save(OUT)
-print(f"wrote {OUT}/summary.json, locked.nc, passive.nc, active.nc, flows.csv, report.html")
+result.save(OUT, report=REPORT)
+print(f"wrote {OUT}/summary.json, locked.nc, passive.nc, active.nc, flows.csv"
+      + (", report.html" if REPORT else ""))

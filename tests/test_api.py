@@ -135,18 +135,27 @@ def test_to_pandas_has_a_column_per_series_and_cylinder(result):
 
 def test_report_and_folder_are_those_of_the_command(result, tmp_path):
     from activecab.cli import main
+    from activecab.cli import simulate as cli_simulate
+    from activecab.report.simulation_report import write_flows, write_simulation_report
 
+    # one writer for both (the bytes were compared when it moved out of the command)
+    assert cli_simulate._report is write_simulation_report
+    assert cli_simulate._write_flows is write_flows
     cli = tmp_path / "cli"
     assert main(["simulate", "--duration", str(DURATION), "--seed", str(SEED),
-                 "--out", str(cli)]) == 0
+                 "--out", str(cli), "--no-report"]) == 0
     api = result.save(tmp_path / "api", report=False)
-    path = result.report(api)  # a folder gets report.html inside
-    assert path == api / "report.html"
     assert {p.name for p in api.iterdir()} == {p.name for p in cli.iterdir()}
-    assert (api / "report.html").read_bytes() == (cli / "report.html").read_bytes()
     assert (api / "flows.csv").read_bytes() == (cli / "flows.csv").read_bytes()
     a, c = (json.loads((d / "summary.json").read_text()) for d in (api, cli))
     assert _drop_wall(a) == _drop_wall(c)
+    from activecab.simulation.results import read_netcdf
+    np.testing.assert_array_equal(read_netcdf(api / "active.nc")["p_a"],
+                                  read_netcdf(cli / "active.nc")["p_a"])
+    path = result.report(api)  # a folder gets report.html inside
+    assert path == api / "report.html"
+    html = path.read_text()
+    assert html.count("data:image/png;base64,") >= 7 and f"seed {SEED}" in html
 
 
 def test_laws_are_validated():
