@@ -260,3 +260,26 @@ def test_load_params_takes_names_files_mappings_and_sets(tmp_path):
         activecab.load_params(tmp_path / "missing.toml")
     with pytest.raises(InputError):
         activecab.load_params(3.0)
+
+
+def test_the_command_line_names_a_python_law_as_file_or_module(tmp_path, monkeypatch, capsys):
+    from activecab.cli import main
+
+    (tmp_path / "hold_law.py").write_text(
+        "from activecab.mechanics.frame import static_forces\n"
+        "class Hold:\n"
+        "    def __init__(self, params):\n"
+        "        self.f = static_forces(params)\n"
+        "    def update(self, t, measurements):\n"
+        "        return self.f\n")
+    out = tmp_path / "out"
+    law = f"{tmp_path / 'hold_law.py'}:Hold"
+    assert main(["simulate", "--duration", "2", "--controller", "active", "--law", law,
+                 "--out", str(out), "--no-report", "--json"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["law"] == {"name": law, "kind": "python"} and list(s)[-3:-2] == ["active"]
+    monkeypatch.chdir(tmp_path)  # a module beside you, as `python -m` finds it
+    assert activecab.resolve_law("hold_law:Hold")[0] == "hold_law:Hold"
+    capsys.readouterr()
+    assert main(["simulate", "--duration", "2", "--law", "nope", "--out", str(out)]) == 2
+    assert "law = 'nope': one of thesis" in capsys.readouterr().err

@@ -16,7 +16,8 @@ and :meth:`SimulationResult.save` the whole output folder.
 Outer-loop laws (``law=``): a name of the registry (:func:`law_names`; ``"thesis"`` is the
 thesis' cascade of chapter 4), a Python object with ``update(t, measurements) -> forces``
 (the :class:`~activecab.simulation.cascade.OuterController` protocol), a class with such a
-method, or ``"module:Class"`` naming one. A class is instantiated with the parameter set
+method, or ``"module:Class"`` naming one (a module importable from ``sys.path`` or the
+current folder, or a file: ``"path/to/laws.py:Class"``). A class is instantiated with the parameter set
 when its ``__init__`` takes one required argument besides ``self``, and with no argument
 otherwise. A Python law drives the ``active`` variant through
 :class:`~activecab.simulation.cascade.Cascade` and
@@ -30,6 +31,7 @@ imported when a function needs them.
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import inspect
 import sys
 import time
@@ -44,7 +46,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from activecab.simulation.cascade import Settings
     from activecab.simulation.results import TimeSeries
 
-__all__ = ["VARIANTS", "THESIS_LAW", "simulate", "load_params", "law_names",
+__all__ = ["VARIANTS", "THESIS_LAW", "simulate", "run_variants", "load_params", "law_names",
            "resolve_law", "summary_units", "SimulationResult", "VariantResult"]
 
 VARIANTS = ("locked", "passive", "active")
@@ -146,7 +148,8 @@ def resolve_law(law: Any, params: ParameterSet | None = None) -> tuple[str, obje
     Parameters
     ----------
     law : str, class or object
-        A registered name (:func:`law_names`), ``"module:Class"``, a class, or an object
+        A registered name (:func:`law_names`), ``"module:Class"`` (an importable module,
+        one in the current folder, or ``"file.py:Class"``), a class, or an object
         with ``update(t, measurements) -> forces`` (the
         :class:`~activecab.simulation.cascade.OuterController` protocol).
     params : ParameterSet, optional
@@ -174,12 +177,12 @@ def resolve_law(law: Any, params: ParameterSet | None = None) -> tuple[str, obje
     if not isinstance(law, str):
         raise InputError("law", law, _law_allowed())
     if ":" in law:
-        module, _, attr = law.partition(":")
+        module, _, attr = law.rpartition(":")
         try:
-            cls = getattr(importlib.import_module(module), attr)
-        except (ImportError, AttributeError) as err:
-            raise InputError("law", law, f"module:Class of an importable module ({err})"
-                             ) from None
+            cls = getattr(_import_law_module(module), attr)
+        except (ImportError, AttributeError, OSError) as err:
+            raise InputError("law", law, f"module:Class of an importable module or a .py "
+                             f"file ({err})") from None
         if not isinstance(cls, type):
             if _is_python_law(cls):
                 return law, cls
@@ -201,6 +204,28 @@ def resolve_law(law: Any, params: ParameterSet | None = None) -> tuple[str, obje
         return law, None  # run by the compiled loop through run_main_job(law=...)
     raise InputError("law", law, "a law this version's simulate() can run "
                      f"({THESIS_LAW!r} or a Python law)")
+
+
+def _import_law_module(module: str):
+    """A module by dotted name (the current folder tried last) or a ``.py`` file."""
+    if module.endswith(".py"):
+        path = Path(module).resolve()
+        spec = importlib.util.spec_from_file_location(path.stem, path)
+        if spec is None or not path.is_file():
+            raise ImportError(f"no file {module}")
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        return mod
+    try:
+        return importlib.import_module(module)
+    except ModuleNotFoundError as err:
+        if err.name != module.partition(".")[0] or str(Path.cwd()) in sys.path:
+            raise
+        sys.path.append(str(Path.cwd()))  # as `python -m` would have it: modules beside you
+        try:
+            return importlib.import_module(module)
+        finally:
+            sys.path.remove(str(Path.cwd()))
 
 
 def _law_allowed(names: tuple[str, ...] | None = None) -> str:
@@ -667,6 +692,57 @@ def _run_job(params, motion, order, seed, settings, progress, params_source, pla
     return job
 
 
+def _law_spec(law, params: ParameterSet, order) -> Any:
+    """Check a law before anything runs; a class or name stays one (a fresh instance per
+    run), an object is kept."""
+    _, controller = resolve_law(law, params)
+    if controller is not None and "active" not in order:
+        raise InputError("variants", list(order), "include 'active': a Python law drives "
+                         "the active variant")
+    return law
+
+
+def run_variants(params: ParameterSet, motion, variants=VARIANTS, *, law=THESIS_LAW,
+                 seed: int = 0, settings: Settings | None = None,
+                 progress: Callable[[str, float, float], None] | None = None,
+                 params_source: str | None = None, plant: str = "simplified"):
+    """:func:`activecab.studies.main_job.run_main_job` with an outer-loop law of choice.
+
+    With the thesis' law it is ``run_main_job`` itself. With a Python law the ``locked``
+    and ``passive`` variants run as always and ``active`` through
+    :func:`~activecab.simulation.cascade.run_with_controller`; the summary then names the
+    law (``summary["law"] = {"name", "kind": "python"}``) and so does the active run's
+    time series (``attrs["law"]``). ``activecab simulate --law`` and :func:`simulate`
+    both run through here.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    motion : LowerFrameMotion
+    variants : sequence of str
+        Some of ``locked``, ``passive``, ``active``, in run order.
+    law : str, class or object
+        As :func:`resolve_law` takes it; a name or a class is instantiated afresh for this
+        call, an object is used as it is (with the state it has).
+    seed : int
+        Sensor-noise seed.
+    settings : Settings, optional
+    progress : callable, optional
+        ``progress(variant, t, t_end)``.
+    params_source : str, optional
+        File the parameters came from, for the provenance.
+    plant : {"simplified", "detailed"}
+
+    Returns
+    -------
+    MainJob
+    """
+    order = _variants(variants)
+    law_name, controller = resolve_law(_law_spec(law, params, order), params)
+    return _run_job(params, motion, order, seed, settings, progress, params_source, plant,
+                    law_name, controller)
+
+
 def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
              law=THESIS_LAW, duration: float | None = None, speed: float | None = None,
              seed: int | None = None, plant: str = "simplified",
@@ -738,10 +814,7 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
     order = _variants(variants)
     if plant not in _PLANTS:
         raise InputError("plant", plant, f"one of {', '.join(_PLANTS)}")
-    law_name, controller = resolve_law(law, p)
-    if controller is not None and "active" not in order:
-        raise InputError("variants", list(order), "include 'active': a Python law drives "
-                         "the active variant")
+    law = _law_spec(law, p, order)
     from activecab.excitation.motion import LowerFrameMotion
     from activecab.studies.main_job import build_excitation
 
@@ -759,16 +832,14 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
     report = (_StderrProgress() if progress is True else
               progress if callable(progress) else None)
     first = "detailed" if plant == "detailed" else "simplified"
-    job = _run_job(p, motion, order, sensor_seed, settings, report, params_source, first,
-                   law_name, controller)
+    job = run_variants(p, motion, order, law=law, seed=sensor_seed, settings=settings,
+                       progress=report, params_source=params_source, plant=first)
     detailed = None
     if plant == "both":
-        if controller is not None and not _is_python_law(law):
-            law_name, controller = resolve_law(law, p)  # a fresh instance for the 2nd plant
         if progress is True:
             report = _StderrProgress()
-        djob = _run_job(p, motion, order, sensor_seed, settings, report, params_source,
-                        "detailed", law_name, controller)
+        djob = run_variants(p, motion, order, law=law, seed=sensor_seed, settings=settings,
+                            progress=report, params_source=params_source, plant="detailed")
         job.summary["detailed"] = {c: djob.summary[c] for c in order}
         job.summary["detailed"]["model"] = djob.summary["model"]
         detailed = SimulationResult(djob, p)

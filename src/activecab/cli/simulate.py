@@ -6,6 +6,7 @@ import sys
 import time
 from pathlib import Path
 
+from activecab.api import run_variants
 from activecab.cli._common import add_params_options, dumps, params_from
 from activecab.errors import InputError
 from activecab.report.files import write_text
@@ -13,7 +14,7 @@ from activecab.report.simulation_report import write_flows as _write_flows
 from activecab.report.simulation_report import write_simulation_report as _report
 from activecab.simulation.cascade import CONTROLLERS, Settings
 from activecab.simulation.scenario import SCENARIOS, load_scenario
-from activecab.studies.main_job import build_excitation, run_main_job
+from activecab.studies.main_job import build_excitation
 
 
 def register(sub) -> None:
@@ -33,6 +34,10 @@ def register(sub) -> None:
     parser.add_argument("--seed", type=int, default=None,
                         help="seed of the synthetic terrain and of the sensor noise")
     parser.add_argument("--controller", choices=(*CONTROLLERS, "all"), default="all")
+    parser.add_argument("--law", default="thesis", metavar="NAME|MODULE:CLASS",
+                        help="outer-loop law of the active variant: thesis (default), or a "
+                             "Python class with update(t, measurements) -> forces as "
+                             "module:Class or file.py:Class (activecab.simulate's law=)")
     parser.add_argument("--plant", choices=("simplified", "detailed", "both"),
                         default="simplified",
                         help="the 3-DOF model, the MuJoCo linkage (slower), or both on the "
@@ -83,14 +88,14 @@ def _run(args) -> int:
           f"parameter set {params.name!r}", file=sys.stderr)
     settings = Settings()
     first = "detailed" if args.plant == "detailed" else "simplified"
-    job = run_main_job(params, motion, order, seed=seed, settings=settings,
+    job = run_variants(params, motion, order, law=args.law, seed=seed, settings=settings,
                        progress=_Progress(), params_source=args.params, plant=first)
     detailed = None
     if args.plant == "both":
         print("and on the detailed (MuJoCo) plant", file=sys.stderr)
-        detailed = run_main_job(params, motion, order, seed=seed, settings=settings,
-                                progress=_Progress(), params_source=args.params,
-                                plant="detailed")
+        detailed = run_variants(params, motion, order, law=args.law, seed=seed,
+                                settings=settings, progress=_Progress(),
+                                params_source=args.params, plant="detailed")
         job.summary["detailed"] = {c: detailed.summary[c] for c in order}
         job.summary["detailed"]["model"] = detailed.summary["model"]
         for ctrl, ts in detailed.runs.items():
