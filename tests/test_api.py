@@ -283,3 +283,23 @@ def test_the_command_line_names_a_python_law_as_file_or_module(tmp_path, monkeyp
     capsys.readouterr()
     assert main(["simulate", "--duration", "2", "--law", "nope", "--out", str(out)]) == 2
     assert "law = 'nope': one of thesis" in capsys.readouterr().err
+
+
+def test_scenarios_and_excitations_in_their_forms(tmp_path):
+    from activecab import excitation
+
+    r = activecab.simulate(scenario={"duration": 2.5, "speed": 0.5, "seed": 4},
+                           variants="passive")
+    e = r.summary["excitation"]
+    assert (e["duration"], e["speed"], e["seed"], r.summary["sensor_seed"]) == (2.5, 0.5, 4, 4)
+    f = tmp_path / "s.toml"
+    f.write_text("[scenario]\nduration = 2.5\nseed = 2\n")
+    assert activecab.simulate(scenario=f, variants=["passive"]).summary["excitation"][
+        "seed"] == 2
+    motion = excitation.build(default("cabin"), duration=2.5, seed=5)
+    r = activecab.simulate(excitation=motion, seed=7, variants=["locked"])
+    assert r.motion is motion and r.summary["sensor_seed"] == 7 and r.variants == ("locked",)
+    with pytest.raises(InputError, match="not with a motion"):
+        activecab.simulate(excitation=motion, duration=2.0)
+    with pytest.raises(InputError, match="scenario"):
+        activecab.simulate(scenario={"duration": -1.0})
