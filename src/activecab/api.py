@@ -17,9 +17,10 @@ Outer-loop laws (``law=``): a name of the registry (:func:`law_names`; ``"thesis
 thesis' cascade of chapter 4), a Python object with ``update(t, measurements) -> forces``
 (the :class:`~activecab.simulation.cascade.OuterController` protocol), a class with such a
 method, or ``"module:Class"`` naming one (a module importable from ``sys.path`` or the
-current folder, or a file: ``"path/to/laws.py:Class"``). A class is instantiated with the parameter set
-when its ``__init__`` takes one required argument besides ``self``, and with no argument
-otherwise. A Python law drives the ``active`` variant through
+current folder, or a file: ``"path/to/laws.py:Class"``). A class is instantiated with the
+parameter set when its ``__init__`` takes one required argument besides ``self``, and with
+no argument otherwise; a name or a class gives a fresh instance per run, an object is used
+as it is (with ``plant="both"`` it runs twice: pass the class). A Python law drives the ``active`` variant through
 :class:`~activecab.simulation.cascade.Cascade` and
 :func:`~activecab.simulation.cascade.run_with_controller` (the settling phase uses the
 built-in loops); ``locked`` and ``passive`` have no outer loop and are run as always.
@@ -692,14 +693,13 @@ def _run_job(params, motion, order, seed, settings, progress, params_source, pla
     return job
 
 
-def _law_spec(law, params: ParameterSet, order) -> Any:
-    """Check a law before anything runs; a class or name stays one (a fresh instance per
-    run), an object is kept."""
-    _, controller = resolve_law(law, params)
+def _checked_law(law, params: ParameterSet, order) -> tuple[str, object | None]:
+    """:func:`resolve_law`, and a Python law needs the active variant."""
+    name, controller = resolve_law(law, params)
     if controller is not None and "active" not in order:
         raise InputError("variants", list(order), "include 'active': a Python law drives "
                          "the active variant")
-    return law
+    return name, controller
 
 
 def run_variants(params: ParameterSet, motion, variants=VARIANTS, *, law=THESIS_LAW,
@@ -738,7 +738,7 @@ def run_variants(params: ParameterSet, motion, variants=VARIANTS, *, law=THESIS_
     MainJob
     """
     order = _variants(variants)
-    law_name, controller = resolve_law(_law_spec(law, params, order), params)
+    law_name, controller = _checked_law(law, params, order)
     return _run_job(params, motion, order, seed, settings, progress, params_source, plant,
                     law_name, controller)
 
@@ -814,7 +814,7 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
     order = _variants(variants)
     if plant not in _PLANTS:
         raise InputError("plant", plant, f"one of {', '.join(_PLANTS)}")
-    law = _law_spec(law, p, order)
+    _checked_law(law, p, order)  # refused before the excitation is built
     from activecab.excitation.motion import LowerFrameMotion
     from activecab.studies.main_job import build_excitation
 
