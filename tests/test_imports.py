@@ -13,7 +13,7 @@ from pathlib import Path
 SRC = Path(__file__).resolve().parents[1] / "src" / "activecab"
 
 LAYERS = [
-    {"errors", "numerics", "params", "files"},
+    {"errors", "numerics", "params", "files", "jsontext"},
     {"mechanics", "hydraulics", "sensors", "comfort"},
     {"excitation"},
     {"control"},
@@ -21,6 +21,7 @@ LAYERS = [
     {"studies"},
     {"report"},
     {"sweep"},
+    {"api"},
     {"cli"},
 ]
 LAYER = {pkg: i for i, layer in enumerate(LAYERS) for pkg in layer}

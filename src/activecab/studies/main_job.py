@@ -83,49 +83,11 @@ def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None =
 PLANTS = plant_names()
 
 
-def python_law_from(spec: str, params: ParameterSet, option: str = "--law"):
-    """A Python law named ``module:Class``: the class instantiated.
-
-    The class is called with the parameter set if its constructor takes one argument,
-    else with none.
-
-    Parameters
-    ----------
-    spec : str
-        ``module:Class`` (the module importable from the current folder or the path).
-    params : ParameterSet
-    option : str
-        How the user named it (for the error message).
-    """
-    import importlib
-    import inspect
-    import sys
-
-    module_name, _, cls_name = spec.partition(":")
-    if "" not in sys.path:
-        sys.path.insert(0, "")
-    try:
-        cls = getattr(importlib.import_module(module_name), cls_name)
-    except (ImportError, AttributeError) as err:
-        raise InputError(option, spec, f"a registered law or module:Class of an importable "
-                         f"module ({err})") from None
-    try:
-        takes = len([q for q in inspect.signature(cls).parameters.values()
-                     if q.default is q.empty and q.kind in (q.POSITIONAL_ONLY,
-                                                            q.POSITIONAL_OR_KEYWORD)])
-    except (TypeError, ValueError):
-        takes = 0
-    obj = cls(params) if takes == 1 else cls()
-    if not callable(getattr(obj, "update", None)):
-        raise InputError(option, spec, "a class with update(t, measurements) -> forces")
-    return obj
-
-
 def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CONTROLLERS,
                  seed: int = 0, settings: Settings | None = None,
                  progress: Callable[[str, float, float], None] | None = None,
                  params_source: str | None = None, plant: str = "simplified",
-                 law: str = DEFAULT_LAW) -> MainJob:
+                 law=DEFAULT_LAW, law_name: str | None = None) -> MainJob:
     """Run each controller on the motion and summarise.
 
     Parameters
@@ -144,10 +106,13 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
     plant : {"simplified", "detailed"}
         The 3-DOF model or the MuJoCo linkage (:mod:`activecab.simulation.plants`).
     law : str or object
-        The law of the ``active`` variant: a registry name (:mod:`activecab.control.laws`),
-        ``module:Class`` or an object with ``update(t, measurements) -> forces`` (a Python
-        law, :class:`~activecab.simulation.cascade.OuterController`, run one outer sample
-        at a time).
+        The law of the ``active`` variant: a registry name (:mod:`activecab.control.laws`)
+        or an object with ``update(t, measurements) -> forces`` (a Python law,
+        :class:`~activecab.simulation.cascade.OuterController`, run one outer sample at a
+        time; :func:`activecab.api.resolve_law` makes one from ``module:Class``).
+    law_name : str, optional
+        The law's name in the summary (default: the registry name, or the Python law's
+        class).
     """
     if plant not in PLANTS:
         raise InputError("--plant", plant, f"one of {', '.join(PLANTS)}")
@@ -155,18 +120,23 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
     runs, per, comfort = {}, {}, {}
     wall0 = time.perf_counter()
     sim_wall = 0.0
-    python_law = python_law_from(law, params) if isinstance(law, str) and ":" in law else (
-        None if isinstance(law, str) else law)
+    python_law = None if isinstance(law, str) else law
+    if law_name is None:
+        law_name = law if python_law is None else (
+            f"{type(law).__module__}.{type(law).__qualname__}")
     for ctrl in controllers:
         if python_law is not None and ctrl == "active":
             cascade = Cascade(params, motion, ctrl, seed, settings, plant=plant)
             run_with_controller(cascade, python_law)
         else:
-            cascade = Cascade(params, motion, ctrl, seed, settings, law=law, plant=plant)
+            cascade = Cascade(params, motion, ctrl, seed, settings, plant=plant,
+                              law=law if python_law is None else DEFAULT_LAW)
             cascade.run(progress=None if progress is None else
                         (lambda t, t_end, c=ctrl: progress(c, t, t_end)))
         sim_wall += cascade.wall_time_s
         runs[ctrl] = cascade.result()
+        if python_law is not None and ctrl == "active":
+            runs[ctrl].attrs["law"] = law_name
         comfort[ctrl] = comfort_of(runs[ctrl], params)
         per[ctrl] = summarize(runs[ctrl], params, ctrl, comfort[ctrl])
         per[ctrl]["wall_time_s"] = cascade.wall_time_s
@@ -179,7 +149,7 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         "params": {"name": params.name, "base": params.base, "file": params_source},
         "model": model,
         "plant": plant,
-        "law": law if isinstance(law, str) else type(law).__name__,
+        "law": {"name": law_name, "kind": "registered" if python_law is None else "python"},
         "sensor_seed": seed,
         **per,
         "wall_time_s": time.perf_counter() - wall0,
