@@ -704,7 +704,7 @@ def run_variants(params: ParameterSet, motion, variants=VARIANTS, *, law=THESIS_
 
 
 def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
-             law=THESIS_LAW, duration: float | None = None, speed: float | None = None,
+             law=None, duration: float | None = None, speed: float | None = None,
              seed: int | None = None, plant: str = "simplified",
              progress: bool | Callable[[str, float, float], None] = False,
              columns: dict[str, str] | None = None,
@@ -729,8 +729,9 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
     variants : sequence of str or str
         Some of ``"locked"``, ``"passive"``, ``"active"`` (in this order by default), or
         ``"all"``.
-    law : str, class or object
-        The outer-loop law of the active variant: ``"thesis"`` (the default, chapter 4),
+    law : str, class or object, optional
+        The outer-loop law of the active variant (default: the scenario's ``law``, else
+        ``"thesis"``, chapter 4):
         another name of :func:`law_names`, ``"module:Class"``, a class, or an object with
         ``update(t, measurements) -> forces`` (see :func:`resolve_law`).
     duration : float, optional
@@ -771,6 +772,7 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
     params_source = (str(params) if isinstance(params, (str, Path))
                      and str(params) not in CONFIGURATIONS else None)
     sc = _scenario(scenario)
+    law = law if law is not None else (sc.law or THESIS_LAW)
     order = _variants(variants)
     if plant not in _PLANTS:
         raise InputError("plant", plant, f"one of {', '.join(_PLANTS)}")

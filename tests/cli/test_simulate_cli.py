@@ -142,3 +142,23 @@ def test_measured_csv_runs_whole_file(tmp_path, capsys):
     s = json.loads(capsys.readouterr().out)
     assert code == 0 and s["excitation"]["kind"] == "measured"
     assert s["excitation"]["duration"] == pytest.approx(t[-1], abs=0.01)
+
+
+def test_hardware_and_law_by_their_names(tmp_path, capsys):
+    """--hardware (--controller the old name) picks the variants, --law the active one's
+    law, from the command line or the scenario file; unknown names are refused."""
+    scen = tmp_path / "s.toml"
+    scen.write_text('[scenario]\nduration = 2.5\nspeed = 1.0\nlaw = "thesis"\n')
+    code = main(["simulate", "--scenario", str(scen), "--hardware", "active", "--no-report",
+                 "--json", "--out", str(tmp_path / "a")])
+    summary = json.loads(capsys.readouterr().out)
+    assert code == 0 and summary["law"] == {"name": "thesis", "kind": "registered"}
+    assert "locked" not in summary and "active" in summary
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[scenario]\nduration = 1.0\nspeed = 1.0\nlaw = "nope"\n')
+    assert main(["simulate", "--scenario", str(bad), "--out", str(tmp_path / "b")]) == 2
+    assert "nope" in capsys.readouterr().err
+    assert main(["simulate", "--duration", "2.5", "--law", "nope",
+                 "--out", str(tmp_path / "c")]) == 2
+    err = capsys.readouterr().err
+    assert "law" in err and "thesis" in err and "Traceback" not in err

@@ -38,11 +38,12 @@ def register(sub) -> None:
                         help="the variants: valves locked, passive spring-dampers, active "
                              "valves, or all three (default all; --controller is the old "
                              "name)")
-    parser.add_argument("--law", default="thesis", metavar="NAME|MODULE:CLASS",
+    parser.add_argument("--law", default=None, metavar="NAME|MODULE:CLASS",
                         help="outer-loop law of the active variant: a registered law "
                              "(activecab.control.laws: thesis, the default), or a Python "
                              "class with update(t, measurements) -> forces as module:Class "
-                             "or file.py:Class (activecab.simulate's law=)")
+                             "or file.py:Class (activecab.simulate's law=); default the scenario's law, "
+                             "else thesis")
     parser.add_argument("--plant", choices=("simplified", "detailed", "both"),
                         default="simplified",
                         help="the 3-DOF model, the MuJoCo linkage (slower), or both on the "
@@ -89,6 +90,7 @@ def _run(args) -> int:
                               columns=_columns(args.columns))
     controllers = CONTROLLERS if args.controller == "all" else (args.controller,)
     order = [c for c in ("locked", "passive", "active") if c in controllers]
+    args.law = args.law or scenario.law or "thesis"
     law = f" (law {args.law})" if "active" in order else ""
     print(f"simulating {', '.join(order)}{law} on {motion.label} ({motion.t[-1]:.0f} s), "
           f"parameter set {params.name!r}", file=sys.stderr)

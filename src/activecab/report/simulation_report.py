@@ -112,7 +112,9 @@ def write_simulation_report(path: str | Path, job, params: ParameterSet,
     exc = s["excitation"]
     info = {"parameter set": f"{params.name} (base {params.base})",
             "excitation": f"{exc['label']} (kind {exc['kind']}, seed {exc['seed']})",
-            "model": s["model"], "controllers": ", ".join(runs),
+            "model": s["model"], "variants": ", ".join(runs),
+            "control law (active)": (f"{s['law']['name']} ({s['law']['kind']})"
+                                     if isinstance(s.get("law"), dict) else "thesis"),
             "sensor noise seed": s["sensor_seed"]}
     if "law" in s:  # an outer-loop law other than the thesis' (Python API)
         info["outer-loop law"] = s["law"]["name"]

@@ -10,6 +10,9 @@ loaded forwarder on a synthetic forest track at terrain speed. A scenario file i
     speed = 0.8             # m/s (synthetic only)
     seed = 3                # synthetic terrain
     excitation = "track.csv"  # optional: a measured file instead (path relative to the file)
+    law = "thesis"          # optional: the active variant's law (activecab.control.laws)
+
+``--law`` on the command line takes precedence over the scenario's ``law``.
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ class Scenario(BaseModel):
     speed: float | None = Field(None, gt=0, le=10)
     seed: int = Field(0, ge=0)
     excitation: str | None = None
+    law: str | None = None
 
 
 SCENARIOS = {"forest": Scenario(name="forest", duration=60.0, speed=1.0, seed=0)}
