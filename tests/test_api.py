@@ -5,7 +5,6 @@ xarray and pandas views with units, law validation and Python laws."""
 import json
 import subprocess
 import sys
-import types
 from pathlib import Path
 
 import numpy as np
@@ -179,16 +178,19 @@ def test_laws_are_validated():
         activecab.simulate(duration=-1.0)
 
 
-def test_law_names_come_from_the_registry_when_there_is_one(monkeypatch):
-    fake = types.ModuleType("activecab.control.laws")
-    fake.LAWS = {"thesis": object(), "recorder": _Recorder}
-    fake.get_law = fake.LAWS.__getitem__
-    monkeypatch.setitem(sys.modules, "activecab.control.laws", fake)
-    assert activecab.law_names() == ("thesis", "recorder")
-    name, law = activecab.resolve_law("recorder", default("frame"))
-    assert name == "recorder" and isinstance(law, _Recorder)
-    with pytest.raises(InputError, match="one of thesis, recorder"):
-        activecab.resolve_law("nope")
+def test_law_names_come_from_the_registry():
+    import dataclasses
+
+    from activecab.control.laws import LAWS, get_law, register_law
+
+    law = register_law(dataclasses.replace(get_law("thesis"), name="thesis_copy"))
+    try:
+        assert activecab.law_names() == ("thesis", "thesis_copy")
+        assert activecab.resolve_law("thesis_copy", default("frame")) == ("thesis_copy", None)
+        with pytest.raises(InputError, match="one of thesis, thesis_copy"):
+            activecab.resolve_law("nope")
+    finally:
+        LAWS.remove(law.name)
 
 
 class _Recorder:

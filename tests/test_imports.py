@@ -13,7 +13,7 @@ from pathlib import Path
 SRC = Path(__file__).resolve().parents[1] / "src" / "activecab"
 
 LAYERS = [
-    {"errors", "numerics", "params", "files", "jsontext"},
+    {"errors", "numerics", "params", "files", "jsontext", "lazy", "registry"},
     {"mechanics", "hydraulics", "sensors", "comfort"},
     {"excitation"},
     {"control"},

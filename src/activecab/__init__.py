@@ -22,7 +22,7 @@ compiled kernels, matplotlib or python-control until a function needs them).
 
 from __future__ import annotations
 
-import importlib
+from activecab.lazy import lazy_face
 
 __version__ = "0.1.0"
 
@@ -36,7 +36,7 @@ _LAZY = {
     "SimulationResult": "activecab.api",
     "VariantResult": "activecab.api",
     "VARIANTS": "activecab.api",
-    "OuterController": "activecab.simulation.cascade",
+    "OuterController": "activecab.control.interface",
     "Settings": "activecab.simulation.cascade",
     "Scenario": "activecab.simulation.scenario",
     "load_scenario": "activecab.simulation.scenario",
@@ -47,14 +47,4 @@ _LAZY = {
 __all__ = ["__version__", *_LAZY]
 
 
-def __getattr__(name: str):
-    target = _LAZY.get(name)
-    if target is None:
-        raise AttributeError(f"module 'activecab' has no attribute {name!r}")
-    value = getattr(importlib.import_module(target), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_face(__name__, _LAZY, globals())

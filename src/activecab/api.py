@@ -97,27 +97,15 @@ def load_params(path_or_name: str | Path | ParameterSet | Mapping | None = None
                      "), a TOML file, a mapping or a ParameterSet")
 
 
-def _laws_module():
-    """The registry of laws (:mod:`activecab.control.laws`) if this version has it."""
-    try:
-        return importlib.import_module("activecab.control.laws")
-    except ImportError:
-        return None
-
-
 def law_names() -> tuple[str, ...]:
     """The names of the registered outer-loop laws (``law=`` of :func:`simulate`).
-
-    From the registry :mod:`activecab.control.laws` (``LAWS``) when it exists, else the
-    thesis' law alone.
 
     Returns
     -------
     tuple of str
     """
-    mod = _laws_module()
-    names = tuple(getattr(mod, "LAWS", ())) if mod is not None else ()
-    return names or (THESIS_LAW,)
+    from activecab.control.laws import law_names as names
+    return names()
 
 
 def _is_python_law(obj) -> bool:
@@ -193,18 +181,7 @@ def resolve_law(law: Any, params: ParameterSet | None = None) -> tuple[str, obje
     names = law_names()
     if law not in names:
         raise InputError("law", law, _law_allowed(names))
-    if law == THESIS_LAW:
-        return law, None
-    mod = _laws_module()
-    entry = mod.get_law(law) if hasattr(mod, "get_law") else mod.LAWS[law]
-    if _is_python_law(entry):
-        return law, entry
-    if isinstance(entry, type) and callable(getattr(entry, "update", None)):
-        return law, _instantiate(entry, params, "law")
-    if _main_job_takes_law():
-        return law, None  # run by the compiled loop through run_main_job(law=...)
-    raise InputError("law", law, "a law this version's simulate() can run "
-                     f"({THESIS_LAW!r} or a Python law)")
+    return law, None  # a registered law: run compiled through run_main_job(law=...)
 
 
 def _import_law_module(module: str):
@@ -233,11 +210,6 @@ def _law_allowed(names: tuple[str, ...] | None = None) -> str:
     names = names or law_names()
     return (f"one of {', '.join(names)}, 'module:Class', or an object with "
             "update(t, measurements) -> forces")
-
-
-def _main_job_takes_law() -> bool:
-    from activecab.studies.main_job import run_main_job
-    return "law" in inspect.signature(run_main_job).parameters
 
 
 # ---- units of the summary ---------------------------------------------------------------

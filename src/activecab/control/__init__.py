@@ -12,25 +12,15 @@ registered laws.
 
 from __future__ import annotations
 
-import importlib
+from activecab.lazy import lazy_face
 
 _LAZY = {
     "allocate": "activecab.control.allocation",
-    "OuterController": "activecab.simulation.cascade",
-    "law_names": "activecab.api",
+    "OuterController": "activecab.control.interface",
+    "law_names": "activecab.control.laws",
 }
 
 __all__ = list(_LAZY)
 
 
-def __getattr__(name: str):
-    target = _LAZY.get(name)
-    if target is None:
-        raise AttributeError(f"module 'activecab.control' has no attribute {name!r}")
-    value = getattr(importlib.import_module(target), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_face(__name__, _LAZY, globals())

@@ -16,12 +16,13 @@ torques use the shared allocation (:func:`activecab.control.allocation.closed_fo
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, Protocol
 
 import numpy as np
 from numba import types
 
-__all__ = ["ARRAY", "LAW_STEP", "ESTIMATOR_STEP", "Law", "Estimator", "BuiltLaw"]
+__all__ = ["ARRAY", "LAW_STEP", "ESTIMATOR_STEP", "Law", "Estimator", "BuiltLaw",
+           "OuterController"]
 
 ARRAY = types.float64[::1]
 #: ``step(coef, state, meas, est, pm, forces)``: the law's coefficients and state, the
@@ -102,3 +103,33 @@ class Estimator:
     build: Callable
     reset: Callable
     step: Callable
+
+
+class OuterController(Protocol):
+    """A Python outer-loop law for :func:`activecab.simulation.cascade.run_with_controller` (do-mpc's ``make_step``).
+
+    Called at every outer sample (50 Hz) from t = 0 on; the settling before is run by the
+    compiled default law. Its forces act from the next force-loop sample on.
+    """
+
+    def update(self, t: float, measurements: dict) -> np.ndarray:
+        """Return the four cylinder force references (N) for the next outer sample.
+
+        Parameters
+        ----------
+        t : float
+            Time of the outer sample (s).
+        measurements : dict
+            The measurement vector by channel name (lower case, e.g. ``gyro_r``,
+            ``pos_1``, ``acc_upper``, ``p_a1``; :data:`activecab.sensors.channels.CHANNELS`
+            gives units and sensors), grouped too: ``gyro`` (r, p in rad/s),
+            ``inclinometer`` (phi, theta in rad), ``positions`` (four, m from fully
+            retracted), ``accelerometer`` (the lower frame's vertical specific force,
+            m/s^2), ``accelerometer_upper`` (the upper frame's, along its body z),
+            ``pressures`` (P_A, P_B of each cylinder, Pa), and ``estimate``: the state
+            estimate by name (:mod:`activecab.control.estimate`, lower case: ``z_abs``,
+            ``v_abs`` (the upper frame's absolute heave velocity, m/s), ``phi``, ``theta``,
+            ``r``, ``p``, ``z_rel``, ``phi_d``, ``theta_d``, ``a_lower``, and the four
+            ``strokes``, ``stroke_rates`` and ``forces``).
+        """
+        ...

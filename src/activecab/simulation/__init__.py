@@ -13,12 +13,12 @@ and :class:`VariantResult` (:func:`activecab.simulate` runs the variants;
 
 from __future__ import annotations
 
-import importlib
+from activecab.lazy import lazy_face
 
 _LAZY = {
     "Cascade": "activecab.simulation.cascade",
     "CONTROLLERS": "activecab.simulation.cascade",
-    "OuterController": "activecab.simulation.cascade",
+    "OuterController": "activecab.control.interface",
     "Settings": "activecab.simulation.cascade",
     "run_with_controller": "activecab.simulation.cascade",
     "TimeSeries": "activecab.simulation.results",
@@ -34,14 +34,4 @@ _LAZY = {
 __all__ = list(_LAZY)
 
 
-def __getattr__(name: str):
-    target = _LAZY.get(name)
-    if target is None:
-        raise AttributeError(f"module 'activecab.simulation' has no attribute {name!r}")
-    value = getattr(importlib.import_module(target), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_face(__name__, _LAZY, globals())

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Callable, Protocol
+from typing import Callable
 
 import numpy as np
 
@@ -35,7 +35,7 @@ from activecab import __version__
 from activecab.control.estimate import ESTIMATE_UNITS, Est
 from activecab.control.estimators import get_estimator
 from activecab.control.force import new_controller_state
-from activecab.control.interface import Law
+from activecab.control.interface import Law, OuterController
 from activecab.control.laws import DEFAULT_LAW, get_law
 from activecab.control.modal import Warp, modal_designs, warp_gains
 from activecab.errors import InputError
@@ -124,36 +124,6 @@ class Settings:
     stroke_rate_hz: float = 20.0
     estimator: str = "complementary"
     log_estimate: bool = False
-
-
-class OuterController(Protocol):
-    """A Python outer-loop law for :func:`run_with_controller` (do-mpc's ``make_step``).
-
-    Called at every outer sample (50 Hz) from t = 0 on; the settling before is run by the
-    compiled default law. Its forces act from the next force-loop sample on.
-    """
-
-    def update(self, t: float, measurements: dict) -> np.ndarray:
-        """Return the four cylinder force references (N) for the next outer sample.
-
-        Parameters
-        ----------
-        t : float
-            Time of the outer sample (s).
-        measurements : dict
-            The measurement vector by channel name (lower case, e.g. ``gyro_r``,
-            ``pos_1``, ``acc_upper``, ``p_a1``; :data:`activecab.sensors.channels.CHANNELS`
-            gives units and sensors), grouped too: ``gyro`` (r, p in rad/s),
-            ``inclinometer`` (phi, theta in rad), ``positions`` (four, m from fully
-            retracted), ``accelerometer`` (the lower frame's vertical specific force,
-            m/s^2), ``accelerometer_upper`` (the upper frame's, along its body z),
-            ``pressures`` (P_A, P_B of each cylinder, Pa), and ``estimate``: the state
-            estimate by name (:mod:`activecab.control.estimate`, lower case: ``z_abs``,
-            ``v_abs`` (the upper frame's absolute heave velocity, m/s), ``phi``, ``theta``,
-            ``r``, ``p``, ``z_rel``, ``phi_d``, ``theta_d``, ``a_lower``, and the four
-            ``strokes``, ``stroke_rates`` and ``forces``).
-        """
-        ...
 
 
 class Cascade:

@@ -265,7 +265,7 @@ def parse_spec(data: dict, origin: str = "<mapping>", base_dir: str | Path = "."
     from activecab.control.laws import LAWS
     if spec.sweep.law not in LAWS:
         raise InputError(f"{origin}: sweep.law", spec.sweep.law,
-                         f"a registered law ({', '.join(LAWS)})")
+                         f"a registered law ({', '.join(LAWS.names())})")
     s = spec.sweep
     if s.sampling == "grid":
         for name, axis in spec.parameters.items():

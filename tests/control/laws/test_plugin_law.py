@@ -61,7 +61,7 @@ def plugin_law(tmp_path, monkeypatch):
     module = importlib.import_module("my_spring_law")
     law = register_law(module.LAW)
     yield law
-    LAWS.pop(law.name, None)
+    LAWS.remove(law.name)
     sys.modules.pop("my_spring_law", None)
 
 
@@ -84,5 +84,5 @@ def test_a_law_from_its_own_module_runs_compiled(plugin_law):
 
 def test_unknown_law_is_refused_naming_the_option():
     from activecab.errors import InputError
-    with pytest.raises(InputError, match="--law = 'nope': one of thesis"):
+    with pytest.raises(InputError, match="--law = 'nope': a law: one of thesis"):
         get_law("nope")

@@ -7,16 +7,14 @@ A new estimator is a module of this package defining an
 
 from __future__ import annotations
 
-import importlib
-
 from activecab.control.interface import Estimator
-from activecab.errors import InputError
+from activecab.registry import Registry
 
 __all__ = ["ESTIMATORS", "get_estimator", "register_estimator", "estimator_names"]
 
-ESTIMATORS: dict[str, str | Estimator] = {
-    "complementary": "activecab.control.estimators.complementary",
-}
+ESTIMATORS = Registry("estimator", {
+    "complementary": "activecab.control.estimators.complementary:ESTIMATOR",
+}, option="estimator")
 
 
 def register_estimator(estimator: Estimator) -> Estimator:
@@ -26,13 +24,12 @@ def register_estimator(estimator: Estimator) -> Estimator:
     ----------
     estimator : Estimator
     """
-    ESTIMATORS[estimator.name] = estimator
-    return estimator
+    return ESTIMATORS.register(estimator.name, estimator)
 
 
 def estimator_names() -> tuple[str, ...]:
     """The registered names."""
-    return tuple(ESTIMATORS)
+    return ESTIMATORS.names()
 
 
 def get_estimator(name: str, option: str = "estimator") -> Estimator:
@@ -44,9 +41,4 @@ def get_estimator(name: str, option: str = "estimator") -> Estimator:
     option : str
         How the caller's user named the choice (for the error message).
     """
-    entry = ESTIMATORS.get(name)
-    if entry is None:
-        raise InputError(option, name, f"one of {', '.join(ESTIMATORS)}")
-    if isinstance(entry, str):
-        entry = ESTIMATORS[name] = importlib.import_module(entry).ESTIMATOR
-    return entry
+    return ESTIMATORS.get(name, option)

@@ -10,16 +10,14 @@ are not registered: :func:`activecab.simulation.cascade.run_with_controller` run
 
 from __future__ import annotations
 
-import importlib
-
 from activecab.control.interface import Law
-from activecab.errors import InputError
+from activecab.registry import Registry
 
 __all__ = ["LAWS", "DEFAULT_LAW", "get_law", "register_law", "law_names"]
 
-LAWS: dict[str, str | Law] = {
-    "thesis": "activecab.control.laws.thesis",
-}
+LAWS = Registry("law", {
+    "thesis": "activecab.control.laws.thesis:LAW",
+}, option="--law")
 
 DEFAULT_LAW = "thesis"
 
@@ -33,13 +31,12 @@ def register_law(law: Law) -> Law:
     """
     if not isinstance(law, Law):
         raise TypeError(f"register_law takes a Law, not {type(law).__name__}")
-    LAWS[law.name] = law
-    return law
+    return LAWS.register(law.name, law)
 
 
 def law_names() -> tuple[str, ...]:
     """The registered names, in registry order."""
-    return tuple(LAWS)
+    return LAWS.names()
 
 
 def get_law(name: str, option: str = "--law") -> Law:
@@ -51,9 +48,4 @@ def get_law(name: str, option: str = "--law") -> Law:
     option : str
         How the caller's user named the choice (for the error message).
     """
-    entry = LAWS.get(name)
-    if entry is None:
-        raise InputError(option, name, f"one of {', '.join(LAWS)}")
-    if isinstance(entry, str):
-        entry = LAWS[name] = importlib.import_module(entry).LAW
-    return entry
+    return LAWS.get(name, option)

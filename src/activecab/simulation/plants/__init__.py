@@ -23,21 +23,19 @@ such a class plus one line in :data:`PLANTS`.
 
 from __future__ import annotations
 
-import importlib
-
-from activecab.errors import InputError
+from activecab.registry import Registry
 
 __all__ = ["PLANTS", "plant_class", "plant_names"]
 
-PLANTS = {
+PLANTS = Registry("plant", {
     "simplified": "activecab.simulation.plants.simplified:SimplifiedPlant",
     "detailed": "activecab.simulation.plants.detailed:DetailedPlant",
-}
+}, option="--plant")
 
 
 def plant_names() -> tuple[str, ...]:
     """The registered plant names."""
-    return tuple(PLANTS)
+    return PLANTS.names()
 
 
 def plant_class(name: str, option: str = "--plant"):
@@ -49,10 +47,4 @@ def plant_class(name: str, option: str = "--plant"):
     option : str
         How the user named the choice (for the error message).
     """
-    entry = PLANTS.get(name)
-    if entry is None:
-        raise InputError(option, name, f"one of {', '.join(PLANTS)}")
-    if isinstance(entry, str):
-        module, _, cls = entry.partition(":")
-        entry = PLANTS[name] = getattr(importlib.import_module(module), cls)
-    return entry
+    return PLANTS.get(name, option)
