@@ -180,7 +180,7 @@ def test_refuses_ragged_rows_and_non_csv(tmp_path):
     text.write_text("just some words\nno table here\n")
     with pytest.raises(InputError, match="not a CSV file: no comma-separated header"):
         load_csv(text)
-    with pytest.raises(InputError, match="cannot read the file"):
+    with pytest.raises(InputError, match="cannot read the CSV file"):
         load_csv(tmp_path / "missing.csv")
 
 

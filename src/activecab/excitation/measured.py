@@ -72,14 +72,13 @@ interpolation onto the new grid.
 
 from __future__ import annotations
 
-import csv
-import io
 from pathlib import Path
 
 import numpy as np
 from scipy.interpolate import CubicSpline
 
 from activecab.errors import InputError
+from activecab.files import MAX_CSV_BYTES, csv_rows, read_text
 from activecab.excitation.motion import AXES, LowerFrameMotion
 
 __all__ = ["load_csv", "integrate_spectral", "DEFAULT_HEADER", "LIMITS", "MIN_RATE_HZ",
@@ -116,23 +115,13 @@ MIN_DURATION_S = 10.0
 
 def _read_table(path: Path, columns: dict[str, str] | None) -> tuple[dict, dict, list, list]:
     """Parse the file: {canonical: values}, {canonical: file column}, line numbers, ignored."""
-    try:
-        raw = path.read_bytes()
-    except OSError as err:
-        raise InputError(str(path), None, f"cannot read the file ({err.strerror or err})") \
-            from None
-    if b"\x00" in raw[:65536]:
-        raise InputError(str(path), None, "not a CSV file: binary content")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError(str(path), None, "not a CSV file: not UTF-8 text") from None
-    reader = csv.reader(io.StringIO(text))
+    text = read_text(path, "CSV file", MAX_CSV_BYTES)
+    reader = csv_rows(text, str(path))
     header, header_line = None, 0
-    for row in reader:
+    for line_num, row in reader:
         if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
             continue
-        header, header_line = [h.strip() for h in row], reader.line_num
+        header, header_line = [h.strip() for h in row], line_num
         break
     required = "time_s and one of heave_acc_m_s2/heave_m, roll_rate_rad_s/roll_rad, " \
                "pitch_rate_rad_s/pitch_rad (other names: map them with columns=)"
@@ -167,11 +156,11 @@ def _read_table(path: Path, columns: dict[str, str] | None) -> tuple[dict, dict,
     index = {name: header.index(col) for name, col in chosen.items()}
     data = {name: [] for name in chosen}
     lines = []
-    for row in reader:
+    for line_num, row in reader:
         if not row or (len(row) == 1 and not row[0].strip()):
             continue
         if len(row) != len(header):
-            raise InputError(f"{path}: line {reader.line_num}", ",".join(row)[:80],
+            raise InputError(f"{path}: line {line_num}", ",".join(row)[:80],
                              f"{len(header)} comma-separated fields as in the header, "
                              f"found {len(row)}")
         for name, j in index.items():
@@ -179,14 +168,14 @@ def _read_table(path: Path, columns: dict[str, str] | None) -> tuple[dict, dict,
             try:
                 value = float(field)
             except ValueError:
-                raise InputError(f"{path}: column {chosen[name]!r} line {reader.line_num}",
+                raise InputError(f"{path}: column {chosen[name]!r} line {line_num}",
                                  field, "a number") from None
             if not np.isfinite(value):
                 what = "NaN" if np.isnan(value) else "infinite"
-                raise InputError(f"{path}: column {chosen[name]!r} line {reader.line_num}",
+                raise InputError(f"{path}: column {chosen[name]!r} line {line_num}",
                                  field, f"a finite number ({what} values are not allowed)")
             data[name].append(value)
-        lines.append(reader.line_num)
+        lines.append(line_num)
     return ({k: np.asarray(v) for k, v in data.items()}, chosen, lines, ignored)
 
 

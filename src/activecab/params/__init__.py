@@ -27,16 +27,13 @@ def resolve(config: str | None = None, params_file: str | None = None) -> Parame
     """
     if params_file is None:
         return default(config or "cabin")
-    import tomllib
     from pathlib import Path
 
     from activecab.errors import InputError
+    from activecab.files import read_toml
 
     if config is not None:
-        try:
-            data = tomllib.loads(Path(params_file).read_text(encoding="utf-8"))
-        except (OSError, tomllib.TOMLDecodeError):
-            return load(params_file)  # let load() report the file problem
+        data = read_toml(params_file, "parameter file")
         data.setdefault("base", config)
         data.setdefault("name", Path(params_file).stem)
         if data["base"] != config:

@@ -19,7 +19,6 @@ the value and what is allowed.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -27,6 +26,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from activecab.errors import InputError
+from activecab.files import read_toml
 from activecab.params.defaults import CONFIGURATIONS, default
 from activecab.params.schema import Cabin, ParameterSet
 
@@ -67,15 +67,7 @@ def load(path: str | Path) -> ParameterSet:
         physically impossible.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise InputError(str(path), None, f"cannot read the parameter file "
-                         f"({err.strerror or err})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(str(path), None, f"not valid TOML ({err})") from None
+    data = read_toml(path, "parameter file")
     data.setdefault("name", path.stem)
     return from_mapping(data, origin=str(path))
 

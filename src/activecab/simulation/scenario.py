@@ -14,12 +14,12 @@ loaded forwarder on a synthetic forest track at terrain speed. A scenario file i
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from activecab.errors import InputError
+from activecab.files import read_toml
 
 __all__ = ["Scenario", "SCENARIOS", "load_scenario"]
 
@@ -55,10 +55,7 @@ def load_scenario(name_or_file: str | None) -> Scenario:
     if not path.exists():
         raise InputError("--scenario", name_or_file, "a built-in scenario "
                          f"({', '.join(SCENARIOS)}) or an existing TOML file")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
-        raise InputError(str(path), None, f"not a readable TOML scenario file ({err})") from None
+    data = read_toml(path, "scenario file")
     table = data.get("scenario")
     if not isinstance(table, dict) or set(data) - {"scenario"}:
         raise InputError(str(path), None, "must hold exactly one [scenario] table")

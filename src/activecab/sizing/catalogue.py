@@ -13,7 +13,6 @@ and the key.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -22,6 +21,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from activecab.errors import InputError
+from activecab.files import parse_toml, read_text
 
 __all__ = ["ValveEntry", "SensorEntry", "Catalogue", "load_catalogue", "SENSOR_UNITS",
            "DEFAULT_FILES"]
@@ -86,10 +86,7 @@ class Catalogue:
 
 
 def _read(text: str, origin: str) -> _File:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(origin, None, f"not valid TOML ({err})") from None
+    data = parse_toml(text, origin, "catalogue")
     try:
         parsed = _File.model_validate(data)
     except ValidationError as err:
@@ -144,12 +141,7 @@ def load_catalogue(path: str | Path | None = None) -> Catalogue:
     v_list, s_list = valves.valve, sensors.sensor
     if path is not None:
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as err:
-            raise InputError(str(path), None, "cannot read the catalogue "
-                             f"({err.strerror or err})") from None
-        user = _read(text, str(path))
+        user = _read(read_text(path, "catalogue"), str(path))
         if user.valve is None and user.sensor is None:
             raise InputError(str(path), None, "defines no [[valve]] or [[sensor]] entry")
         if user.valve is not None:

@@ -31,7 +31,6 @@ where it crosses the pump's.
 
 from __future__ import annotations
 
-import csv
 import io
 import json
 import math
@@ -43,6 +42,7 @@ import numpy as np
 from numba import njit
 
 from activecab.errors import InputError
+from activecab.files import MAX_CSV_BYTES, csv_rows, read_text
 from activecab.params.schema import ParameterSet
 
 __all__ = ["FlowSeries", "FlowStats", "PowerStats", "DeficitEvent", "PumpDeficit",
@@ -452,12 +452,11 @@ def read_flow_dir(directory: str | Path) -> FlowSeries:
         raise InputError(str(directory), None, "not a directory; expected one holding "
                          "flows.csv (columns time_s," + ",".join(FLOW_COLUMNS) + ")")
     path = directory / "flows.csv"
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise InputError(str(path), None, f"cannot read ({err.strerror or err}); expected "
-                         "columns time_s," + ",".join(FLOW_COLUMNS)) from None
-    rows = list(csv.reader(text.splitlines()))
+    if not path.exists():
+        raise InputError(str(path), None, "cannot read (no such file); expected columns time_s,"
+                         + ",".join(FLOW_COLUMNS))
+    text = read_text(path, "flows file", MAX_CSV_BYTES)
+    rows = [row for _, row in csv_rows(text, str(path))]
     if not rows:
         raise InputError(str(path), None, "empty; expected a header line time_s,"
                          + ",".join(FLOW_COLUMNS))
@@ -486,8 +485,8 @@ def read_flow_dir(directory: str | Path) -> FlowSeries:
     summary = directory / "summary.json"
     if summary.exists():
         try:
-            info = json.loads(summary.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError) as err:
+            info = json.loads(read_text(summary, "summary file"))
+        except (json.JSONDecodeError, RecursionError) as err:
             raise InputError(str(summary), None, f"not valid JSON ({err})") from None
         if not isinstance(info, dict):
             raise InputError(str(summary), type(info).__name__, "a JSON object")

@@ -22,7 +22,6 @@ import json
 import math
 import os
 import time
-import tomllib
 import uuid
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -30,6 +29,7 @@ from pathlib import Path
 from typing import Callable, Iterator
 
 from activecab.errors import InputError
+from activecab.files import read_toml
 from activecab.report.files import atomic_path
 from activecab.sweep.spec import SweepSpec, output_value, points
 
@@ -111,11 +111,7 @@ def tasks(spec: SweepSpec) -> list[Task]:
     base: dict = {}
     if spec.sweep.params is not None:
         path = base_dir / spec.sweep.params
-        try:
-            base = tomllib.loads(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
-            raise InputError(f"{spec.source}: sweep.params", spec.sweep.params,
-                             f"a readable TOML parameter file ({err})") from None
+        base = read_toml(path, f"parameter file (sweep.params of {spec.source})")
         base.setdefault("name", path.stem)
         from activecab.params.io import from_mapping
         from_mapping(base, origin=str(path))  # a bad base file fails the sweep, not each point

@@ -48,7 +48,6 @@ from __future__ import annotations
 import itertools
 import math
 import re
-import tomllib
 from pathlib import Path
 from typing import Annotated, Literal, Union
 
@@ -56,6 +55,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from activecab.errors import InputError
+from activecab.files import read_toml
 from activecab.params.schema import ParameterSet
 from activecab.simulation.cascade import CONTROLLERS
 
@@ -285,13 +285,7 @@ def load_spec(path: str | Path) -> SweepSpec:
     path : str or Path
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as err:
-        raise InputError(str(path), None, f"cannot read the sweep file ({err.strerror or err})"
-                         ) from None
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
-        raise InputError(str(path), None, f"not valid TOML ({err})") from None
+    data = read_toml(path, "sweep file")
     return parse_spec(data, str(path), path.parent)
 
 
