@@ -52,7 +52,7 @@ def test_toml_round_trip_of_the_defaults(tmp_path, config):
     assert q.model_dump() == p.model_dump()
 
 
-@given(mass=st.floats(1.0, 5000.0), h=st.floats(0.0, 2.0), ps=st.floats(130e5, 400e5),
+@given(mass=st.floats(10.0, 5000.0), h=st.floats(0.0, 2.0), ps=st.floats(130e5, 400e5),
        lw1=st.floats(0.1, 1.0), ll2=st.floats(0.2, 2.0))
 def test_toml_round_trip_of_random_sets(mass, h, ps, lw1, ll2):
     p = from_mapping({"cabin": {"mass": mass, "h_cab": h}, "hydraulics": {"P_s": ps},

@@ -24,14 +24,21 @@ def _show(args) -> int:
     if args.json:
         print(dumps({"name": params.name, "base": params.base,
                      "parameters": {r.key: {"value": r.value, "unit": r.unit, "tag": r.tag,
-                                            "source": r.source} for r in rows}}))
+                                            "source": r.source,
+                                            "plausible": None if r.plausible is None else
+                                            {"low": r.plausible[0], "high": r.plausible[1],
+                                             "reason": r.plausible[2]}}
+                                    for r in rows}}))
         return 0
     print(f"parameter set {params.name!r} (base: {params.base})")
     width = max(len(r.key) for r in rows)
-    print(f"{'key':<{width}}  {'value':>12}  {'unit':<16} {'tag':<9} source")
+    print(f"{'key':<{width}}  {'value':>12}  {'unit':<16} {'tag':<9} source "
+          "[plausible range: reason]")
     for r in rows:
         value = f"{r.value:.6g}" if isinstance(r.value, float) else str(r.value)
-        print(f"{r.key:<{width}}  {value:>12}  {r.unit:<16} {r.tag:<9} {r.source}")
+        bound = ("" if r.plausible is None else
+                 f" [plausible {r.plausible[0]:g} to {r.plausible[1]:g}: {r.plausible[2]}]")
+        print(f"{r.key:<{width}}  {value:>12}  {r.unit:<16} {r.tag:<9} {r.source}{bound}")
     return 0
 
 

@@ -45,6 +45,7 @@ class Row:
     unit: str
     tag: str
     source: str
+    plausible: tuple[float, float, str] | None = None
 
 
 def load(path: str | Path) -> ParameterSet:
@@ -182,7 +183,9 @@ def describe(params: ParameterSet) -> list[Row]:
             tag, source = meta.get("tag", ""), meta.get("source", "")
             if dotted in overrides:
                 tag, source = "user", overrides[dotted]
-            rows.append(Row(dotted, getattr(model, key), meta.get("unit", ""), tag, source))
+            bound = meta.get("plausible")
+            rows.append(Row(dotted, getattr(model, key), meta.get("unit", ""), tag, source,
+                            None if bound is None else tuple(bound)))
     inertia = params.inertia
     rows += [
         Row("suspended.mass", params.mass, "kg", "derived", "frame.mass + cabin.mass"),

@@ -21,6 +21,8 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, model_validator
 
 __all__ = [
+    "plausibility_bounds",
+    "GENERIC_FACTOR",
     "Geometry",
     "UpperFrame",
     "Cabin",
@@ -41,10 +43,44 @@ __all__ = [
 Tag = Literal["given", "derived", "estimate"]
 
 
-def quantity(default: Any, unit: str, tag: Tag, source: str, **constraints: Any) -> Any:
-    """A parameter field: default value, unit, tag and source, and its constraints."""
-    return Field(default, json_schema_extra={"unit": unit, "tag": tag, "source": source},
-                 **constraints)
+#: factor of the generic plausibility bound: a value more than this many times larger
+#: (or, for a strictly positive quantity, smaller) than its default is taken for a unit or
+#: exponent mistake; fields with a bound of their own state it with its reason
+GENERIC_FACTOR = 1000.0
+GENERIC_REASON = "within a factor 1000 of the default (beyond: a unit or exponent mistake)"
+
+
+def quantity(default: Any, unit: str, tag: Tag, source: str,
+             plausible: tuple[float, float, str] | None = None, **constraints: Any) -> Any:
+    """A parameter field: default value, unit, tag and source, and its constraints.
+
+    ``plausible = (low, high, reason)`` bounds the physically plausible values (both
+    included); without it a float field gets the generic bound (:data:`GENERIC_FACTOR`
+    about its default). ``params show`` states each bound with its reason and every
+    parameter set is checked against them (:func:`plausibility_bounds`).
+    """
+    extra: dict[str, Any] = {"unit": unit, "tag": tag, "source": source}
+    if plausible is None and isinstance(default, float) and default != 0.0:
+        m = abs(default)
+        positive = constraints.get("gt") == 0 or (constraints.get("lt") == 0)
+        lo, hi = -GENERIC_FACTOR * m, GENERIC_FACTOR * m
+        if default > 0 and positive:
+            lo = m / GENERIC_FACTOR
+        elif default > 0 and constraints.get("ge") == 0:
+            lo = 0.0
+        elif default < 0 and positive:
+            hi = -m / GENERIC_FACTOR
+        plausible = (lo, hi, GENERIC_REASON)
+    if plausible is not None:
+        extra["plausible"] = [float(plausible[0]), float(plausible[1]), plausible[2]]
+    return Field(default, json_schema_extra=extra, **constraints)
+
+
+def plausibility_bounds(model: type[BaseModel], key: str) -> tuple[float, float, str] | None:
+    """The plausible ``(low, high, reason)`` of a field of a section, or None."""
+    field = model.model_fields[key]
+    bound = (field.json_schema_extra or {}).get("plausible")
+    return None if bound is None else (bound[0], bound[1], bound[2])
 
 
 class _Section(BaseModel):
@@ -57,21 +93,29 @@ class Geometry(_Section):
     """Suspension geometry (thesis 1.4, 3.1, 3.4)."""
 
     stroke: float = quantity(0.200, "m", "given", "1.4.1, 1.4.2: 200 mm, usable +/-100 mm "
-                             "about mid-stroke", gt=0)
+                             "about mid-stroke", gt=0,
+        plausible=(0.01, 2.0, 'a cabin-suspension cylinder strokes 10 mm to 2 m'))
     l_w1: float = quantity(0.481, "m", "estimate", "half of l_width = 0.2 m / sin 12 deg "
-                           "(derived); CG to the left joints (3.18)", ge=0)
+                           "(derived); CG to the left joints (3.18)", ge=0,
+        plausible=(0.0, 5.0, "the joints lie within the machine's 3 m width"))
     l_w2: float = quantity(0.481, "m", "estimate", "half of l_width; CG to the right joints "
-                           "(3.18)", ge=0)
+                           "(3.18)", ge=0,
+        plausible=(0.0, 5.0, "the joints lie within the machine's 3 m width"))
     l_l1: float = quantity(0.957, "m", "estimate", "half of l_length = 0.2 m / sin 6 deg "
-                           "(derived); CG to the front joints (3.18)", ge=0)
+                           "(derived); CG to the front joints (3.18)", ge=0,
+        plausible=(0.0, 5.0, "the joints lie within the cabin's length"))
     l_l2: float = quantity(0.957, "m", "estimate", "half of l_length; CG to the rear joints "
-                           "(3.18)", ge=0)
+                           "(3.18)", ge=0,
+        plausible=(0.0, 5.0, "the joints lie within the cabin's length"))
     long_rod_length: float = quantity(1.137, "m", "derived", "eq. 3.1: 6.2286 mm / "
-                                      "(1 - cos 6 deg)", gt=0)
+                                      "(1 - cos 6 deg)", gt=0,
+        plausible=(0.01, 10.0, 'a rod of a cabin suspension'))
     short_rod_length: float = quantity(0.670, "m", "derived", "eq. 3.2: 14.6411 mm / "
-                                       "(1 - cos 12 deg)", gt=0)
+                                       "(1 - cos 12 deg)", gt=0,
+        plausible=(0.01, 10.0, 'a rod of a cabin suspension'))
     cylinder_length: float = quantity(0.25, "m", "derived", "eqs. 3.3-3.4: l_width/L = 4.08, "
-                                      "l_length/L = 7.45 give 0.24-0.26 m", gt=0)
+                                      "l_length/L = 7.45 give 0.24-0.26 m", gt=0,
+        plausible=(0.01, 5.0, 'a cabin-suspension cylinder'))
     max_roll: float = quantity(math.radians(12.0), "rad", "given", "3.1: +/-12 deg between "
                                "the frames", gt=0, lt=math.pi / 2)
     max_pitch: float = quantity(math.radians(6.0), "rad", "given", "3.1: +/-6 deg between "
@@ -84,25 +128,34 @@ class Geometry(_Section):
                                           "rod (1.4.1: two lateral rods; CAD lost); near "
                                           "the centre so that pitch, which swings these "
                                           "rods, leaves room for k_pitch of 3.26 (beyond "
-                                          "+/-0.55 m their bushings alone exceed it)")
-    lateral_rod_x_rear: float = quantity(0.4, "m", "estimate", "x of the rear lateral rod")
+                                          "+/-0.55 m their bushings alone exceed it)",
+        plausible=(-5.0, 5.0, 'a cabin suspension of a few metres'))
+    lateral_rod_x_rear: float = quantity(0.4, "m", "estimate", "x of the rear lateral rod",
+        plausible=(-5.0, 5.0, 'a cabin suspension of a few metres'))
     lateral_rod_y_upper: float = quantity(-0.335, "m", "estimate", "y of the lateral rods' "
                                           "upper-frame bushings: -short_rod_length / 2, "
                                           "the rods centred on O, which leaves the lumped "
                                           "bushing stiffness free of heave-roll coupling, "
-                                          "as the diagonal k_1, k_2 of 3.20-3.21 assume")
+                                          "as the diagonal k_1, k_2 of 3.20-3.21 assume",
+        plausible=(-5.0, 5.0, 'a cabin suspension of a few metres'))
     long_rod_x_upper: float = quantity(-0.5685, "m", "estimate", "x of the longitudinal "
                                        "rod's upper-frame bushing: -long_rod_length / 2, "
-                                       "centred on O (no heave-pitch coupling)")
+                                       "centred on O (no heave-pitch coupling)",
+        plausible=(-5.0, 5.0, 'a cabin suspension of a few metres'))
     long_rod_y: float = quantity(0.0, "m", "estimate", "y of the longitudinal rod: centre "
-                                 "line")
+                                 "line",
+        plausible=(-5.0, 5.0, 'a cabin suspension of a few metres'))
     rod_z: float = quantity(0.0, "m", "estimate", "height of the rod axes above the joint "
                             "plane at mid-stroke: 0 puts the roll and pitch centres at O, "
                             "as the 3-DOF model and the second-order displacements of "
-                            "eqs. 3.1-3.2 assume")
-    rod_outer_radius: float = quantity(0.030, "m", "estimate", "steel tube 60 mm", gt=0)
-    rod_wall: float = quantity(0.005, "m", "estimate", "steel tube wall 5 mm", gt=0)
-    steel_density: float = quantity(7850.0, "kg/m^3", "given", "3.10.2: 7.85 g/cm^3", gt=0)
+                            "eqs. 3.1-3.2 assume",
+        plausible=(-2.0, 2.0, 'a cabin suspension of a few metres'))
+    rod_outer_radius: float = quantity(0.030, "m", "estimate", "steel tube 60 mm", gt=0,
+        plausible=(0.001, 0.5, 'a steel tube of a rod'))
+    rod_wall: float = quantity(0.005, "m", "estimate", "steel tube wall 5 mm", gt=0,
+        plausible=(0.0001, 0.5, 'a steel tube of a rod'))
+    steel_density: float = quantity(7850.0, "kg/m^3", "given", "3.10.2: 7.85 g/cm^3", gt=0,
+        plausible=(1000.0, 20000.0, 'structural metals: 2700 (aluminium) to 8000 (steel)'))
 
     @property
     def l_width(self) -> float:
@@ -128,37 +181,51 @@ class Geometry(_Section):
 class UpperFrame(_Section):
     """The upper frame without the cabin (thesis 3.6, 4.2)."""
 
-    mass: float = quantity(250.0, "kg", "estimate", "steel frame of the derived size", gt=0)
+    mass: float = quantity(250.0, "kg", "estimate", "steel frame of the derived size", gt=0,
+        plausible=(1.0, 20000.0, 'a frame carrying a cabin: up to 20 t'))
     I_xx: float = quantity(1.0 / 0.03782, "kg m^2", "derived", "1 / I_2 with I_2 = 0.03782 "
-                           "1/(kg m^2) of eq. 4.14", gt=0)
-    I_yy: float = quantity(90.0, "kg m^2", "estimate", "frame of the derived length", gt=0)
-    I_xy: float = quantity(0.0, "kg m^2", "given", "3.8: I_1, I_4 small, slightly coupled")
+                           "1/(kg m^2) of eq. 4.14", gt=0,
+        plausible=(0.01, 1000000.0, 'a body of at most 20 t and a few metres'))
+    I_yy: float = quantity(90.0, "kg m^2", "estimate", "frame of the derived length", gt=0,
+        plausible=(0.01, 1000000.0, 'a body of at most 20 t and a few metres'))
+    I_xy: float = quantity(0.0, "kg m^2", "given", "3.8: I_1, I_4 small, slightly coupled",
+        plausible=(-1000000.0, 1000000.0, 'a body of at most 20 t and a few metres'))
     I_zz: float = quantity(1.0 / 0.03782 + 90.0, "kg m^2", "estimate", "yaw, for the "
                            "multibody model: perpendicular-axis theorem of a flat frame, "
-                           "I_xx + I_yy", gt=0)
+                           "I_xx + I_yy", gt=0,
+        plausible=(0.01, 1000000.0, 'a body of at most 20 t and a few metres'))
 
 
 class Cabin(_Section):
     """The operator cabin mounted on the upper frame (thesis 3.9, 8.3)."""
 
     mass: float = quantity(1750.0, "kg", "derived", "8.3: 2000 kg suspended with the cabin, "
-                           "less the frame's 250 kg (estimate)", gt=0)
+                           "less the frame's 250 kg (estimate)", gt=0,
+        plausible=(10.0, 20000.0, 'an operator cabin: 10 kg to 20 t'))
     h_cab: float = quantity(0.5, "m", "given", "3.9: CG about half a metre above the "
-                            "cylinder joints", ge=0)
+                            "cylinder joints", ge=0,
+        plausible=(0.0, 5.0, "the cabin's CG a few metres at most above the joints"))
     I_xx: float = quantity(760.0, "kg m^2", "estimate", "about its own CG: box 1.4 m wide, "
-                           "1.8 m tall, 1750 kg", gt=0)
+                           "1.8 m tall, 1750 kg", gt=0,
+        plausible=(0.01, 1000000.0, 'a body of at most 20 t and a few metres'))
     I_yy: float = quantity(850.0, "kg m^2", "estimate", "about its own CG: box 1.6 m long, "
-                           "1.8 m tall, 1750 kg", gt=0)
+                           "1.8 m tall, 1750 kg", gt=0,
+        plausible=(0.01, 1000000.0, 'a body of at most 20 t and a few metres'))
     I_zz: float = quantity(660.0, "kg m^2", "estimate", "yaw about its own CG, for the "
-                           "multibody model: box 1.4 m x 1.6 m, 1750 kg", gt=0)
+                           "multibody model: box 1.4 m x 1.6 m, 1750 kg", gt=0,
+        plausible=(0.01, 1000000.0, 'a body of at most 20 t and a few metres'))
     coeff_rod: float = quantity(0.0, "N m", "estimate", "eqs. 3.33-3.36: 'could be estimated "
-                                "by experiments'")
+                                "by experiments'",
+        plausible=(-1000000.0, 1000000.0, "a rod coefficient of the order of the bushings' N m"))
     seat_x: float = quantity(0.0, "m", "estimate", "seat reference point, x from O "
-                             "(backward)")
+                             "(backward)",
+        plausible=(-5.0, 5.0, 'the seat lies inside a cabin of a few metres'))
     seat_y: float = quantity(0.3, "m", "estimate", "seat reference point 0.3 m off the "
-                             "centre line (right)")
+                             "centre line (right)",
+        plausible=(-5.0, 5.0, 'the seat lies inside a cabin of a few metres'))
     seat_z: float = quantity(0.9, "m", "estimate", "seat reference point 0.9 m above the "
-                             "joint plane")
+                             "joint plane",
+        plausible=(-5.0, 5.0, 'the seat lies inside a cabin of a few metres'))
 
 
 class Bushings(_Section):
@@ -176,9 +243,12 @@ class Bushings(_Section):
 class Hydraulics(_Section):
     """Cylinders, valves and supply (thesis chapters 5 and 8)."""
 
-    A_A: float = quantity(0.0013, "m^2", "given", "5.3.1: piston area", gt=0)
-    A_B: float = quantity(7.6576e-4, "m^2", "given", "5.3.1: annulus area", gt=0)
-    beta: float = quantity(1.0e9, "Pa", "given", "5.3.3: VG32 mineral oil", gt=0)
+    A_A: float = quantity(0.0013, "m^2", "given", "5.3.1: piston area", gt=0,
+        plausible=(1e-06, 0.1, 'piston diameters 1 mm to 350 mm'))
+    A_B: float = quantity(7.6576e-4, "m^2", "given", "5.3.1: annulus area", gt=0,
+        plausible=(1e-07, 0.1, 'annulus of a piston of at most 350 mm'))
+    beta: float = quantity(1.0e9, "Pa", "given", "5.3.3: VG32 mineral oil", gt=0,
+        plausible=(10000000.0, 10000000000.0, 'effective bulk modulus: oil with air and hoses (10 MPa) to oil in steel (10 GPa); mineral oil alone 1-2 GPa'))
     R_va: float = quantity(6.9488e-5, "m^2/(s sqrt(Pa))", "given", "5.3.4: flow coefficient, "
                            "spool displacement in m", gt=0)
     R_vb: float = quantity(6.9488e-5, "m^2/(s sqrt(Pa))", "given", "5.3.4: same geometry "
@@ -190,21 +260,26 @@ class Hydraulics(_Section):
                                 "= 1/(2 pi 50 Hz), inconsistent with 70 Hz", gt=0)
     K_v: float = quantity(8.3333e-4, "m/V", "given", "5.2.2: x_vmax / U_max", gt=0)
     U_max: float = quantity(10.0, "V", "estimate", "gives x_vmax = 8.33 mm and 151 l/min at "
-                            "190 bar drop, matching 5.5.3's 150 l/min", gt=0)
+                            "190 bar drop, matching 5.5.3's 150 l/min", gt=0,
+        plausible=(0.1, 100.0, 'valve command signals: +/-10 V or 4-20 mA class'))
     dead_length_A: float = quantity(0.001, "m", "given", "5.3.2: piston side", ge=0)
     dead_length_B: float = quantity(0.005, "m", "given", "5.3.2: rod side", ge=0)
     P_s: float = quantity(240.0e5, "Pa", "given", "8.3: maximum system pressure, constant-"
-                          "pressure supply", gt=0)
-    P_t: float = quantity(1.0e5, "Pa", "estimate", "tank", gt=0)
+                          "pressure supply", gt=0,
+        plausible=(100000.0, 100000000.0, 'hydraulic supplies: up to 1000 bar'))
+    P_t: float = quantity(1.0e5, "Pa", "estimate", "tank", gt=0,
+        plausible=(1000.0, 10000000.0, 'a tank line: near atmospheric, at most 100 bar'))
     p_min_work: float = quantity(130.0e5, "Pa", "given", "8.3: minimum working pressure",
-                                 gt=0)
+                                 gt=0,
+        plausible=(100000.0, 100000000.0, 'hydraulic supplies: up to 1000 bar'))
     C_L: float = quantity(2.5e-12, "m^3/(s Pa)", "estimate", "laminar cross-port leakage, "
                           "about 1 l/min at 70 bar; 5.2 names C_L, prints no value", ge=0)
     rho: float = quantity(870.0, "kg/m^3", "estimate", "VG32 mineral oil", gt=0)
     p_transition: float = quantity(2.0e5, "Pa", "estimate", "laminar-turbulent transition "
                                    "of the regularised orifice law", gt=0)
     p_floor: float = quantity(1.0e4, "Pa", "estimate", "absolute pressure floor near "
-                              "cavitation", gt=0)
+                              "cavitation", gt=0,
+        plausible=(1.0, 1000000.0, 'an absolute pressure near cavitation (below the tank pressure, checked too)'))
     viscous_friction: float = quantity(2000.0, "N s/m", "estimate", "piston and rod seals; "
                                        "5.2 assumption 6 neglects friction (set 0)", ge=0)
     stop_stiffness: float = quantity(5.0e7, "N/m", "estimate", "contact stiffness of the "
@@ -252,11 +327,13 @@ class Control(_Section):
     """The cascade's rates and design targets (thesis chapters 4, 5, 9)."""
 
     outer_ts: float = quantity(0.02, "s", "given", "4.2.2: backward-Euler discretisation",
-                               gt=0)
+                               gt=0,
+        plausible=(0.0001, 1.0, 'a digital outer loop at 1 Hz to 10 kHz'))
     outer_bandwidth: float = quantity(15.0, "rad/s", "given", "4.2.2", gt=0)
     outer_overshoot_max: float = quantity(0.05, "1", "given", "4.2.2: step overshoot < 5 %",
                                           ge=0)
-    inner_ts: float = quantity(0.002, "s", "given", "9.2 item 3: 500 Hz", gt=0)
+    inner_ts: float = quantity(0.002, "s", "given", "9.2 item 3: 500 Hz", gt=0,
+        plausible=(0.0001, 0.1, 'a digital force loop at 10 Hz to 10 kHz (each of its samples is a step of the simulation)'))
     inner_bandwidth_hz: float = quantity(15.0, "Hz", "given", "4.2.2, 5.6", gt=0)
     imc_order: int = quantity(3, "1", "given", "5.6: IMC filter order", ge=1, le=6)
     imc_lambda: float = quantity(0.012, "s", "given", "5.6: printed IMC time constant", gt=0)
@@ -392,7 +469,8 @@ class Sensors(_Section):
 class Environment(_Section):
     """Physical constants."""
 
-    g: float = quantity(9.81, "m/s^2", "given", "standard gravity", ge=0)
+    g: float = quantity(9.81, "m/s^2", "given", "standard gravity", ge=0,
+        plausible=(0.0, 30.0, 'gravity: 0 (none) to 3 g'))
 
 
 class Comfort(_Section):
@@ -417,7 +495,8 @@ class Forwarder(_Section):
     """
 
     mass: float = quantity(20000.0, "kg", "estimate", "typical mid-size forwarder, loaded "
-                           "(~13 t machine + ~7 t logs); bogies included", gt=0)
+                           "(~13 t machine + ~7 t logs); bogies included", gt=0,
+        plausible=(1000.0, 200000.0, 'forest machines: 1 t to 200 t'))
     I_xx: float = quantity(25000.0, "kg m^2", "estimate", "roll about the CG: box 2.7 m "
                            "wide, 2.5 m tall, 20 t, load stacked high", gt=0)
     I_yy: float = quantity(140000.0, "kg m^2", "estimate", "pitch about the CG: box 9 m "
@@ -448,7 +527,8 @@ class Forwarder(_Section):
                                      "with R = 0.66 m", gt=0)
     cabin_x: float = quantity(-2.4, "m", "estimate", "the cabin suspension's lower frame "
                               "on the front frame, behind the front bogie pivot")
-    cabin_y: float = quantity(0.0, "m", "estimate", "lower frame on the centre line")
+    cabin_y: float = quantity(0.0, "m", "estimate", "lower frame on the centre line",
+        plausible=(-5.0, 5.0, 'on a machine a few metres wide'))
     speed: float = quantity(1.0, "m/s", "estimate", "typical terrain driving speed of a "
                             "loaded forwarder", gt=0, le=10.0)
 
@@ -465,7 +545,8 @@ class Terrain(_Section):
     roughness_class: Literal["A", "B", "C", "D", "E", "F", "G", "H", "forest"] = quantity(
         "forest", "1", "estimate", "forwarders drive off-road: forest track")
     gd_n0: float = quantity(0.0, "m^3", "estimate", "explicit Gd(n0); 0 means: from "
-                            "roughness_class", ge=0)
+                            "roughness_class", ge=0,
+        plausible=(0.0, 1.0, 'ISO 8608 class H is 0.0655 m^3; 1 m^3 is far beyond'))
     forest_gd_n0: float = quantity(16384.0e-6, "m^3", "estimate", "forest track: ISO 8608 "
                                    "class F (geometric mean); forest terrain is rougher "
                                    "than class E roads, its discrete stones and stumps "
@@ -644,6 +725,9 @@ class ParameterSet(BaseModel):
         from activecab.errors import InputError
 
         h = self.hydraulics
+        if not h.p_floor < h.P_t:
+            raise InputError("hydraulics.p_floor", h.p_floor, "the cavitation floor must "
+                             f"lie below the tank pressure hydraulics.P_t = {h.P_t:g} Pa")
         if h.P_s <= h.P_t:
             raise InputError("hydraulics.P_s", h.P_s, f"supply pressure must exceed the "
                              f"tank pressure hydraulics.P_t = {h.P_t:g} Pa")
@@ -682,4 +766,19 @@ class ParameterSet(BaseModel):
         if f.I_xx * f.I_yy <= f.I_xy**2:
             raise InputError("frame.I_xy", f.I_xy, "the inertia matrix must be positive "
                              "definite: I_xy^2 < I_xx I_yy")
+        for section in type(self).model_fields:
+            model = getattr(self, section)
+            if not isinstance(model, _Section):
+                continue
+            for key, field in type(model).model_fields.items():
+                bound = (field.json_schema_extra or {}).get("plausible")
+                value = getattr(model, key)
+                if bound is None or isinstance(value, bool):
+                    continue
+                lo, hi, why = bound
+                if not lo <= value <= hi:
+                    unit = (field.json_schema_extra or {}).get("unit", "")
+                    unit = "" if unit in ("", "1") else f" {unit}"
+                    raise InputError(f"{section}.{key}", value, f"a plausible value in "
+                                     f"[{lo:g}, {hi:g}]{unit}: {why}")
         return self
