@@ -37,13 +37,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _named(err: InputError, args) -> str:
+    """The refusal's line; a parameter field named without its file gets the file."""
+    from activecab.params.schema import ParameterSet
+
+    text = str(err).replace("\n", " ").replace("\r", " ")
+    source = getattr(args, "params", None)
+    head = err.where.split(".", 1)[0]
+    if source and head in ParameterSet.model_fields and not err.where.startswith(source):
+        text = f"{source}: {text}"
+    return text
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
         return int(args.run(args) or 0)
     except InputError as err:
-        print(f"activecab: error: {err}", file=sys.stderr)
+        print(f"activecab: error: {_named(err, args)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("activecab: interrupted", file=sys.stderr)

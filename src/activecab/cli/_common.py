@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 from typing import Any
@@ -21,9 +22,54 @@ def add_params_options(parser, config: bool = True) -> None:
                         help="TOML file overriding the defaults")
 
 
-def params_from(args) -> ParameterSet:
-    """The parameter set the options name."""
-    return resolve(getattr(args, "config", None), args.params)
+def params_from(args, check: bool = False) -> ParameterSet:
+    """The parameter set the options name.
+
+    With ``check``, every check a simulation runs on it too
+    (:func:`activecab.studies.checks.check_params`), refusals naming the file.
+    """
+    params = resolve(getattr(args, "config", None), args.params)
+    if check:
+        from activecab.studies.checks import check_params
+        check_params(params, args.params or f"parameter set {params.name!r}")
+    return params
+
+
+def add_overwrite_option(parser) -> None:
+    """``--overwrite``: replace a non-empty ``--out`` folder as a whole."""
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace an existing non-empty --out folder as a whole "
+                             "(default: refuse it)")
+
+
+def nonneg_int(text: str) -> int:
+    """argparse type: a whole number >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a whole number >= 0, not {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"a whole number >= 0, not {value}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type: a whole number >= 1."""
+    value = nonneg_int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"a whole number >= 1, not {value}")
+    return value
+
+
+def finite_float(text: str) -> float:
+    """argparse type: a finite number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a number, not {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"a finite number, not {text!r}")
+    return value
 
 
 def to_jsonable(obj: Any) -> Any:

@@ -13,7 +13,9 @@ def register(sub) -> None:
     add_params_options(show)
     show.add_argument("--json", action="store_true", help="print JSON instead of a table")
     show.set_defaults(run=_show)
-    check = verbs.add_parser("check", help="validate a TOML parameter file")
+    check = verbs.add_parser("check", help="validate a TOML parameter file: every check "
+                             "any command runs on it (fields, plausibility, cross-field, "
+                             "sample times, design targets)")
     check.add_argument("file", help="the TOML file")
     check.set_defaults(run=_check)
 
@@ -43,7 +45,9 @@ def _show(args) -> int:
 
 
 def _check(args) -> int:
-    params = load(args.file)
+    from activecab.studies.checks import check_params
+
+    params = check_params(load(args.file), args.file)
     n = sum(1 for r in describe(params) if r.tag == "user")
     print(f"{args.file}: ok ({n} value{'s' if n != 1 else ''} overridden on base "
           f"{params.base!r})")

@@ -7,12 +7,13 @@ import sys
 import time
 from pathlib import Path
 
-from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
+                                   finite_float, nonneg_int, params_from)
 from activecab.comfort.report import comparison_rows
 from activecab.errors import InputError
 from activecab.report import simulation_figures as sf
 from activecab.report.html import figure_html, table_html, write_report
-from activecab.report.files import write_text
+from activecab.report.files import OutputFolder, write_text
 from activecab.simulation.cascade import CONTROLLERS, Settings
 from activecab.simulation.scenario import SCENARIOS, load_scenario
 from activecab.studies.main_job import build_excitation, run_main_job
@@ -30,9 +31,9 @@ def register(sub) -> None:
     parser.add_argument("--columns", default=None, metavar="NAME=COLUMN,...",
                         help="map the measured file's column names, e.g. "
                              "time_s=t,heave_acc_m_s2=az,roll_rate_rad_s=gx,pitch_rate_rad_s=gy")
-    parser.add_argument("--duration", type=float, default=None, metavar="S")
-    parser.add_argument("--speed", type=float, default=None, metavar="M_PER_S")
-    parser.add_argument("--seed", type=int, default=None,
+    parser.add_argument("--duration", type=finite_float, default=None, metavar="S")
+    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S")
+    parser.add_argument("--seed", type=nonneg_int, default=None,
                         help="seed of the synthetic terrain and of the sensor noise")
     parser.add_argument("--controller", choices=(*CONTROLLERS, "all"), default="all")
     parser.add_argument("--plant", choices=("simplified", "detailed", "both"),
@@ -41,6 +42,7 @@ def register(sub) -> None:
                              "same excitation (the detailed runs under 'detailed' in "
                              "summary.json and in the report)")
     parser.add_argument("--out", metavar="DIR", default="out/simulate")
+    add_overwrite_option(parser)
     parser.add_argument("--no-report", action="store_true", help="skip report.html")
     parser.add_argument("--json", action="store_true", help="print summary.json")
     parser.set_defaults(run=_run)
@@ -68,17 +70,37 @@ class _Progress:
 
 
 def _run(args) -> int:
-    params = params_from(args)
+    params = params_from(args, check=True)
     scenario = load_scenario(args.scenario)
-    out = Path(args.out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise InputError("--out", str(out), f"a writable folder ({err.strerror})") from None
+    _refuse_ineffective(args, scenario)
+    folder = OutputFolder(args.out, args.overwrite)  # refused here, before computing
+    columns = _columns(args.columns)
+    with folder as out:
+        code = _simulate(args, params, scenario, columns, out)
+    if not args.json:
+        print(f"wrote {folder.final / 'summary.json'}, "
+              f"{', '.join(p.name for p in sorted(folder.final.glob('*.nc')))}"
+              + ("" if args.no_report else f" and {folder.final / 'report.html'}"))
+    return code
+
+
+def _refuse_ineffective(args, scenario) -> None:
+    """Options that would have no effect in this combination are refused, saying why."""
+    measured = args.excitation is not None or scenario.excitation is not None
+    source = "--excitation" if args.excitation is not None else "the scenario's excitation"
+    if measured and args.speed is not None:
+        raise InputError("--speed", args.speed, f"not with {source}: the measured file "
+                         "sets the motion, a speed has no effect")
+    if not measured and args.columns is not None:
+        raise InputError("--columns", args.columns, "only with --excitation FILE.csv (or "
+                         "a scenario with an excitation file): it maps a measured file's "
+                         "columns, there is none")
+
+
+def _simulate(args, params, scenario, columns, out: Path) -> int:
     seed = scenario.seed if args.seed is None else args.seed
     motion = build_excitation(params, scenario, csv=args.excitation, duration=args.duration,
-                              speed=args.speed, seed=args.seed,
-                              columns=_columns(args.columns))
+                              speed=args.speed, seed=args.seed, columns=columns)
     controllers = CONTROLLERS if args.controller == "all" else (args.controller,)
     order = [c for c in ("locked", "passive", "active") if c in controllers]
     print(f"simulating {', '.join(order)} on {motion.label} ({motion.t[-1]:.0f} s), "
@@ -111,8 +133,6 @@ def _run(args) -> int:
         print(dumps(job.summary))
     else:
         _print_table(job)
-        print(f"wrote {out / 'summary.json'}, {', '.join(f'{c}.nc' for c in job.runs)}"
-              + ("" if args.no_report else f" and {out / 'report.html'}"))
     return 0
 
 
@@ -127,6 +147,11 @@ def _columns(text: str | None) -> dict[str, str] | None:
             raise InputError("--columns", text, "NAME=COLUMN pairs separated by commas, "
                              "e.g. time_s=t,heave_acc_m_s2=az")
         out[name.strip()] = column.strip()
+    from activecab.excitation.measured import _KNOWN
+    for key in out:
+        if key not in _KNOWN:
+            raise InputError("--columns", text, f"NAME=COLUMN pairs with NAME among "
+                             f"{', '.join(_KNOWN)}; {key!r} is none of them")
     return out
 
 

@@ -21,7 +21,10 @@ from activecab.simulation.results import TimeSeries
 from activecab.simulation.scenario import Scenario
 from activecab.simulation.summary import comfort_of, summarize
 
-__all__ = ["MainJob", "PLANTS", "build_excitation", "run_main_job"]
+__all__ = ["MainJob", "PLANTS", "MIN_DURATION_S", "build_excitation", "run_main_job"]
+
+MIN_DURATION_S = 0.1
+"""Shortest run (s): five outer-loop samples of the thesis' 50 Hz."""
 
 
 @dataclass
@@ -63,19 +66,33 @@ def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None =
     columns : dict, optional
         Column names of a measured file (:func:`activecab.excitation.measured.load_csv`).
     """
-    if duration is not None and not 0 < duration <= 7200:
-        raise InputError("--duration", duration, "seconds, > 0 and <= 7200")
+    if duration is not None and not MIN_DURATION_S <= duration <= 7200:
+        raise InputError("--duration", duration, f"seconds, >= {MIN_DURATION_S:g} (a few "
+                         "outer-loop samples) and <= 7200")
     if csv is not None:  # a measured file given directly: all of it unless told otherwise
-        return excitation.build(params, csv=csv, duration=duration, columns=columns)
+        return _measured(params, csv, duration, columns, "--duration")
     if scenario.excitation is not None:
-        return excitation.build(params, csv=scenario.excitation, columns=columns,
-                                duration=scenario.duration if duration is None else duration)
+        return _measured(params, scenario.excitation, scenario.duration if duration is None
+                         else duration, columns, "--duration" if duration is not None else
+                         f"scenario {scenario.name!r}: scenario.duration")
     duration = scenario.duration if duration is None else duration
     speed = scenario.speed if speed is None else speed
     if speed is not None and not 0 < speed <= 10:
         raise InputError("--speed", speed, "m/s, > 0 and <= 10")
     return excitation.build(params, duration=duration, speed=speed,
                             seed=scenario.seed if seed is None else seed)
+
+
+def _measured(params, csv, duration, columns, option):
+    """A measured excitation; a duration longer than the file is refused as ``option``."""
+    try:
+        return excitation.build(params, csv=csv, duration=duration, columns=columns)
+    except InputError as err:
+        if err.where == "duration":
+            raise InputError(option, err.value, f"{err.allowed} of {csv}") from None
+        if err.where == "columns":
+            raise InputError("--columns", err.value, err.allowed) from None
+        raise
 
 
 PLANTS = ("simplified", "detailed")
