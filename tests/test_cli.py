@@ -29,7 +29,10 @@ def test_params_show_json_with_overrides(capsys, tmp_path):
     data = json.loads(out)
     assert code == 0 and data["name"] == "mine"
     assert data["parameters"]["cabin.mass"] == {"value": 1900.0, "unit": "kg", "tag": "user",
-                                                "source": str(f)}
+                                                "source": str(f), "plausible": {
+                                                    "low": 10.0, "high": 20000.0,
+                                                    "reason": "an operator cabin: 10 kg "
+                                                    "to 20 t"}}
     assert data["parameters"]["hydraulics.P_s"]["tag"] == "given"
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from activecab.cli._common import add_params_options, dumps
+from activecab.cli._common import add_overwrite_option, add_params_options, dumps
 from activecab.errors import InputError
 from activecab.params import resolve
 
@@ -18,6 +18,7 @@ def register(sub) -> None:
     parser.add_argument("--json", action="store_true", help="print JSON")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="write figures (and the rendered suspension) to DIR")
+    add_overwrite_option(parser)
     parser.add_argument("--duration", type=float, default=16.0,
                         help="simulated seconds per sine case (default 16, >= 8)")
     parser.add_argument("--no-render", action="store_true",
@@ -30,19 +31,23 @@ def _run(args) -> int:
         raise InputError("--duration", args.duration, "a number of seconds >= 8 (the fit "
                          "needs the last 4 s after a 3 s fade-in)")
     params = resolve("frame", args.params)
+    from activecab.report.files import OutputFolder
     from activecab.studies.compare_models import compare_models, summary
+
+    folder = None if args.out is None else OutputFolder(args.out, args.overwrite)
 
     result = compare_models(params, duration=args.duration)
     out = summary(result)
-    if args.out:
+    if folder is not None:
         from activecab.report.files import write_text
         from activecab.report.model_figures import comparison_figures
 
-        d = Path(args.out)
-        files = [str(p) for p in comparison_figures(result, d)]
-        out["render"] = _render(params, d, args.no_render, files)
-        files.append(str(write_text(d / "compare_models.json", dumps(out))))
-        out["files"] = files
+        with folder as d:
+            files = [str(p) for p in comparison_figures(result, d)]
+            out["render"] = _render(params, d, args.no_render, files)
+            out["files"] = [str(folder.path(p)) for p in files] + [
+                str(folder.final / "compare_models.json")]
+            write_text(d / "compare_models.json", dumps(out))
     if args.json:
         print(dumps(out))
         return 0

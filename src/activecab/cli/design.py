@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from activecab.cli._common import add_params_options, dumps, params_from
-from activecab.report.files import atomic_path, write_text
+from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
+from activecab.report.files import OutputFolder, atomic_path, write_text
 from activecab.studies.design import DesignStudy, run_design
 
 # the thesis' requirements (4.2.1-4.2.3, 4.3), printed next to the computed tables
@@ -28,6 +28,7 @@ def register(sub) -> None:
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="write Bode, sensitivity and response figures (PNG) and "
                              "design.json here")
+    add_overwrite_option(parser)
     parser.add_argument("--no-feedback-linearisation", action="store_true",
                         help="switch off the compensation of 3.6 and 3.9")
     parser.set_defaults(run=_run)
@@ -174,16 +175,17 @@ def _save(fig, path: Path) -> Path:
 
 def _run(args) -> int:
     params = params_from(args)
+    folder = None if args.out is None else OutputFolder(args.out, args.overwrite)
     study = run_design(params, feedback_linearisation=not args.no_feedback_linearisation)
     doc = study_json(study)
-    if args.out:
-        out = Path(args.out)
-        doc["figures"] = [str(p) for p in write_figures(study, out)]
-        write_text(out / "design.json", dumps(doc) + "\n")
+    if folder is not None:
+        with folder as out:
+            doc["figures"] = [str(folder.path(p)) for p in write_figures(study, out)]
+            write_text(out / "design.json", dumps(doc) + "\n")
     if args.json:
         print(dumps(doc))
     else:
         print_tables(study)
-        if args.out:
+        if folder is not None:
             print(f"\nwrote {', '.join(doc['figures'])} and {Path(args.out) / 'design.json'}")
     return 0

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
 from activecab.studies.hydraulics import ForceLoop, HydraulicsReport, run_all
 
 
@@ -13,6 +13,7 @@ def register(sub) -> None:
     parser.add_argument("--json", action="store_true", help="print JSON")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="write the figures (PNG) into DIR")
+    add_overwrite_option(parser)
     parser.set_defaults(run=_run)
 
 
@@ -105,38 +106,22 @@ def _print(rep: HydraulicsReport, s: dict) -> None:
           f"max force difference {rep.convergence.max_force_diff_rel:.2%} of the amplitude")
 
 
-def _writable(folder: str) -> None:
-    """Refuse an output folder that cannot be created, before any computing."""
-    from pathlib import Path
-
-    from activecab.errors import InputError
-
-    try:
-        Path(folder).mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise InputError("--out", folder, f"a folder that can be written "
-                         f"({err.strerror})") from err
-
-
 def _run(args) -> int:
+    from activecab.report.files import OutputFolder
+
     params = params_from(args)
-    if args.out:
-        _writable(args.out)
+    folder = None if args.out is None else OutputFolder(args.out, args.overwrite)
     rep = run_all(params)
     s = summary(rep)
-    if args.out:
-        from activecab.errors import InputError
+    if folder is not None:
         from activecab.report.hydraulics_figures import hydraulics_figures
 
-        try:
-            s["figures"] = [str(p) for p in hydraulics_figures(rep, args.out)]
-        except OSError as err:
-            raise InputError("--out", args.out, f"a folder that can be written "
-                             f"({err.strerror})") from err
+        with folder as out:
+            s["figures"] = [str(folder.path(p)) for p in hydraulics_figures(rep, out)]
     if args.json:
         print(dumps(s))
     else:
         _print(rep, s)
-        if args.out:
+        if folder is not None:
             print(f"  figures written to {args.out}")
     return 0

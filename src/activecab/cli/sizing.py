@@ -11,11 +11,9 @@ bladder accumulator. JSON keys name their unit (``_l_min``, ``_bar``, ``_l``, ``
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
 from activecab.params import CONFIGURATIONS, resolve
-from activecab.report.files import write_text
+from activecab.report.files import OutputFolder, write_text
 
 _LPM, _BAR, _L = 60000.0, 1e-5, 1e3
 
@@ -36,6 +34,7 @@ def register(sub) -> None:
     parser.add_argument("--json", action="store_true", help="print JSON")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="also write DIR/sizing.json and DIR/sizing.txt")
+    add_overwrite_option(parser)
     parser.set_defaults(run=_run)
     verbs = parser.add_subparsers(dest="verb", parser_class=type(parser),
                                   metavar="{accumulator}")
@@ -298,14 +297,16 @@ def _run(args) -> int:
     from activecab.studies.sizing import sizing_study
 
     params = params_from(args)
-    flows = read_flow_dir(args.from_dir) if args.from_dir else None
+    folder = None if args.out is None else OutputFolder(args.out, args.overwrite)
+    flows = read_flow_dir(args.from_dir) if args.from_dir is not None else None
     study = sizing_study(params, flows, load_catalogue(args.catalogue))
     text = study_text(study)
     data = dumps(study_json(study))
+    if folder is not None:
+        with folder as out:
+            write_text(out / "sizing.json", data + "\n")
+            write_text(out / "sizing.txt", text + "\n")
     print(data if args.json else text)
-    if args.out:
-        write_text(Path(args.out) / "sizing.json", data + "\n")
-        write_text(Path(args.out) / "sizing.txt", text + "\n")
     return 0
 
 

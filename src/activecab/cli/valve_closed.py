@@ -10,12 +10,12 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
 from activecab.errors import InputError
 from activecab.excitation.motion import AXES
 from activecab.excitation.signals import sine
 from activecab.report.figures import save, valve_closed_figure
-from activecab.report.files import write_text
+from activecab.report.files import OutputFolder, out_folder, write_text
 from activecab.studies.valve_closed import MODEL, valve_closed_response
 
 
@@ -32,6 +32,7 @@ def register(sub) -> None:
     parser.add_argument("--duration", type=float, default=4.0, help="seconds per run")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="write valve_closed.png and valve_closed.json here")
+    add_overwrite_option(parser)
     parser.add_argument("--json", action="store_true", help="print JSON")
     parser.set_defaults(run=_run)
 
@@ -49,6 +50,8 @@ def _run(args) -> int:
     for f in args.freqs:
         if not (math.isfinite(f) and 0 < f <= 50):
             raise InputError("--freqs", f, "frequencies in Hz, > 0 and <= 50")
+    if args.out is not None:
+        out_folder(args.out, args.overwrite)  # refused before computing
     results = [valve_closed_response(params, sine(args.axis, amplitude, f, args.duration))
                for f in args.freqs]
     summary = {
@@ -64,10 +67,10 @@ def _run(args) -> int:
                    "max_abs_stroke_mm": float(abs(r.strokes).max() * 1e3)}
                   for f, r in zip(args.freqs, results)],
     }
-    if args.out:
-        out = Path(args.out)
-        save(valve_closed_figure(results, args.axis), out / "valve_closed.png")
-        write_text(out / "valve_closed.json", dumps(summary) + "\n")
+    if args.out is not None:
+        with OutputFolder(args.out, args.overwrite) as out:
+            save(valve_closed_figure(results, args.axis), out / "valve_closed.png")
+            write_text(out / "valve_closed.json", dumps(summary) + "\n")
     if args.json:
         print(dumps(summary))
         return 0
@@ -78,7 +81,7 @@ def _run(args) -> int:
     for c in summary["cases"]:
         print(f"{c['freq_hz']:>9g}  {c['gain']:>8.5f}  {c['phase_deg']:>11.4f}  "
               f"{c['relative_error']:>10.2e}  {c['max_abs_stroke_mm']:>15.3f}")
-    if args.out:
+    if args.out is not None:
         print(f"wrote {Path(args.out) / 'valve_closed.png'} and "
               f"{Path(args.out) / 'valve_closed.json'}")
     return 0
