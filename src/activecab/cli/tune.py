@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 from pydantic import ValidationError
 
-from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
+                                   finite_float, nonneg_int, params_from)
 from activecab.errors import InputError
-from activecab.report.files import write_text
+from activecab.report.files import OutputFolder, write_text
 from activecab.simulation.scenario import SCENARIOS, Scenario, load_scenario
 
 
@@ -20,20 +20,22 @@ def register(sub) -> None:
     parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
                         help=f"built-in ({', '.join(SCENARIOS)}; default forest) or a TOML "
                              "file")
-    parser.add_argument("--duration", type=float, default=None, metavar="S")
-    parser.add_argument("--speed", type=float, default=None, metavar="M_PER_S")
-    parser.add_argument("--seed", type=int, default=None,
+    parser.add_argument("--duration", type=finite_float, default=None, metavar="S")
+    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S")
+    parser.add_argument("--seed", type=nonneg_int, default=None,
                         help="terrain and sensor-noise seed of the scenario")
     parser.add_argument("--budget", type=int, default=64, metavar="N",
                         help="number of trials (default 64)")
     parser.add_argument("--metric", choices=("a8", "aw_z"), default="a8",
                         help="weighted seat acceleration to minimise: A(8), all axes "
                              "(default), or a_w,z alone")
-    parser.add_argument("--sampler-seed", type=int, default=0, help="seed of the optimiser")
+    parser.add_argument("--sampler-seed", type=nonneg_int, default=0,
+                        help="seed of the optimiser")
     parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
                         help="a running Dask scheduler (default: a local cluster)")
     parser.add_argument("--workers", type=int, default=None, metavar="N")
     parser.add_argument("--out", metavar="DIR", default="out/tune")
+    add_overwrite_option(parser)
     parser.add_argument("--json", action="store_true", help="print tune.json")
     parser.set_defaults(run=_run)
 
@@ -50,20 +52,26 @@ def _scenario(args) -> Scenario:
         return Scenario.model_validate(data)
     except ValidationError as err:
         first = err.errors()[0]
-        raise InputError(f"--{first['loc'][0]}", first.get("input"), first["msg"]) from None
+        key = str(first["loc"][0]) if first["loc"] else "scenario"
+        option = f"--{key}" if getattr(args, key, None) is not None else (
+            f"{args.scenario or 'scenario forest'}: scenario.{key}")
+        raise InputError(option, first.get("input"), first["msg"]) from None
 
 
 def _run(args) -> int:
     from activecab.sweep.run import cluster_client
     from activecab.sweep.tune import tune
 
-    params = params_from(args)
+    from activecab.sweep.tune import check_tune
+
+    params = params_from(args, check=True)
     scenario = _scenario(args)
-    out = Path(args.out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise InputError("--out", str(out), f"a writable folder ({err.strerror})") from None
+    check_tune(params, args.budget, args.metric)  # all of it before the cluster starts
+    folder = OutputFolder(args.out, args.overwrite)
+    if scenario.excitation is not None:  # the measured file is readable and long enough
+        from activecab.studies.main_job import build_excitation
+        build_excitation(params, scenario)
+    out = folder.final
 
     def progress(done, budget, trial):
         if done % 8 == 0 or done == budget:
@@ -75,7 +83,7 @@ def _run(args) -> int:
               file=sys.stderr)
         result = tune(params, scenario, client, budget=args.budget, metric=args.metric,
                       seed=args.sampler_seed, progress=progress)
-    toml_path = write_text(out / "tuned.toml", result.toml())
+    toml_path = out / "tuned.toml"
     report = {"metric": result.metric, "params": params.name, "params_file": args.params,
               "scenario": scenario.model_dump(), "budget": args.budget,
               "start": result.start, "best": result.best,
@@ -83,7 +91,9 @@ def _run(args) -> int:
               "improvement": result.improvement, "limits": result.limits,
               "wall_time_s": result.wall_time_s, "trials": result.trials,
               "tuned_params_file": str(toml_path)}
-    write_text(out / "tune.json", dumps(report) + "\n")
+    with folder as tmp:
+        write_text(tmp / "tuned.toml", result.toml())
+        write_text(tmp / "tune.json", dumps(report) + "\n")
     if args.json:
         print(dumps(report))
         return 0

@@ -37,7 +37,7 @@ from activecab.params.schema import ParameterSet
 from activecab.simulation.scenario import Scenario
 from activecab.sweep.run import Task, run_point
 
-__all__ = ["SPACE", "space_for", "PENALTY", "METRICS", "TuneResult", "objective", "limits", "tune",
+__all__ = ["SPACE", "space_for", "check_tune", "PENALTY", "METRICS", "TuneResult", "objective", "limits", "tune",
            "tuned_params"]
 
 #: Searched ``control`` keys: (low, high, log scale). The outer bandwidth's lower bound
@@ -161,6 +161,25 @@ def tuned_params(params: ParameterSet, values: dict, name: str | None = None) ->
     return from_mapping(data, origin="activecab tune")
 
 
+def check_tune(params: ParameterSet, budget: int = 64, metric: str = "a8",
+               space: dict | None = None) -> dict:
+    """Everything :func:`tune` checks before its first trial; returns the search space.
+
+    Run before a cluster is started: the metric, the budget, and the starting design
+    within the search space.
+    """
+    if metric not in METRICS:
+        raise InputError("--metric", metric, f"one of {', '.join(METRICS)}")
+    if isinstance(budget, bool) or not isinstance(budget, int) or budget < 2:
+        raise InputError("--budget", budget, "a whole number of trials >= 2")
+    space = space_for(params) if space is None else space
+    for k, (lo, hi, _) in space.items():
+        v = float(getattr(params.control, k))
+        if not lo <= v <= hi:
+            raise InputError(f"control.{k}", v, f"within the tuning range [{lo:g}, {hi:g}]")
+    return space
+
+
 def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
          metric: str = "a8", seed: int = 0, settle_s: float | None = None,
          space: dict | None = None,
@@ -192,18 +211,11 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
     """
     import optuna
 
-    if metric not in METRICS:
-        raise InputError("--metric", metric, f"one of {', '.join(METRICS)}")
-    if budget < 2:
-        raise InputError("--budget", budget, "a whole number of trials >= 2")
-    space = space_for(params) if space is None else space
+    space = check_tune(params, budget, metric, space)
     if settle_s is None:
         from activecab.simulation.cascade import Settings
         settle_s = Settings().settle_s
     start = {k: float(getattr(params.control, k)) for k in space}
-    for k, (lo, hi, _) in space.items():
-        if not lo <= start[k] <= hi:
-            raise InputError(f"control.{k}", start[k], f"within the tuning range [{lo:g}, {hi:g}]")
     s_max, q_max = limits(params)
     base = _base_mapping(params)
     keys = (f"active.comfort.{metric}", "active.stroke.max_abs_mm",
