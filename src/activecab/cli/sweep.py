@@ -6,7 +6,8 @@ import sys
 import time
 from pathlib import Path
 
-from activecab.cli._common import dumps
+from activecab.cli._common import add_overwrite_option, dumps
+from activecab.errors import InputError
 
 
 def register(sub) -> None:
@@ -21,6 +22,7 @@ def register(sub) -> None:
     parser.add_argument("--out", metavar="DIR", default="out/sweep")
     parser.add_argument("--resume", action="store_true",
                         help="continue the sweep in DIR, skipping the points already done")
+    add_overwrite_option(parser)
     parser.add_argument("--no-report", action="store_true", help="skip report.html")
     parser.add_argument("--json", action="store_true", help="print the run's summary as JSON")
     parser.set_defaults(run=_run)
@@ -48,23 +50,47 @@ class _Progress:
 
 def _run(args) -> int:
     from activecab.sweep.report import write_sweep_report
-    from activecab.sweep.run import check_out, cluster_client, run_sweep, tasks
+    from activecab.report.files import OutputFolder, out_folder
+    from activecab.sweep.run import (check_out, cluster_client, failure_reasons, precheck,
+                                     run_sweep)
     from activecab.sweep.spec import load_spec
 
     spec = load_spec(args.file)
+    if args.resume and args.overwrite:
+        raise InputError("--overwrite", None, "not with --resume: it would discard the "
+                         "points --resume continues")
     out = Path(args.out)
-    check_out(out, args.resume)
-    tasks(spec)  # the base parameter file and the scenario are readable, before the cluster
+    folder = None
+    if args.overwrite:  # a new sweep replacing the folder as a whole when it is complete
+        folder = OutputFolder(out, overwrite=True)
+    else:
+        if not args.out.strip():
+            out_folder(args.out)  # refuses the empty name
+        if not check_out(out, args.resume) and not args.resume:
+            out_folder(out)  # a folder holding other files is refused, not mixed into
+    if args.workers is not None and args.workers < 1:
+        raise InputError("--workers", args.workers, "a whole number >= 1")
+    precheck(spec)  # inputs, base files and output names, before the cluster starts
     with cluster_client(args.scheduler, args.workers) as client:
         where = args.scheduler or f"a local cluster of {len(client.nthreads())} workers"
         print(f"sweep {spec.sweep.name!r}: running on {where} (dashboard "
               f"{client.dashboard_link})", file=sys.stderr)
-        result = run_sweep(spec, out, client, resume=args.resume, progress=_Progress())
-    report = None
-    if not args.no_report:
+        if folder is not None:
+            with folder as tmp:
+                result = run_sweep(spec, tmp, client, progress=_Progress())
+                if result.table is not None:
+                    result.table = folder.path(result.table)
+                if not args.no_report:
+                    write_sweep_report(tmp / "report.html", spec, result.rows)
+        else:
+            result = run_sweep(spec, out, client, resume=args.resume, progress=_Progress())
+    report = out / "report.html" if folder is not None and not args.no_report else None
+    if folder is None and not args.no_report:
         report = write_sweep_report(out / "report.html", spec, result.rows)
+    reasons = failure_reasons(result.rows)
     summary = {"points": len(result.rows), "ran": result.ran, "skipped": result.skipped,
-               "failed": result.failed, "wall_time_s": result.wall_time_s,
+               "failed": result.failed, "failures": reasons,
+               "wall_time_s": result.wall_time_s,
                "simulated_s": result.simulated_s,
                "sim_seconds_per_wall_second": (result.simulated_s / result.wall_time_s
                                                if result.wall_time_s > 0 else None),
@@ -80,4 +106,6 @@ def _run(args) -> int:
                  if result.ran else "nothing left to run"))
         print(f"wrote {summary['points_file']}, {summary['table']}"
               + (f" and {report}" if report else ""))
-    return 0
+        for why, n in list(reasons.items())[:5]:
+            print(f"  {n} point{'s' if n > 1 else ''} failed: {why}", file=sys.stderr)
+    return 1 if result.failed else 0

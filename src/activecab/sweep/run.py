@@ -9,10 +9,12 @@ existing scheduler), appends one JSON line per finished point to ``DIR/points.js
 stable hash (:func:`point_key`) of everything that decides its result, so ``resume``
 skips exactly the points already done.
 
-A point whose inputs are impossible (:class:`~activecab.errors.InputError`), whose
-controller cannot be designed (:class:`ValueError` of :mod:`activecab.control.design`) or
-whose run diverges (:class:`FloatingPointError`) is recorded with its error; the others go
-on.
+A point whose inputs are impossible or whose controller cannot be designed
+(:class:`~activecab.errors.InputError`) or whose run diverges (:class:`FloatingPointError`)
+is recorded with its error; the others go on. Any other exception is a bug: it stops the
+sweep (:class:`PointCrashed`), the points already done stay in ``points.jsonl``.
+:func:`precheck` checks, before a cluster starts, what would fail every point: the base
+files, the output names (on a short run of the first valid point) and each point's inputs.
 """
 
 from __future__ import annotations
@@ -35,12 +37,15 @@ from activecab.sweep.spec import SweepSpec, output_value, points
 
 __all__ = ["Task", "SweepResult", "tasks", "point_key", "run_point", "run_sweep",
            "cluster_client", "check_out", "warm_up", "read_points", "write_table",
-           "RECORDED_ERRORS"]
+           "RECORDED_ERRORS", "precheck", "PointCrashed", "failure_reasons"]
 
-#: Errors that fail one point, not the sweep: impossible inputs (InputError), a
-#: combination the outer-loop design procedure cannot meet (its ValueError, e.g. "no stable
-#: design reaches 15 rad/s"; numpy's LinAlgError is one too), divergence.
-RECORDED_ERRORS = (ValueError, FloatingPointError, ZeroDivisionError, OverflowError)
+#: Errors that fail one point, not the sweep: impossible inputs and design targets no
+#: design meets (InputError, naming the field), and a diverging run (FloatingPointError).
+RECORDED_ERRORS = (InputError, FloatingPointError)
+
+
+class PointCrashed(RuntimeError):
+    """A point raised an error that is no input error: a bug, which stops the sweep."""
 
 
 @dataclass(frozen=True)
@@ -151,10 +156,9 @@ def run_point(task: Task) -> dict:
     """
     import numpy as np
 
-    from activecab.params.io import from_mapping
     from activecab.simulation.cascade import Cascade, Settings
-    from activecab.simulation.scenario import Scenario
     from activecab.simulation.summary import summarize
+    from activecab.studies.checks import named
     from activecab.studies.main_job import build_excitation
 
     t0 = time.perf_counter()
@@ -162,22 +166,7 @@ def run_point(task: Task) -> dict:
            "outputs": {k: None for k in task.outputs}, "error": None,
            "simulated_s": 0.0, "loop_wall_s": 0.0}
     try:
-        data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in task.base.items()}
-        _nest(task.fixed, data)
-        _nest(task.inputs, data)
-        params = from_mapping(data, origin=f"{task.origin}: point {task.index}")
-        scen = dict(task.scenario)
-        for name, value in {**task.fixed, **task.inputs}.items():
-            section, _, key = name.partition(".")
-            if section == "scenario":
-                scen[key] = value
-        try:
-            scenario = Scenario.model_validate(scen)
-        except Exception as err:  # pydantic's ValidationError: the user's value
-            first = err.errors()[0] if hasattr(err, "errors") else {"loc": (), "msg": str(err)}
-            key = ".".join(str(x) for x in first["loc"])
-            raise InputError(f"{task.origin}: point {task.index}: scenario.{key}",
-                             first.get("input"), first["msg"]) from None
+        params, scenario = point_inputs(task, check=False)
         settings = Settings(settle_s=task.settle_s)
         motion = build_excitation(params, scenario)
         summaries = {}
@@ -192,10 +181,115 @@ def run_point(task: Task) -> dict:
             row["loop_wall_s"] += cascade.wall_time_s
             row["simulated_s"] += float(motion.t[-1]) + settings.settle_s
         row["outputs"] = {k: output_value(summaries, k) for k in task.outputs}
-    except RECORDED_ERRORS as err:
-        row["error"] = f"{type(err).__name__}: {err}"
+    except InputError as err:  # e.g. a design target the point's values cannot reach
+        row["error"] = f"InputError: {named(err, f'{task.origin}: point {task.index}')}"
+    except FloatingPointError as err:
+        row["error"] = f"diverged: {err}"
     row["wall_time_s"] = time.perf_counter() - t0
     return row
+
+
+def point_inputs(task: Task, check: bool = True):
+    """The parameter set and scenario of a point; with ``check``, checked as
+    ``params check`` does (:func:`activecab.studies.checks.check_params`).
+
+    Raises
+    ------
+    InputError
+        Naming the sweep file, the point and the field.
+    """
+    from pydantic import ValidationError
+
+    from activecab.params.io import from_mapping
+    from activecab.simulation.scenario import Scenario
+    from activecab.studies.checks import check_params
+
+    origin = f"{task.origin}: point {task.index}"
+    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in task.base.items()}
+    _nest(task.fixed, data)
+    _nest(task.inputs, data)
+    params = from_mapping(data, origin=origin)
+    scen = dict(task.scenario)
+    for name, value in {**task.fixed, **task.inputs}.items():
+        section, _, key = name.partition(".")
+        if section == "scenario":
+            scen[key] = value
+    try:
+        scenario = Scenario.model_validate(scen)
+    except ValidationError as err:  # the user's value
+        first = err.errors()[0]
+        key = ".".join(str(x) for x in first["loc"])
+        raise InputError(f"{origin}: scenario.{key}", first.get("input"),
+                         first["msg"]) from None
+    if check:
+        check_params(params, origin, task.controllers)
+    return params, scenario
+
+
+def precheck(spec: SweepSpec) -> list[Task]:
+    """Everything that can be checked before a cluster starts; returns the tasks.
+
+    The base parameter file and scenario are read (:func:`tasks`); every point's inputs
+    are checked (:func:`point_inputs`) and the sweep is refused when none is valid (a
+    fixed value impossible for every point, say); the output names are looked up in the
+    summaries of a short run (0.1 s) of the first valid point.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+
+    Raises
+    ------
+    InputError
+        The first point's refusal when every point is refused, or an output name the
+        summary lacks.
+    """
+    import numpy as np
+
+    from activecab.excitation.motion import LowerFrameMotion
+    from activecab.simulation.cascade import Cascade, Settings
+    from activecab.simulation.summary import summarize
+
+    all_tasks = tasks(spec)
+    valid, first_error = None, None
+    for task in all_tasks:
+        try:
+            valid = point_inputs(task)
+            break
+        except InputError as err:
+            first_error = first_error or err
+    if valid is None:
+        raise InputError(first_error.where, first_error.value, f"{first_error.allowed} "
+                         f"(every one of the {len(all_tasks)} points is refused)")
+    params = valid[0]
+    n = 2600  # summarize needs a record of at least 2 s
+    t = np.arange(n) * 0.001
+    zero = np.zeros((n, 3))
+    still = LowerFrameMotion(t, zero, zero.copy(), zero.copy(), label="still (check)")
+    summaries = {}
+    for ctrl in spec.sweep.controllers:
+        cascade = Cascade(params, still, ctrl, 0, Settings(settle_s=0.0)).run()
+        summaries[ctrl] = summarize(cascade.result(), params, ctrl)
+        summaries[ctrl]["wall_time_s"] = cascade.wall_time_s
+    for key in spec.sweep.outputs:
+        try:
+            output_value(summaries, key)
+        except InputError as err:
+            raise InputError(f"{spec.source}: sweep.outputs", key,
+                             f"an output every point has ({err.allowed})") from None
+    return all_tasks
+
+
+def failure_reasons(rows: list[dict]) -> dict[str, int]:
+    """How many failed points each reason has (the error without its point's prefix)."""
+    import re
+
+    reasons: dict[str, int] = {}
+    for r in rows:
+        if r.get("error"):
+            why = re.sub(r"point \d+: ", "", str(r["error"]))
+            reasons[why] = reasons.get(why, 0) + 1
+    return dict(sorted(reasons.items(), key=lambda kv: -kv[1]))
 
 
 def check_out(out: str | Path, resume: bool) -> list[dict]:
@@ -246,15 +340,28 @@ def read_points(path: str | Path) -> list[dict]:
     if not path.exists():
         return []
     rows = []
-    with path.open(encoding="utf-8") as fh:
+    with path.open(encoding="utf-8", errors="replace") as fh:
         for line in fh:
             try:
                 row = json.loads(line)
-            except json.JSONDecodeError:
+            except (json.JSONDecodeError, RecursionError):
                 continue
-            if isinstance(row, dict) and "key" in row:
+            if _well_formed(row):
                 rows.append(row)
     return rows
+
+
+def _well_formed(row) -> bool:
+    """A row as :func:`run_point` writes it; anything else is rerun."""
+    number = (int, float)
+    return (isinstance(row, dict) and isinstance(row.get("key"), str)
+            and isinstance(row.get("inputs"), dict) and isinstance(row.get("outputs"), dict)
+            and (row.get("error") is None or isinstance(row.get("error"), str))
+            and "error" in row
+            and all(isinstance(row.get(k), number) and not isinstance(row.get(k), bool)
+                    for k in ("wall_time_s", "simulated_s"))
+            and all(v is None or (isinstance(v, number) and not isinstance(v, bool))
+                    for v in row["outputs"].values()))
 
 
 def _ends_mid_line(path: Path) -> bool:
@@ -391,7 +498,16 @@ def run_sweep(spec: SweepSpec, out: str | Path, client=None, resume: bool = Fals
                 fh.write("\n")
             stream = as_completed(futures)
             for fut in stream:
-                row = fut.result()
+                try:
+                    row = fut.result()
+                except Exception as err:
+                    for f in futures:
+                        f.cancel()
+                    task = todo[futures.index(fut)]
+                    raise PointCrashed(f"point {task.index} stopped the sweep with "
+                                       f"{type(err).__name__}: {err} (not an input error: "
+                                       "a bug; the points done are kept, --resume "
+                                       "continues)") from err
                 row["outputs"] = {k: _json_safe(v) for k, v in row["outputs"].items()}
                 fh.write(json.dumps(row, sort_keys=True) + "\n")
                 fh.flush()
