@@ -134,6 +134,10 @@ def _input_error(err: ValidationError, origin: str) -> InputError:
         allowed = ", ".join(model.model_fields)
         return InputError(f"{origin}: {key}", None, f"unknown key; allowed: {allowed}")
     unit = _unit(loc)
+    shape = ""
+    if isinstance(value, (dict, list)):  # never dump a parsed table into the line
+        shape = f"; not a {'table' if isinstance(value, dict) else 'array'}"
+        value = None
     ctx = first.get("ctx") or {}
     bounds = {"greater_than": "> {gt}", "greater_than_equal": ">= {ge}",
               "less_than": "< {lt}", "less_than_equal": "<= {le}"}
@@ -149,7 +153,7 @@ def _input_error(err: ValidationError, origin: str) -> InputError:
         allowed = first["msg"]
     if unit and unit != "1":
         allowed += f" ({unit})"
-    return InputError(f"{origin}: {key}", value, allowed)
+    return InputError(f"{origin}: {key}", value, allowed + shape)
 
 
 def _fmt(v: Any) -> str:

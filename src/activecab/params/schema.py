@@ -724,6 +724,11 @@ class ParameterSet(BaseModel):
     def _physical(self) -> ParameterSet:
         from activecab.errors import InputError
 
+        c = self.control
+        if c.heave_lp_hz <= c.heave_hp_hz:
+            raise InputError("control.heave_lp_hz", c.heave_lp_hz, "the heave band-pass's "
+                             "low-pass corner must lie above control.heave_hp_hz = "
+                             f"{c.heave_hp_hz:g} Hz")
         h = self.hydraulics
         if not h.p_floor < h.P_t:
             raise InputError("hydraulics.p_floor", h.p_floor, "the cavitation floor must "

@@ -121,10 +121,15 @@ def tasks(spec: SweepSpec) -> list[Task]:
         from activecab.params.io import from_mapping
         from_mapping(base, origin=str(path))  # a bad base file fails the sweep, not each point
     name = spec.sweep.scenario
-    if name is not None and (base_dir / name).exists():
-        scenario = load_scenario(str(base_dir / name))
-    else:
-        scenario = load_scenario(name)
+    try:
+        if name is not None and (base_dir / name).exists():
+            scenario = load_scenario(str(base_dir / name))
+        else:
+            scenario = load_scenario(name)
+    except InputError as err:
+        if err.where != "--scenario":
+            raise
+        raise InputError(f"{spec.source}: sweep.scenario", name, err.allowed) from None
     out, seen = [], set()
     for i, inputs in enumerate(points(spec)):
         task = Task(i, inputs, dict(spec.fixed), base, scenario.model_dump(),

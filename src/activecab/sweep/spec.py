@@ -250,8 +250,15 @@ def parse_spec(data: dict, origin: str = "<mapping>", base_dir: str | Path = "."
                 allowed = ("a list, a range {start, stop, num} or a distribution "
                            "{distribution, low, high, mean, std}")
             msg = f"unknown key; allowed: {allowed}"
-        raise InputError(f"{origin}: {key}", None if first["type"] == "extra_forbidden"
-                         else first.get("input"), msg) from None
+        value = first.get("input")
+        if first["type"] in ("extra_forbidden", "missing") or isinstance(value, dict) or (
+                isinstance(value, list) and len(repr(value)) > 80):
+            value = None  # never dump a parsed table into the line
+        if first["type"] == "missing":
+            msg = "required" + {"sweep": ": a [sweep] table with at least outputs",
+                                "parameters": ": a [parameters] table of swept inputs",
+                                "sweep.outputs": ": a list of summary keys"}.get(key, "")
+        raise InputError(f"{origin}: {key}", value, msg) from None
     for name in spec.parameters:
         _check_name(origin, "parameters", name)
     for name in spec.fixed:
