@@ -376,10 +376,7 @@ def test_refused_cleanly(kind, name, build, tmp_path, capsys, monkeypatch):
 
 SUBPROCESS = [
     lambda tmp: ["params", "check", write(tmp, "u.toml", ENCODINGS["utf16le"])],
-    lambda tmp: ["params", "check", write(tmp, "m.toml", VALUES["mass-1e308"])],
     lambda tmp: ["simulate", "--seed", "-5", "--out", "out"],
-    lambda tmp: ["simulate", "--excitation", write(tmp, "b.csv", ENCODINGS["binary"]),
-                 "--out", "out"],
     lambda tmp: ["sweep", write(tmp, "s.toml", SWEEPS["unknown-parameter"]), "--out", "out"],
 ]
 

@@ -70,11 +70,12 @@ class _Progress:
 
 
 def _run(args) -> int:
-    params = params_from(args, check=True)
+    params = params_from(args)
     scenario = load_scenario(args.scenario)
     _refuse_ineffective(args, scenario)
     folder = OutputFolder(args.out, args.overwrite)  # refused here, before computing
     columns = _columns(args.columns)
+    params_from(args, check=True)  # every check of params check, before computing
     with folder as out:
         code = _simulate(args, params, scenario, columns, out)
     if not args.json:

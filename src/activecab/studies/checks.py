@@ -45,25 +45,36 @@ def check_params(params: ParameterSet, origin: str | None = None,
         Naming ``origin`` and the field: an outer sample time that is no whole multiple of
         the inner one, a design target no design reaches, ...
     """
-    ctl = params.control
-    ratio = ctl.outer_ts / ctl.inner_ts
-    if abs(ratio - round(ratio)) > 1e-9:
-        raise named(InputError("control.outer_ts", ctl.outer_ts, "a whole multiple of "
-                               f"control.inner_ts = {ctl.inner_ts:g} s"), origin)
     try:
-        from activecab.control.design import design_all
-        from activecab.control.modal import modal_designs
-        from activecab.excitation.motion import LowerFrameMotion
-        from activecab.simulation.cascade import Cascade, Settings
-
-        design_all(params)
-        modal_designs(params)
-        n = max(int(round(0.1 / 0.001)), 2)
-        t = np.arange(n) * 0.001
-        zero = np.zeros((n, 3))
-        still = LowerFrameMotion(t, zero, zero.copy(), zero.copy(), label="still (check)")
-        for ctrl in controllers:
-            Cascade(params, still, ctrl, 0, Settings(settle_s=0.0))
+        _check(params.model_dump_json(), params, tuple(controllers))
     except InputError as err:
         raise named(err, origin) from None
     return params
+
+
+_PASSED: set = set()  # the sets (as JSON) that passed, so a process checks each once
+
+
+def _check(key: str, params: ParameterSet, controllers: tuple) -> None:
+    if (key, controllers) in _PASSED:
+        return
+    ctl = params.control
+    ratio = ctl.outer_ts / ctl.inner_ts
+    if abs(ratio - round(ratio)) > 1e-9:
+        raise InputError("control.outer_ts", ctl.outer_ts, "a whole multiple of "
+                         f"control.inner_ts = {ctl.inner_ts:g} s")
+    from activecab.control.design import design_all
+    from activecab.control.modal import modal_designs
+    from activecab.excitation.motion import LowerFrameMotion
+    from activecab.simulation.cascade import Cascade, Settings
+
+    design_all(params)
+    modal_designs(params)
+    n = 100
+    t = np.arange(n) * 0.001
+    zero = np.zeros((n, 3))
+    still = LowerFrameMotion(t, zero, zero.copy(), zero.copy(), label="still (check)")
+    for ctrl in controllers:
+        Cascade(params, still, ctrl, 0, Settings(settle_s=0.0))
+    if len(_PASSED) < 1000:
+        _PASSED.add((key, controllers))
