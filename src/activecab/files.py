@@ -31,7 +31,13 @@ MAX_CSV_BYTES = 1 << 30
 
 
 def position(text: str, index: int) -> tuple[int, int]:
-    """Line and column (both from 1) of character ``index`` of ``text``."""
+    """Line and column (both from 1) of character ``index`` of ``text``.
+
+    Parameters
+    ----------
+    text : str
+    index : int
+    """
     line = text.count("\n", 0, index) + 1
     return line, index - (text.rfind("\n", 0, index) + 1) + 1
 
@@ -104,13 +110,30 @@ def read_toml(path: str | Path, what: str = "TOML file",
     """The parsed content of a user's TOML file (see :func:`read_text`).
 
     Syntax errors are one line naming the file, line and column.
+
+    Parameters
+    ----------
+    path : str or Path
+    what : str
+        What the file is, for the message.
+    limit : int
+        Largest size accepted (bytes).
     """
     text = read_text(path, what, limit)
     return parse_toml(text, str(path), what)
 
 
 def parse_toml(text: str, origin: str, what: str = "TOML file") -> dict[str, Any]:
-    """Parse TOML ``text`` from ``origin``; errors name the line and column."""
+    """Parse TOML ``text`` from ``origin``; errors name the line and column.
+
+    Parameters
+    ----------
+    text : str
+    origin : str
+        The file, for the message.
+    what : str
+        What the file is, for the message.
+    """
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
@@ -129,6 +152,12 @@ def csv_rows(text: str, origin: str) -> Iterator[tuple[int, list[str]]]:
     """The rows of CSV ``text`` as ``(line number, fields)``; a malformed row (an
     unterminated quote, a field over the csv module's limit) is one :class:`InputError`
     naming the file and line.
+
+    Parameters
+    ----------
+    text : str
+    origin : str
+        The file, for the message.
     """
     reader = csv.reader(io.StringIO(text))
     while True:

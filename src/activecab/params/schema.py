@@ -77,7 +77,15 @@ def quantity(default: Any, unit: str, tag: Tag, source: str,
 
 
 def plausibility_bounds(model: type[BaseModel], key: str) -> tuple[float, float, str] | None:
-    """The plausible ``(low, high, reason)`` of a field of a section, or None."""
+    """The plausible ``(low, high, reason)`` of a field of a section, or None.
+
+    Parameters
+    ----------
+    model : type
+        A section of :class:`ParameterSet`, e.g. :class:`Cabin`.
+    key : str
+        The field's name.
+    """
     field = model.model_fields[key]
     bound = (field.json_schema_extra or {}).get("plausible")
     return None if bound is None else (bound[0], bound[1], bound[2])

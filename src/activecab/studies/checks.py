@@ -21,7 +21,13 @@ __all__ = ["check_params", "named"]
 
 
 def named(err: InputError, origin: str | None) -> InputError:
-    """``err`` with ``origin`` (a file) in front of its field, unless it names it."""
+    """``err`` with ``origin`` (a file) in front of its field, unless it names it.
+
+    Parameters
+    ----------
+    err : InputError
+    origin : str or None
+    """
     if not origin or err.where.startswith(str(origin)):
         return err
     return InputError(f"{origin}: {err.where}", err.value, err.allowed)

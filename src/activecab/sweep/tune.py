@@ -167,6 +167,15 @@ def check_tune(params: ParameterSet, budget: int = 64, metric: str = "a8",
 
     Run before a cluster is started: the metric, the budget, and the starting design
     within the search space.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    budget : int
+        Number of trials (>= 2).
+    metric : {"a8", "aw_z"}
+    space : dict, optional
+        Keys of ``control`` to (low, high, log); default :func:`space_for`.
     """
     if metric not in METRICS:
         raise InputError("--metric", metric, f"one of {', '.join(METRICS)}")
