@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/activecab simulate --out $(OUT)
+	$(BIN)/activecab simulate --out $(OUT) --overwrite
 	@echo "report: $(OUT)/report.html"
 
 test: $(STAMP)
@@ -34,7 +34,7 @@ render-deps:
 	else echo "render-deps: no root apt-get here; install libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 libopengl0 for pictures"; fi
 
 compare: $(STAMP) render-deps
-	$(BIN)/activecab compare-models --out out/compare
+	$(BIN)/activecab compare-models --out out/compare --overwrite
 
 bench: $(STAMP)
 	@for b in benchmarks/*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
