@@ -29,7 +29,10 @@ def test_params_show_json_with_overrides(capsys, tmp_path):
     data = json.loads(out)
     assert code == 0 and data["name"] == "mine"
     assert data["parameters"]["cabin.mass"] == {"value": 1900.0, "unit": "kg", "tag": "user",
-                                                "source": str(f)}
+                                                "source": str(f), "plausible": {
+                                                    "low": 10.0, "high": 20000.0,
+                                                    "reason": "an operator cabin: 10 kg "
+                                                    "to 20 t"}}
     assert data["parameters"]["hydraulics.P_s"]["tag"] == "given"
 
 
@@ -103,6 +106,6 @@ def test_argparse_errors_exit_2():
 
 
 def test_outputs_are_ordinary_readable_files(tmp_path):
-    from activecab.files import write_text
+    from activecab.outputs import write_text
     path = write_text(tmp_path / "x.txt", "hello")
     assert path.stat().st_mode & 0o777 == 0o644

@@ -131,7 +131,8 @@ def _instantiate(cls: type, params: ParameterSet, where: str):
     return obj
 
 
-def resolve_law(law: Any, params: ParameterSet | None = None) -> tuple[str, object | None]:
+def resolve_law(law: Any, params: ParameterSet | None = None,
+                option: str = "law") -> tuple[str, object | None]:
     """The name of an outer-loop law and, for a Python law, the object to run.
 
     Parameters
@@ -143,6 +144,8 @@ def resolve_law(law: Any, params: ParameterSet | None = None) -> tuple[str, obje
         :class:`~activecab.simulation.cascade.OuterController` protocol).
     params : ParameterSet, optional
         Passed to a class whose ``__init__`` takes one required argument.
+    option : str
+        How the user named the law (``--law`` on the command line), for the messages.
 
     Returns
     -------
@@ -162,25 +165,25 @@ def resolve_law(law: Any, params: ParameterSet | None = None) -> tuple[str, obje
     if _is_python_law(law):
         return f"{type(law).__module__}.{type(law).__qualname__}", law
     if isinstance(law, type):
-        return f"{law.__module__}.{law.__qualname__}", _instantiate(law, params, "law")
+        return f"{law.__module__}.{law.__qualname__}", _instantiate(law, params, option)
     if not isinstance(law, str):
-        raise InputError("law", law, _law_allowed())
+        raise InputError(option, law, _law_allowed())
     if ":" in law:
         module, _, attr = law.rpartition(":")
         try:
             cls = getattr(_import_law_module(module), attr)
         except (ImportError, AttributeError, OSError) as err:
-            raise InputError("law", law, f"module:Class of an importable module or a .py "
+            raise InputError(option, law, f"module:Class of an importable module or a .py "
                              f"file ({err})") from None
         if not isinstance(cls, type):
             if _is_python_law(cls):
                 return law, cls
-            raise InputError("law", law, "module:Class naming a class with update(t, "
+            raise InputError(option, law, "module:Class naming a class with update(t, "
                              "measurements)")
-        return law, _instantiate(cls, params, "law")
+        return law, _instantiate(cls, params, option)
     names = law_names()
     if law not in names:
-        raise InputError("law", law, _law_allowed(names))
+        raise InputError(option, law, _law_allowed(names))
     return law, None  # a registered law: run compiled through run_main_job(law=...)
 
 
@@ -550,7 +553,7 @@ class SimulationResult:
             The folder.
         """
         from activecab.jsontext import dumps
-        from activecab.files import write_text
+        from activecab.outputs import write_text
         from activecab.report.simulation_report import write_flows
 
         out = Path(out)

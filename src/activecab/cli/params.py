@@ -13,7 +13,9 @@ def register(sub) -> None:
     add_params_options(show)
     show.add_argument("--json", action="store_true", help="print JSON instead of a table")
     show.set_defaults(run=_show)
-    check = verbs.add_parser("check", help="validate a TOML parameter file")
+    check = verbs.add_parser("check", help="validate a TOML parameter file: every check "
+                             "any command runs on it (fields, plausibility, cross-field, "
+                             "sample times, design targets)")
     check.add_argument("file", help="the TOML file")
     check.set_defaults(run=_check)
 
@@ -24,19 +26,28 @@ def _show(args) -> int:
     if args.json:
         print(dumps({"name": params.name, "base": params.base,
                      "parameters": {r.key: {"value": r.value, "unit": r.unit, "tag": r.tag,
-                                            "source": r.source} for r in rows}}))
+                                            "source": r.source,
+                                            "plausible": None if r.plausible is None else
+                                            {"low": r.plausible[0], "high": r.plausible[1],
+                                             "reason": r.plausible[2]}}
+                                    for r in rows}}))
         return 0
     print(f"parameter set {params.name!r} (base: {params.base})")
     width = max(len(r.key) for r in rows)
-    print(f"{'key':<{width}}  {'value':>12}  {'unit':<16} {'tag':<9} source")
+    print(f"{'key':<{width}}  {'value':>12}  {'unit':<16} {'tag':<9} source "
+          "[plausible range: reason]")
     for r in rows:
         value = f"{r.value:.6g}" if isinstance(r.value, float) else str(r.value)
-        print(f"{r.key:<{width}}  {value:>12}  {r.unit:<16} {r.tag:<9} {r.source}")
+        bound = ("" if r.plausible is None else
+                 f" [plausible {r.plausible[0]:g} to {r.plausible[1]:g}: {r.plausible[2]}]")
+        print(f"{r.key:<{width}}  {value:>12}  {r.unit:<16} {r.tag:<9} {r.source}{bound}")
     return 0
 
 
 def _check(args) -> int:
-    params = load(args.file)
+    from activecab.studies.checks import check_params
+
+    params = check_params(load(args.file), args.file)
     n = sum(1 for r in describe(params) if r.tag == "user")
     print(f"{args.file}: ok ({n} value{'s' if n != 1 else ''} overridden on base "
           f"{params.base!r})")

@@ -6,10 +6,11 @@ import sys
 import time
 from pathlib import Path
 
-from activecab.api import run_variants
-from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.api import resolve_law, run_variants
+from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
+                                   finite_float, nonneg_int, params_from)
 from activecab.errors import InputError
-from activecab.files import write_text
+from activecab.outputs import OutputFolder, write_text
 from activecab.report.simulation_report import write_flows as _write_flows
 from activecab.report.simulation_report import write_simulation_report as _report
 from activecab.simulation.cascade import CONTROLLERS, Settings
@@ -29,9 +30,9 @@ def register(sub) -> None:
     parser.add_argument("--columns", default=None, metavar="NAME=COLUMN,...",
                         help="map the measured file's column names, e.g. "
                              "time_s=t,heave_acc_m_s2=az,roll_rate_rad_s=gx,pitch_rate_rad_s=gy")
-    parser.add_argument("--duration", type=float, default=None, metavar="S")
-    parser.add_argument("--speed", type=float, default=None, metavar="M_PER_S")
-    parser.add_argument("--seed", type=int, default=None,
+    parser.add_argument("--duration", type=finite_float, default=None, metavar="S")
+    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S")
+    parser.add_argument("--seed", type=nonneg_int, default=None,
                         help="seed of the synthetic terrain and of the sensor noise")
     parser.add_argument("--hardware", "--controller", dest="controller",
                         choices=(*CONTROLLERS, "all"), default="all",
@@ -42,14 +43,15 @@ def register(sub) -> None:
                         help="outer-loop law of the active variant: a registered law "
                              "(activecab.control.laws: thesis, the default), or a Python "
                              "class with update(t, measurements) -> forces as module:Class "
-                             "or file.py:Class (activecab.simulate's law=); default the scenario's law, "
-                             "else thesis")
+                             "or file.py:Class (activecab.simulate's law=); default the "
+                             "scenario's law, else thesis")
     parser.add_argument("--plant", choices=("simplified", "detailed", "both"),
                         default="simplified",
                         help="the 3-DOF model, the MuJoCo linkage (slower), or both on the "
                              "same excitation (the detailed runs under 'detailed' in "
                              "summary.json and in the report)")
     parser.add_argument("--out", metavar="DIR", default="out/simulate")
+    add_overwrite_option(parser)
     parser.add_argument("--no-report", action="store_true", help="skip report.html")
     parser.add_argument("--json", action="store_true", help="print summary.json")
     parser.set_defaults(run=_run)
@@ -79,18 +81,40 @@ class _Progress:
 def _run(args) -> int:
     params = params_from(args)
     scenario = load_scenario(args.scenario)
-    out = Path(args.out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise InputError("--out", str(out), f"a writable folder ({err.strerror})") from None
+    _refuse_ineffective(args, scenario)
+    args.law = args.law or scenario.law or "thesis"
+    resolve_law(args.law, params, option="--law")  # refused before anything is made
+    folder = OutputFolder(args.out, args.overwrite)  # refused here, before computing
+    columns = _columns(args.columns)
+    params_from(args, check=True)  # every check of params check, before computing
+    with folder as out:
+        code = _simulate(args, params, scenario, columns, out)
+    if not args.json:
+        print(f"wrote {folder.final / 'summary.json'}, "
+              f"{', '.join(p.name for p in sorted(folder.final.glob('*.nc')))}"
+              + ("" if args.no_report else f" and {folder.final / 'report.html'}"))
+    return code
+
+
+def _refuse_ineffective(args, scenario) -> None:
+    """Options that would have no effect in this combination are refused, saying why."""
+    measured = args.excitation is not None or scenario.excitation is not None
+    source = "--excitation" if args.excitation is not None else "the scenario's excitation"
+    if measured and args.speed is not None:
+        raise InputError("--speed", args.speed, f"not with {source}: the measured file "
+                         "sets the motion, a speed has no effect")
+    if not measured and args.columns is not None:
+        raise InputError("--columns", args.columns, "only with --excitation FILE.csv (or "
+                         "a scenario with an excitation file): it maps a measured file's "
+                         "columns, there is none")
+
+
+def _simulate(args, params, scenario, columns, out: Path) -> int:
     seed = scenario.seed if args.seed is None else args.seed
     motion = build_excitation(params, scenario, csv=args.excitation, duration=args.duration,
-                              speed=args.speed, seed=args.seed,
-                              columns=_columns(args.columns))
+                              speed=args.speed, seed=args.seed, columns=columns)
     controllers = CONTROLLERS if args.controller == "all" else (args.controller,)
     order = [c for c in ("locked", "passive", "active") if c in controllers]
-    args.law = args.law or scenario.law or "thesis"
     law = f" (law {args.law})" if "active" in order else ""
     print(f"simulating {', '.join(order)}{law} on {motion.label} ({motion.t[-1]:.0f} s), "
           f"parameter set {params.name!r}", file=sys.stderr)
@@ -122,8 +146,6 @@ def _run(args) -> int:
         print(dumps(job.summary))
     else:
         _print_table(job)
-        print(f"wrote {out / 'summary.json'}, {', '.join(f'{c}.nc' for c in job.runs)}"
-              + ("" if args.no_report else f" and {out / 'report.html'}"))
     return 0
 
 
@@ -138,6 +160,11 @@ def _columns(text: str | None) -> dict[str, str] | None:
             raise InputError("--columns", text, "NAME=COLUMN pairs separated by commas, "
                              "e.g. time_s=t,heave_acc_m_s2=az")
         out[name.strip()] = column.strip()
+    from activecab.excitation.measured import _KNOWN
+    for key in out:
+        if key not in _KNOWN:
+            raise InputError("--columns", text, f"NAME=COLUMN pairs with NAME among "
+                             f"{', '.join(_KNOWN)}; {key!r} is none of them")
     return out
 
 

@@ -19,7 +19,6 @@ the value and what is allowed.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -27,6 +26,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from activecab.errors import InputError
+from activecab.files import read_toml
 from activecab.params.defaults import CONFIGURATIONS, default
 from activecab.params.schema import Cabin, ParameterSet
 
@@ -45,6 +45,7 @@ class Row:
     unit: str
     tag: str
     source: str
+    plausible: tuple[float, float, str] | None = None
 
 
 def load(path: str | Path) -> ParameterSet:
@@ -67,15 +68,7 @@ def load(path: str | Path) -> ParameterSet:
         physically impossible.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise InputError(str(path), None, f"cannot read the parameter file "
-                         f"({err.strerror or err})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(str(path), None, f"not valid TOML ({err})") from None
+    data = read_toml(path, "parameter file")
     data.setdefault("name", path.stem)
     return from_mapping(data, origin=str(path))
 
@@ -141,6 +134,10 @@ def _input_error(err: ValidationError, origin: str) -> InputError:
         allowed = ", ".join(model.model_fields)
         return InputError(f"{origin}: {key}", None, f"unknown key; allowed: {allowed}")
     unit = _unit(loc)
+    shape = ""
+    if isinstance(value, (dict, list)):  # never dump a parsed table into the line
+        shape = f"; not a {'table' if isinstance(value, dict) else 'array'}"
+        value = None
     ctx = first.get("ctx") or {}
     bounds = {"greater_than": "> {gt}", "greater_than_equal": ">= {ge}",
               "less_than": "< {lt}", "less_than_equal": "<= {le}"}
@@ -156,7 +153,7 @@ def _input_error(err: ValidationError, origin: str) -> InputError:
         allowed = first["msg"]
     if unit and unit != "1":
         allowed += f" ({unit})"
-    return InputError(f"{origin}: {key}", value, allowed)
+    return InputError(f"{origin}: {key}", value, allowed + shape)
 
 
 def _fmt(v: Any) -> str:
@@ -190,7 +187,9 @@ def describe(params: ParameterSet) -> list[Row]:
             tag, source = meta.get("tag", ""), meta.get("source", "")
             if dotted in overrides:
                 tag, source = "user", overrides[dotted]
-            rows.append(Row(dotted, getattr(model, key), meta.get("unit", ""), tag, source))
+            bound = meta.get("plausible")
+            rows.append(Row(dotted, getattr(model, key), meta.get("unit", ""), tag, source,
+                            None if bound is None else tuple(bound)))
     inertia = params.inertia
     rows += [
         Row("suspended.mass", params.mass, "kg", "derived", "frame.mass + cabin.mass"),

@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from activecab import __version__  # noqa: E402
-from activecab.files import atomic_path  # noqa: E402
+from activecab.outputs import atomic_path  # noqa: E402
 from activecab.studies.hydraulics import HydraulicsReport  # noqa: E402
 
 __all__ = ["hydraulics_figures"]

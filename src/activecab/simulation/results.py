@@ -18,7 +18,7 @@ import numpy as np
 from scipy.io import netcdf_file
 
 from activecab.errors import InputError
-from activecab.files import atomic_path
+from activecab.outputs import atomic_path
 
 __all__ = ["CORNERS", "Series", "TimeSeries", "read_netcdf"]
 

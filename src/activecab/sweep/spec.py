@@ -48,7 +48,6 @@ from __future__ import annotations
 import itertools
 import math
 import re
-import tomllib
 from pathlib import Path
 from typing import Annotated, Literal, Union
 
@@ -56,6 +55,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from activecab.errors import InputError
+from activecab.files import read_toml
 from activecab.params.schema import ParameterSet
 from activecab.simulation.cascade import CONTROLLERS
 
@@ -251,8 +251,15 @@ def parse_spec(data: dict, origin: str = "<mapping>", base_dir: str | Path = "."
                 allowed = ("a list, a range {start, stop, num} or a distribution "
                            "{distribution, low, high, mean, std}")
             msg = f"unknown key; allowed: {allowed}"
-        raise InputError(f"{origin}: {key}", None if first["type"] == "extra_forbidden"
-                         else first.get("input"), msg) from None
+        value = first.get("input")
+        if first["type"] in ("extra_forbidden", "missing") or isinstance(value, dict) or (
+                isinstance(value, list) and len(repr(value)) > 80):
+            value = None  # never dump a parsed table into the line
+        if first["type"] == "missing":
+            msg = "required" + {"sweep": ": a [sweep] table with at least outputs",
+                                "parameters": ": a [parameters] table of swept inputs",
+                                "sweep.outputs": ": a list of summary keys"}.get(key, "")
+        raise InputError(f"{origin}: {key}", value, msg) from None
     for name in spec.parameters:
         _check_name(origin, "parameters", name)
     for name in spec.fixed:
@@ -290,13 +297,7 @@ def load_spec(path: str | Path) -> SweepSpec:
     path : str or Path
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as err:
-        raise InputError(str(path), None, f"cannot read the sweep file ({err.strerror or err})"
-                         ) from None
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
-        raise InputError(str(path), None, f"not valid TOML ({err})") from None
+    data = read_toml(path, "sweep file")
     return parse_spec(data, str(path), path.parent)
 
 
