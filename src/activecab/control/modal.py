@@ -124,7 +124,7 @@ class Warp(IntEnum):
 _MODES = MODES  # a module-level array: numba freezes it into the compiled code
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def force_loop_step(imc, imc_s, warp, ts, f_ref, f_meas, cmd):
     """One force-loop sample of the four cylinders: valve commands from force errors.
 

@@ -181,7 +181,7 @@ _LAW_T = types.FunctionType(LAW_STEP)
 _EST_T = types.FunctionType(ESTIMATOR_STEP)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def truth_3dof(y, z, a_l, v_bz_dot, pc, pm, truth):
     """The 3-DOF plant's true value of every measured channel (:data:`Meas`).
 
@@ -216,6 +216,35 @@ def truth_3dof(y, z, a_l, v_bz_dot, pc, pm, truth):
         truth[Meas.P_A1 + i] = y[Plant.CYL + i]
 
 
+@njit(inline="always")
+def _tick(k, row_o, row_i, opt, ts_inner, pc, pm, sensing, ctl, est_step, law_step):
+    # the body of controller_tick, inlined into run_segment: a call would count the
+    # references of the records' 25 arrays at every force-loop sample (~0.4 us)
+    ipo = opt[Opt.INNER_PER_OUTER]
+    delay = opt[Opt.DELAY]
+    truth, meas = ctl.truth, ctl.meas
+    sensors_measure_at(sensing.bank_i, truth, sensing.st_i, sensing.noise_i[row_i], meas, _I0)
+    if k % ipo == 0:
+        sensors_measure_at(sensing.bank_o, truth, sensing.st_o, sensing.noise_o[row_o], meas, _O0)
+        sensors_measure_at(sensing.bank_u, truth, sensing.st_u, sensing.noise_u[row_o], meas, _U0)
+        est_step(ctl.est_coef, ctl.est_state, meas, pm, ctl.est)
+        if opt[Opt.OVERRIDE] == 1:
+            for i in range(4):
+                ctl.f_ref[i] = ctl.f_override[i]
+        else:
+            law_step(ctl.law_coef, ctl.law_state, meas, ctl.est, pm, ctl.f_ref)
+    f_meas = ctl.f_meas
+    for i in range(4):
+        f_meas[i] = meas[_I0 + 2 * i] * pc[Cyl.A_A] - meas[_I0 + 2 * i + 1] * pc[Cyl.A_B]
+    force_loop_step(ctl.imc, ctl.imc_s, ctl.warp, ts_inner, ctl.f_ref, f_meas, ctl.cmd)
+    slot = k % (delay + 1)
+    for i in range(4):
+        ctl.ubuf[slot, i] = ctl.cmd[i]
+    read = (k - delay) % (delay + 1)
+    for i in range(4):
+        ctl.u[i] = ctl.ubuf[read, i]
+
+
 @njit(types.void(types.int64, types.int64, types.int64, _I1, _F, ARRAY, ARRAY, _SENSING_T,
                  _CONTROL_T, _EST_T, _LAW_T), cache=True)
 def controller_tick(k, row_o, row_i, opt, ts_inner, pc, pm, sensing, ctl, est_step, law_step):
@@ -246,29 +275,7 @@ def controller_tick(k, row_o, row_i, opt, ts_inner, pc, pm, sensing, ctl, est_st
     est_step, law_step : function
         The estimator's and the law's compiled ``step``.
     """
-    ipo = opt[Opt.INNER_PER_OUTER]
-    delay = opt[Opt.DELAY]
-    truth, meas = ctl.truth, ctl.meas
-    sensors_measure_at(sensing.bank_i, truth, sensing.st_i, sensing.noise_i[row_i], meas, _I0)
-    if k % ipo == 0:
-        sensors_measure_at(sensing.bank_o, truth, sensing.st_o, sensing.noise_o[row_o], meas, _O0)
-        sensors_measure_at(sensing.bank_u, truth, sensing.st_u, sensing.noise_u[row_o], meas, _U0)
-        est_step(ctl.est_coef, ctl.est_state, meas, pm, ctl.est)
-        if opt[Opt.OVERRIDE] == 1:
-            for i in range(4):
-                ctl.f_ref[i] = ctl.f_override[i]
-        else:
-            law_step(ctl.law_coef, ctl.law_state, meas, ctl.est, pm, ctl.f_ref)
-    f_meas = ctl.f_meas
-    for i in range(4):
-        f_meas[i] = meas[_I0 + 2 * i] * pc[Cyl.A_A] - meas[_I0 + 2 * i + 1] * pc[Cyl.A_B]
-    force_loop_step(ctl.imc, ctl.imc_s, ctl.warp, ts_inner, ctl.f_ref, f_meas, ctl.cmd)
-    slot = k % (delay + 1)
-    for i in range(4):
-        ctl.ubuf[slot, i] = ctl.cmd[i]
-    read = (k - delay) % (delay + 1)
-    for i in range(4):
-        ctl.u[i] = ctl.ubuf[read, i]
+    _tick(k, row_o, row_i, opt, ts_inner, pc, pm, sensing, ctl, est_step, law_step)
 
 
 @njit(cache=True)
@@ -425,8 +432,8 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
         plant_derivatives(y, xv0, w, mode, pm, pc, ph, pb, f0, aux)
         if mode == 0:
             truth_3dof(y, z, a_l, f0[State.V_BZ], pc, pm, ctl.truth)
-            controller_tick(k, k // ipo - tick0 if k % ipo == 0 else 0, k - k0, opt,
-                            ts_inner, pc, pm, sensing, ctl, est_step, law_step)
+            _tick(k, k // ipo - tick0 if k % ipo == 0 else 0, k - k0, opt, ts_inner, pc, pm,
+                  sensing, ctl, est_step, law_step)
 
         logging = t >= -1e-12 and (k % log_every) == 0
         # within 10 mm of an end stop, or reaching that within this sample, the nearly
