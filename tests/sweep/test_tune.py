@@ -70,3 +70,22 @@ def test_tune_is_reproducible_from_its_seed(client):
     b = tune(default("cabin"), short, client, budget=6, seed=3, settle_s=0.5)
     assert [t["values"] for t in a.trials] == [t["values"] for t in b.trials]
     assert a.best == b.best and a.best_outputs == b.best_outputs
+
+
+def test_tune_searches_the_laws_design_keys():
+    """The search space is the law's: a law without design parameters is refused."""
+    import dataclasses
+
+    from activecab.control.laws import LAWS, get_law, register_law
+    from activecab.errors import InputError
+    from activecab.params import default
+    from activecab.sweep.tune import SPACE, law_space
+
+    p = default("cabin")
+    assert set(law_space(p, "thesis")) == set(SPACE)
+    register_law(dataclasses.replace(get_law("thesis"), name="no_design", design_keys=()))
+    try:
+        with pytest.raises(InputError, match="--law = 'no_design'"):
+            law_space(p, "no_design")
+    finally:
+        LAWS.remove("no_design")

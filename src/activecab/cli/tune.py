@@ -26,6 +26,9 @@ def register(sub) -> None:
                         help="terrain and sensor-noise seed of the scenario")
     parser.add_argument("--budget", type=int, default=64, metavar="N",
                         help="number of trials (default 64)")
+    parser.add_argument("--law", default="thesis", metavar="NAME",
+                        help="the registered law whose design parameters are tuned "
+                             "(default thesis)")
     parser.add_argument("--metric", choices=("a8", "aw_z"), default="a8",
                         help="weighted seat acceleration to minimise: A(8), all axes "
                              "(default), or a_w,z alone")
@@ -66,7 +69,7 @@ def _run(args) -> int:
 
     params = params_from(args, check=True)
     scenario = _scenario(args)
-    check_tune(params, args.budget, args.metric)  # all of it before the cluster starts
+    check_tune(params, args.budget, args.metric, law=args.law)  # before the cluster starts
     folder = OutputFolder(args.out, args.overwrite)
     if scenario.excitation is not None:  # the measured file is readable and long enough
         from activecab.studies.main_job import build_excitation
@@ -82,9 +85,9 @@ def _run(args) -> int:
               f"on {args.scheduler or f'a local cluster of {len(client.nthreads())} workers'}",
               file=sys.stderr)
         result = tune(params, scenario, client, budget=args.budget, metric=args.metric,
-                      seed=args.sampler_seed, progress=progress)
+                      seed=args.sampler_seed, progress=progress, law=args.law)
     toml_path = out / "tuned.toml"
-    report = {"metric": result.metric, "params": params.name, "params_file": args.params,
+    report = {"metric": result.metric, "law": args.law, "params": params.name, "params_file": args.params,
               "scenario": scenario.model_dump(), "budget": args.budget,
               "start": result.start, "best": result.best,
               "start_outputs": result.start_outputs, "best_outputs": result.best_outputs,

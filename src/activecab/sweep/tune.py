@@ -37,8 +37,8 @@ from activecab.params.schema import ParameterSet
 from activecab.simulation.scenario import Scenario
 from activecab.sweep.run import Task, run_point
 
-__all__ = ["SPACE", "space_for", "check_tune", "PENALTY", "METRICS", "TuneResult", "objective", "limits", "tune",
-           "tuned_params"]
+__all__ = ["SPACE", "space_for", "law_space", "check_tune", "PENALTY", "METRICS", "TuneResult",
+           "objective", "limits", "tune", "tuned_params"]
 
 #: Searched ``control`` keys: (low, high, log scale). The outer bandwidth's lower bound
 #: is set per parameter set by :func:`space_for` (None here).
@@ -161,8 +161,27 @@ def tuned_params(params: ParameterSet, values: dict, name: str | None = None) ->
     return from_mapping(data, origin="activecab tune")
 
 
+def law_space(params: ParameterSet, law: str = "thesis") -> dict:
+    """The search space of a law: :func:`space_for` restricted to its ``design_keys``.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    law : str
+        A registered law (:mod:`activecab.control.laws`).
+    """
+    from activecab.control.laws import get_law
+
+    keys = {k.partition(".")[2] for k in get_law(law).design_keys if k.startswith("control.")}
+    space = {k: v for k, v in space_for(params).items() if k in keys}
+    if not space:
+        raise InputError("--law", law, "a law with design parameters tune searches (its "
+                         f"design_keys among control.{', control.'.join(SPACE)})")
+    return space
+
+
 def check_tune(params: ParameterSet, budget: int = 64, metric: str = "a8",
-               space: dict | None = None) -> dict:
+               space: dict | None = None, law: str = "thesis") -> dict:
     """Everything :func:`tune` checks before its first trial; returns the search space.
 
     Run before a cluster is started: the metric, the budget, and the starting design
@@ -175,13 +194,15 @@ def check_tune(params: ParameterSet, budget: int = 64, metric: str = "a8",
         Number of trials (>= 2).
     metric : {"a8", "aw_z"}
     space : dict, optional
-        Keys of ``control`` to (low, high, log); default :func:`space_for`.
+        Keys of ``control`` to (low, high, log); default :func:`law_space`.
+    law : str
+        The law whose design is tuned.
     """
     if metric not in METRICS:
         raise InputError("--metric", metric, f"one of {', '.join(METRICS)}")
     if isinstance(budget, bool) or not isinstance(budget, int) or budget < 2:
         raise InputError("--budget", budget, "a whole number of trials >= 2")
-    space = space_for(params) if space is None else space
+    space = law_space(params, law) if space is None else space
     for k, (lo, hi, _) in space.items():
         v = float(getattr(params.control, k))
         if not lo <= v <= hi:
@@ -192,7 +213,8 @@ def check_tune(params: ParameterSet, budget: int = 64, metric: str = "a8",
 def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
          metric: str = "a8", seed: int = 0, settle_s: float | None = None,
          space: dict | None = None,
-         progress: Callable[[int, int, dict], None] | None = None) -> TuneResult:
+         progress: Callable[[int, int, dict], None] | None = None,
+         law: str = "thesis") -> TuneResult:
     """Tune the outer-loop design with Optuna trials run on a Dask client.
 
     Parameters
@@ -217,10 +239,12 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
         Keys of ``control`` to (low, high, log); default :func:`space_for`.
     progress : callable, optional
         ``progress(done, budget, trial)`` after each trial.
+    law : str
+        The registered law whose design keys are searched (:func:`law_space`).
     """
     import optuna
 
-    space = check_tune(params, budget, metric, space)
+    space = check_tune(params, budget, metric, space, law)
     if settle_s is None:
         from activecab.simulation.cascade import Settings
         settle_s = Settings().settle_s
@@ -242,7 +266,7 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
                   for t in asked]
         tasks = [Task(t.number, {f"control.{k}": v for k, v in vals.items()}, {}, base,
                       scenario.model_dump(), ("active",), keys, settle_s,
-                      "activecab tune") for t, vals in zip(asked, values)]
+                      "activecab tune", law) for t, vals in zip(asked, values)]
         rows = client.gather(client.map(run_point, tasks, pure=False))
         for trial, vals, row in zip(asked, values, rows):
             rec = {"number": trial.number, "values": vals, "error": row["error"],
