@@ -14,7 +14,7 @@ stream (:class:`~activecab.sensors.models.SensorNoise`):
              and so the results of the thesis' law, unchanged.
 
 A new sensor is a channel here (with the plant's true value of it in
-:func:`activecab.simulation.plants.simplified.truth` and the detailed plant's
+:func:`activecab.simulation.plant.truth_3dof` and the detailed plant's
 counterpart) and, if it is a new kind, a row of
 :func:`~activecab.sensors.models.channel_bank`'s table.
 

@@ -51,8 +51,8 @@ from activecab.params.schema import ParameterSet
 from activecab.sensors.channels import CHANNELS, Meas, bank_channels
 from activecab.sensors.models import SensorNoise, channel_bank
 from activecab.simulation.kernel import (STOP_REFINE, ControlArrays, Drive, Log, Opt,
-                                         PlantArrays, Sensing, truth_3dof)
-from activecab.simulation.plant import Mode, Plant, cylinder_index
+                                         PlantArrays, Sensing)
+from activecab.simulation.plant import Mode, Plant, cylinder_index, truth_3dof
 from activecab.simulation.plants import plant_class
 from activecab.simulation.plants.simplified import MODEL
 from activecab.simulation.results import TimeSeries

@@ -44,7 +44,6 @@ allocated in the loop but the segment's few scratch vectors.
 
 from __future__ import annotations
 
-import math
 from enum import IntEnum
 from typing import NamedTuple
 
@@ -62,13 +61,13 @@ from activecab.mechanics.frame import (Dist, State, cylinder_displacements, cyli
 from activecab.numerics.layout import layout
 from activecab.numerics.ros2 import GAMMA as _GAMMA
 from activecab.numerics.ros2 import iteration_matrix, ros2_first, ros2_second
-from activecab.params.flat import Cyl, Mech
-from activecab.sensors.channels import Meas, bank_channels
+from activecab.params.flat import Cyl
+from activecab.sensors.channels import bank_channels
 from activecab.sensors.models import first_outer_sample, sensors_measure_at
-from activecab.simulation.plant import Aux, Plant, plant_derivatives
+from activecab.simulation.plant import Aux, Plant, plant_derivatives, truth_3dof
 
 __all__ = ["Log", "Opt", "PlantArrays", "Drive", "Sensing", "ControlArrays", "Integration",
-           "run_segment", "controller_tick", "truth_3dof", "STOP_REFINE"]
+           "run_segment", "controller_tick", "STOP_REFINE"]
 
 STOP_REFINE = 8  # ROS2 steps per regular step while a cylinder is at (or reaching) a stop
 _N = int(Plant.SIZE)
@@ -179,41 +178,6 @@ _CONTROL_T = types.NamedTuple([ARRAY] * 7 + [_A2, _A2] + [ARRAY] * 4 + [_A2, ARR
 _INTEG_T = types.NamedTuple([ARRAY, ARRAY, _A2, ARRAY, _A2, ARRAY], Integration)
 _LAW_T = types.FunctionType(LAW_STEP)
 _EST_T = types.FunctionType(ESTIMATOR_STEP)
-
-
-@njit(cache=True, inline="always")
-def truth_3dof(y, z, a_l, v_bz_dot, pc, pm, truth):
-    """The 3-DOF plant's true value of every measured channel (:data:`Meas`).
-
-    Parameters
-    ----------
-    y : ndarray, shape (16,)
-        Plant state.
-    z : ndarray, shape (4,)
-        Cylinder displacements from mid-stroke now (m).
-    a_l : float
-        Lower-frame heave acceleration (m/s^2).
-    v_bz_dot : float
-        The frame's body heave acceleration now (m/s^2): what the upper frame's
-        accelerometer adds to gravity along its z axis (the 3-DOF model's O moves along
-        body z only, so there is no transport term).
-    pc, pm : ndarray
-        Cylinder and mechanical parameters.
-    truth : ndarray, shape (Meas.SIZE,)
-        Receives the true values.
-    """
-    g = pm[Mech.G]
-    mid = 0.5 * pc[Cyl.STROKE]
-    for i in range(4):
-        truth[Meas.POS_1 + i] = mid + z[i]
-    truth[Meas.GYRO_R] = y[State.R]
-    truth[Meas.GYRO_P] = y[State.P]
-    truth[Meas.INCL_PHI] = y[State.PHI]
-    truth[Meas.INCL_THETA] = y[State.THETA]
-    truth[Meas.ACC_LOWER] = a_l + g
-    truth[Meas.ACC_UPPER] = v_bz_dot + g * math.cos(y[State.PHI]) * math.cos(y[State.THETA])
-    for i in range(8):
-        truth[Meas.P_A1 + i] = y[Plant.CYL + i]
 
 
 @njit(inline="always")

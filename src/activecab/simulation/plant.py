@@ -23,6 +23,7 @@ kinematic loop closes exactly. The physics is composed, never rewritten:
 
 from __future__ import annotations
 
+import math
 from enum import IntEnum
 
 from numba import njit
@@ -33,9 +34,10 @@ from activecab.hydraulics.single import chamber_rhs_flows
 from activecab.mechanics.frame import (State, cylinder_displacements, cylinder_velocities,
                                        frame_derivatives)
 from activecab.mechanics.passive import passive_forces
-from activecab.params.flat import Cyl
+from activecab.params.flat import Cyl, Mech
+from activecab.sensors.channels import Meas
 
-__all__ = ["Plant", "Mode", "Aux", "plant_derivatives", "cylinder_index"]
+__all__ = ["Plant", "Mode", "Aux", "plant_derivatives", "truth_3dof", "cylinder_index"]
 
 
 class Mode(IntEnum):
@@ -146,3 +148,38 @@ def plant_derivatives(y, xv, w, mode, pm, pc, ph, pb, dy, aux):
         z[i] = x  # the row now holds the position from fully retracted
     frame_derivatives(y, F, w, pm, dy)
     return dy
+
+
+@njit(cache=True, inline="always")
+def truth_3dof(y, z, a_l, v_bz_dot, pc, pm, truth):
+    """The 3-DOF plant's true value of every measured channel (:data:`Meas`).
+
+    Parameters
+    ----------
+    y : ndarray, shape (16,)
+        Plant state.
+    z : ndarray, shape (4,)
+        Cylinder displacements from mid-stroke now (m).
+    a_l : float
+        Lower-frame heave acceleration (m/s^2).
+    v_bz_dot : float
+        The frame's body heave acceleration now (m/s^2): what the upper frame's
+        accelerometer adds to gravity along its z axis (the 3-DOF model's O moves along
+        body z only, so there is no transport term).
+    pc, pm : ndarray
+        Cylinder and mechanical parameters.
+    truth : ndarray, shape (Meas.SIZE,)
+        Receives the true values.
+    """
+    g = pm[Mech.G]
+    mid = 0.5 * pc[Cyl.STROKE]
+    for i in range(4):
+        truth[Meas.POS_1 + i] = mid + z[i]
+    truth[Meas.GYRO_R] = y[State.R]
+    truth[Meas.GYRO_P] = y[State.P]
+    truth[Meas.INCL_PHI] = y[State.PHI]
+    truth[Meas.INCL_THETA] = y[State.THETA]
+    truth[Meas.ACC_LOWER] = a_l + g
+    truth[Meas.ACC_UPPER] = v_bz_dot + g * math.cos(y[State.PHI]) * math.cos(y[State.THETA])
+    for i in range(8):
+        truth[Meas.P_A1 + i] = y[Plant.CYL + i]
