@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 from scipy.integrate import solve_ivp
 
-from activecab.mechanics.frame import (Dist, State, frame_derivatives, frame_rhs, input_matrix,
+from activecab.mechanics.frame import (Dist, State, frame_rhs, input_matrix, rk4_frame_step,
                                        static_forces)
 from activecab.mechanics.kinematics import pose_to_strokes
 from activecab.mechanics.multibody.linkage import (cylinder_inclinations, linkage_geometry,
@@ -118,12 +118,10 @@ def sine_forces(params: ParameterSet, axis: str, amplitude: float, freq_hz: floa
 
 @njit(cache=True)
 def _rk4_zoh(x0, F, F0, w, p, h, every, out):
-    """RK4 of the 3-DOF model with cylinder forces F0 + F[k] held over step k."""
+    """RK4 (:func:`~activecab.mechanics.frame.rk4_frame_step`) of the 3-DOF model with
+    cylinder forces F0 + F[k] held over step k."""
     x = x0.copy()
-    k1 = np.empty_like(x)
-    k2 = np.empty_like(x)
-    k3 = np.empty_like(x)
-    k4 = np.empty_like(x)
+    work = np.empty((5, x.size))
     f = np.empty(4)
     j = 0
     for k in range(F.shape[0]):
@@ -132,11 +130,7 @@ def _rk4_zoh(x0, F, F0, w, p, h, every, out):
             j += 1
         for i in range(4):
             f[i] = F0[i] + F[k, i]
-        frame_derivatives(x, f, w, p, k1)
-        frame_derivatives(x + 0.5 * h * k1, f, w, p, k2)
-        frame_derivatives(x + 0.5 * h * k2, f, w, p, k3)
-        frame_derivatives(x + h * k3, f, w, p, k4)
-        x = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        rk4_frame_step(x, f, w, w, w, p, h, work, x)
     return out
 
 
