@@ -417,7 +417,8 @@ class Cascade:
                              "jac_every": s.jac_every,
                              "log_every": s.log_every, "settle_s": s.settle_s,
                              "feedback_linearisation": s.feedback_linearisation,
-                             "heave_drift_hz": s.heave_drift_hz},
+                             "heave_drift_hz": s.heave_drift_hz,
+                             "stroke_rate_hz": s.stroke_rate_hz},
                 "package": f"activecab {__version__}"}
 
 
