@@ -14,6 +14,7 @@ __all__ = ["ESTIMATORS", "get_estimator", "register_estimator", "estimator_names
 
 ESTIMATORS = Registry("estimator", {
     "complementary": "activecab.control.estimators.complementary:ESTIMATOR",
+    "kalman": "activecab.control.estimators.kalman:ESTIMATOR",
 }, option="estimator")
 
 
