@@ -403,6 +403,24 @@ class Control(_Section):
         2.92, "dB", "estimate", "bound on the peak sensitivity max |1/(1 + L)| of the heave "
         "loop on the cascade (heave_design_plant = 'cascade'): M_s = 1.4, the robust PID "
         "design rule of Astrom and Hagglund (Advanced PID Control, 2006)", gt=0)
+    # ---- skyhook and hybrid laws (9.2; activecab.control.laws.skyhook, .hybrid) --------
+    skyhook_centring_hz: float = quantity(1.0, "Hz", "estimate", "natural frequency of "
+                                          "heave, roll and pitch on the skyhook laws' "
+                                          "centring spring (relative pose); below the "
+                                          "4-8 Hz of ISO 2631's vertical weighting "
+                                          "peak, above the terrain's long waves", gt=0)
+    skyhook_zeta: float = quantity(0.7, "1", "estimate", "skyhook damping ratio at the "
+                                   "centring frequency: c_sky = 2 zeta omega_c m (Karnopp, "
+                                   "Crosby and Harwood 1974; 0.7, the flat-response "
+                                   "classic)", ge=0)
+    skyhook_centring_zeta: float = quantity(0.1, "1", "estimate", "damping ratio of the "
+                                            "relative damper beside the skyhook (a little "
+                                            "damping of the stroke, little transmission)",
+                                            ge=0)
+    hybrid_alpha: float = quantity(0.8, "1", "estimate", "weight of skyhook against "
+                                   "groundhook in the hybrid law, F = -G (alpha v_upper - "
+                                   "(1 - alpha) v_lower) (Ahmadian 2004); 1 is skyhook, "
+                                   "0.5 a passive damper of G / 2", ge=0, le=1)
     warp_bandwidth_hz: float = quantity(15.0, "Hz", "estimate", "crossover of the warp "
                                         "force loop (activecab.control.warp; not in the "
                                         "thesis), as the force loops' 15 Hz", gt=0)

@@ -17,6 +17,8 @@ __all__ = ["LAWS", "DEFAULT_LAW", "get_law", "register_law", "law_names"]
 
 LAWS = Registry("law", {
     "thesis": "activecab.control.laws.thesis:LAW",
+    "skyhook": "activecab.control.laws.skyhook:LAW",
+    "hybrid": "activecab.control.laws.hybrid:LAW",
 }, option="--law")
 
 DEFAULT_LAW = "thesis"
