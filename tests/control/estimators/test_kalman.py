@@ -48,9 +48,9 @@ def test_the_gain_is_the_riccati_equations(enabled):
 
 
 def test_the_error_on_the_design_model_is_the_predicted_covariance():
-    """Design model with zero-order-hold inputs (``trapezoid=False``): exact by design."""
+    """Design model with zero-order-hold inputs (``input="previous"``): exact by design."""
     params = default("cabin")
-    tuning = K.KalmanTuning(trapezoid=False)
+    tuning = K.KalmanTuning(input="previous")
     d = K.design(params, tuning)
     c, _ = K.build(params, Settings(), tuning)
     rng = np.random.default_rng(7)

@@ -46,9 +46,10 @@ delays (none is modelled in the measurement chain).
 The gain is the steady-state one of :func:`control.dlqe` (the a-priori covariance P of
 the Riccati equation); the filter runs in measurement-update form at every sample:
 x- = A x + B u_prev, x = x- + K (y - C x-), K = P C^T (C P C^T + R)^-1, with the a
-posteriori covariance (I - K C) P. With ``trapezoid`` the input over the interval is
-the mean of its end samples (better for a continuous acceleration; the design then takes
-half the input variance and neglects the correlation this makes).
+posteriori covariance (I - K C) P. By default (``KalmanTuning.input = "mean"``) the
+input over the interval is the mean of its end samples (trapezoidal integration, better
+for a continuous acceleration; the design then takes half the input variance and
+neglects the correlation this makes).
 
 The estimate (:data:`~activecab.control.estimate.Est`): Z_ABS = z_u, V_ABS = v_u, PHI,
 THETA, the relative pose from the filter, the stroke velocities from the filtered
@@ -75,13 +76,15 @@ from activecab.params.schema import ParameterSet
 from activecab.sensors.channels import Meas
 
 __all__ = ["ESTIMATOR", "KalmanTuning", "KalmanDesign", "design", "design_model",
-           "Coef", "St", "NX", "NU", "NY", "build", "reset", "step", "filter_update"]
+           "Coef", "St", "NX", "NU", "NY", "INPUTS", "build", "reset", "step", "filter_update"]
 
 NX, NU, NY = 10, 4, 6
+#: the input over a sample (:class:`KalmanTuning`), in the order of its coefficient
+INPUTS = ("previous", "mean", "current")
 #: floor of each measurement or input variance (units squared): ideal sensors
 VARIANCE_FLOOR = 1e-12
 
-Coef = layout("Coef", [("TS", 1), ("MID", 1), ("A_A", 1), ("A_B", 1), ("TRAP", 1),
+Coef = layout("Coef", [("TS", 1), ("MID", 1), ("A_A", 1), ("A_B", 1), ("INPUT", 1),
                        ("A", NX * NX), ("B", NX * NU), ("C", NY * NX), ("K", NX * NY)],
               "Coefficients of the Kalman estimator (matrices row-major).")
 St = layout("St", [("X", NX), ("U", NU), ("XP", NX), ("Y", NY), ("UW", NU)],
@@ -104,21 +107,23 @@ class KalmanTuning:
         Extra r.m.s. of the acceleration inputs (m/s^2): sampling and tilt terms.
     sigma_rate_model : float
         Extra r.m.s. of the gyro inputs (rad/s).
-    trapezoid : bool
-        Input over a sample the mean of its end samples (else the previous sample's).
+    input : {"mean", "current", "previous"}
+        The input over a sample: the mean of its end samples (trapezoidal integration),
+        the current sample's (forward, as the complementary filter integrates the gyro)
+        or the previous one's (zero-order hold: exact on the design model).
 
     The defaults were chosen on the default drive (cabin, forest, seed 0) from a few
     values each: sigma_z_lower 0.02-1 m and sigma_accel_model 0.03-0.3 m/s^2 change the
     absolute heave velocity's error (47-58 % of its r.m.s.), hardly the stroke velocities'
-    (3.9-4.3 %); the previous-sample input (``trapezoid = False``) made the thesis' loop
-    on this estimate far worse (its half-sample lag).
+    (3.9-4.3 %); the previous-sample input made the thesis' loop on this estimate far
+    worse (its half-sample lag).
     """
 
     sigma_z_lower: float = 0.2
     sigma_alpha_lower: float = 2.0
     sigma_accel_model: float = 0.05
     sigma_rate_model: float = 0.002
-    trapezoid: bool = True
+    input: str = "mean"
 
 
 @dataclass(frozen=True)
@@ -181,7 +186,9 @@ def design_model(params: ParameterSet, tuning: KalmanTuning | None = None):
     var_gyro = _var(se.gyro_noise_rms, se.gyro_resolution) if on else VARIANCE_FLOOR
     var_incl = _var(se.incl_noise_rms, se.incl_resolution) if on else VARIANCE_FLOOR
     var_pos = _var(se.position_noise_rms, se.position_resolution) if on else VARIANCE_FLOOR
-    share = 0.5 if tuning.trapezoid else 1.0  # variance of the mean of two samples
+    if tuning.input not in INPUTS:
+        raise ValueError(f"KalmanTuning.input = {tuning.input!r}: one of {', '.join(INPUTS)}")
+    share = 0.5 if tuning.input == "mean" else 1.0  # variance of the mean of two samples
     var_a = share * var_acc + tuning.sigma_accel_model**2
     var_r = share * var_gyro + tuning.sigma_rate_model**2
     x, y = params.geometry.joints()
@@ -256,7 +263,7 @@ def build(params: ParameterSet, options, tuning: KalmanTuning | None = None
     c[Coef.TS] = d.ts
     c[Coef.MID] = 0.5 * params.geometry.stroke
     c[Coef.A_A], c[Coef.A_B] = params.hydraulics.A_A, params.hydraulics.A_B
-    c[Coef.TRAP] = 1.0 if tuning.trapezoid else 0.0
+    c[Coef.INPUT] = float(INPUTS.index(tuning.input))
     c[Coef.A:Coef.A + NX * NX] = d.A.ravel()
     c[Coef.B:Coef.B + NX * NU] = d.B.ravel()
     c[Coef.C:Coef.C + NY * NX] = d.C.ravel()
@@ -395,12 +402,16 @@ def step(c, s, meas, pm, est):
     u_prev = s[St.U:St.U + NU]
     u = s[St.UW:St.UW + NU]
     _inputs(s, meas, pm, u)
-    if c[Coef.TRAP] > 0.5:
+    mode = c[Coef.INPUT]
+    if mode > 1.5:               # current
+        for j in range(NU):
+            u_prev[j] = u[j]
+    elif mode > 0.5:             # mean
         for j in range(NU):
             u_now = u[j]
             u[j] = 0.5 * (u_prev[j] + u_now)
             u_prev[j] = u_now
-    else:
+    else:                        # previous
         for j in range(NU):
             u_now = u[j]
             u[j] = u_prev[j]
