@@ -116,7 +116,11 @@ class KalmanTuning:
     values each: sigma_z_lower 0.02-1 m and sigma_accel_model 0.03-0.3 m/s^2 change the
     absolute heave velocity's error (47-58 % of its r.m.s.), hardly the stroke velocities'
     (3.9-4.3 %); the previous-sample input made the thesis' loop on this estimate far
-    worse (its half-sample lag).
+    worse (its half-sample lag). The current-sample input (a half-sample lead, as the
+    complementary filter's forward integration of the gyro) doubles the roll error (2.2
+    against 1.3 %) and quadruples the heave velocity's above 0.5 Hz (22.8 against 5.8
+    %), but gives the thesis' law back its roll (seat a_w,y 0.26 against 0.33 m/s^2):
+    that loop needs the lead for its phase margin, skyhook and hybrid do not.
     """
 
     sigma_z_lower: float = 0.2
