@@ -135,12 +135,15 @@ def test_to_pandas_has_a_column_per_series_and_cylinder(result):
 
 def test_report_and_folder_are_those_of_the_command(result, tmp_path):
     from activecab.cli import main
-    from activecab.cli import simulate as cli_simulate
-    from activecab.report.simulation_report import write_flows, write_simulation_report
+    import inspect
 
-    # one writer for both (the bytes were compared when it moved out of the command)
-    assert cli_simulate._report is write_simulation_report
-    assert cli_simulate._write_flows is write_flows
+    from activecab.cli import simulate as cli_simulate
+
+    # one writer for both (the bytes were compared when it moved out of the command); the
+    # command imports them when it runs, so that building the parser stays cheap
+    source = inspect.getsource(cli_simulate._simulate)
+    assert "from activecab.report.simulation_report import write_flows as" in source
+    assert "from activecab.report.simulation_report import write_simulation_report" in source
     cli = tmp_path / "cli"
     assert main(["simulate", "--duration", str(DURATION), "--seed", str(SEED),
                  "--out", str(cli), "--no-report"]) == 0

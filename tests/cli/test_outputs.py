@@ -71,7 +71,7 @@ def test_simulate_refuses_an_occupied_folder_and_replaces_it_with_overwrite(tmp_
 
 def test_simulate_interrupted_while_writing_leaves_the_previous_run(tmp_path, monkeypatch,
                                                                     capsys):
-    import activecab.cli.simulate as cli_simulate
+    import activecab.report.simulation_report as simulation_report
 
     out = tmp_path / "sim"
     out.mkdir()
@@ -81,7 +81,7 @@ def test_simulate_interrupted_while_writing_leaves_the_previous_run(tmp_path, mo
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli_simulate, "_write_flows", interrupted)
+    monkeypatch.setattr(simulation_report, "write_flows", interrupted)
     assert main(["simulate", "--duration", "2", "--controller", "active", "--no-report",
                  "--overwrite", "--out", str(out)]) == 130
     assert _names(tmp_path) == {"sim", "sim/summary.json", "sim/active.nc"}

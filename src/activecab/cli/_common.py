@@ -4,9 +4,30 @@ from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING, Any
 
-from activecab.jsontext import dumps, to_jsonable  # noqa: F401 (the commands' JSON)
-from activecab.params import CONFIGURATIONS, ParameterSet, resolve
+from activecab.names import CONFIGURATIONS
+
+if TYPE_CHECKING:
+    from activecab.params import ParameterSet
+
+# Nothing heavy at the top of this module or of the command modules: building the parser
+# (``activecab --help``, a refusal by argparse) must not load numpy, pydantic, the compiled
+# kernels, python-control or matplotlib. Each command imports what it needs when it runs.
+
+
+def dumps(obj: Any) -> str:
+    """:func:`activecab.jsontext.dumps`, imported when first called (the commands' JSON)."""
+    from activecab.jsontext import dumps as _dumps
+
+    return _dumps(obj)
+
+
+def to_jsonable(obj: Any) -> Any:
+    """:func:`activecab.jsontext.to_jsonable`, imported when first called."""
+    from activecab.jsontext import to_jsonable as _to_jsonable
+
+    return _to_jsonable(obj)
 
 
 def add_params_options(parser, config: bool = True) -> None:
@@ -25,6 +46,8 @@ def params_from(args, check: bool = False) -> ParameterSet:
     With ``check``, every check a simulation runs on it too
     (:func:`activecab.studies.checks.check_params`), refusals naming the file.
     """
+    from activecab.params import resolve
+
     params = resolve(getattr(args, "config", None), args.params)
     if check:
         from activecab.studies.checks import check_params

@@ -7,7 +7,6 @@ from pathlib import Path
 
 from activecab.cli._common import add_overwrite_option, add_params_options, dumps
 from activecab.errors import InputError
-from activecab.params import resolve
 
 
 def register(sub) -> None:
@@ -30,8 +29,10 @@ def _run(args) -> int:
     if not args.duration >= 8.0:
         raise InputError("--duration", args.duration, "a number of seconds >= 8 (the fit "
                          "needs the last 4 s after a 3 s fade-in)")
-    params = resolve("frame", args.params)
     from activecab.outputs import OutputFolder
+    from activecab.params import resolve
+
+    params = resolve("frame", args.params)
     from activecab.studies.compare_models import compare_models, summary
 
     folder = None if args.out is None else OutputFolder(args.out, args.overwrite)

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
-from activecab.outputs import OutputFolder, atomic_path, write_text
-from activecab.studies.design import DesignStudy, run_design
+
+if TYPE_CHECKING:
+    from activecab.studies.design import DesignStudy
 
 # the thesis' requirements (4.2.1-4.2.3, 4.3), printed next to the computed tables
 REQUIREMENTS = {
@@ -166,6 +168,8 @@ def write_figures(study: DesignStudy, out: Path) -> list[Path]:
 def _save(fig, path: Path) -> Path:
     import matplotlib.pyplot as plt
 
+    from activecab.outputs import atomic_path
+
     fig.tight_layout()
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=110)
@@ -174,6 +178,9 @@ def _save(fig, path: Path) -> Path:
 
 
 def _run(args) -> int:
+    from activecab.outputs import OutputFolder, write_text
+    from activecab.studies.design import run_design
+
     params = params_from(args)
     folder = None if args.out is None else OutputFolder(args.out, args.overwrite)
     study = run_design(params, feedback_linearisation=not args.no_feedback_linearisation)

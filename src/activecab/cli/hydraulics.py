@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
-from activecab.studies.hydraulics import ForceLoop, HydraulicsReport, run_all
+
+if TYPE_CHECKING:
+    from activecab.studies.hydraulics import ForceLoop, HydraulicsReport
 
 
 def register(sub) -> None:
@@ -108,6 +112,7 @@ def _print(rep: HydraulicsReport, s: dict) -> None:
 
 def _run(args) -> int:
     from activecab.outputs import OutputFolder
+    from activecab.studies.hydraulics import run_all
 
     params = params_from(args)
     folder = None if args.out is None else OutputFolder(args.out, args.overwrite)

@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from activecab.cli._common import add_params_options, dumps, params_from
-from activecab.mechanics.linear import AXES, axis_plant, linearisation_error
+from activecab.names import AXES
 
 
 def register(sub) -> None:
@@ -17,6 +15,10 @@ def register(sub) -> None:
 
 def model_summary(params) -> dict:
     """The plants of every kind per axis, their poles, and the linearisation check."""
+    import numpy as np
+
+    from activecab.mechanics.linear import axis_plant, linearisation_error
+
     def entry(G):
         return {"num": np.asarray(G.num[0][0], float), "den": np.asarray(G.den[0][0], float),
                 "poles": [{"re": complex(s).real, "im": complex(s).imag} for s in G.poles()]}

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from activecab.cli._common import add_params_options, dumps, params_from
-from activecab.params import describe, load
 
 
 def register(sub) -> None:
@@ -21,6 +20,8 @@ def register(sub) -> None:
 
 
 def _show(args) -> int:
+    from activecab.params import describe
+
     params = params_from(args)
     rows = describe(params)
     if args.json:
@@ -45,6 +46,7 @@ def _show(args) -> int:
 
 
 def _check(args) -> int:
+    from activecab.params import describe, load
     from activecab.studies.checks import check_params
 
     params = check_params(load(args.file), args.file)

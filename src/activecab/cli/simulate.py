@@ -6,23 +6,18 @@ import sys
 import time
 from pathlib import Path
 
-from activecab.api import resolve_law, run_variants
 from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
                                    finite_float, nonneg_int, params_from)
 from activecab.errors import InputError
-from activecab.outputs import OutputFolder, write_text
-from activecab.report.simulation_report import write_flows as _write_flows
-from activecab.report.simulation_report import write_simulation_report as _report
-from activecab.simulation.cascade import CONTROLLERS, Settings
-from activecab.simulation.scenario import SCENARIOS, load_scenario
-from activecab.studies.main_job import build_excitation
+from activecab.names import HARDWARE as CONTROLLERS
+from activecab.names import SCENARIO_NAMES
 
 
 def register(sub) -> None:
     parser = sub.add_parser("simulate", help="closed-loop simulation on terrain excitation, "
                             "ride comfort and the report (chapter 6)")
     parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
-                        help=f"built-in ({', '.join(SCENARIOS)}; default forest) or a TOML "
+                        help=f"built-in ({', '.join(SCENARIO_NAMES)}; default forest) or a TOML "
                              "file")
     add_params_options(parser, config=False)
     parser.add_argument("--excitation", metavar="FILE.csv", default=None,
@@ -79,6 +74,10 @@ class _Progress:
 
 
 def _run(args) -> int:
+    from activecab.api import resolve_law
+    from activecab.outputs import OutputFolder
+    from activecab.simulation.scenario import load_scenario
+
     params = params_from(args)
     scenario = load_scenario(args.scenario)
     _refuse_ineffective(args, scenario)
@@ -110,6 +109,13 @@ def _refuse_ineffective(args, scenario) -> None:
 
 
 def _simulate(args, params, scenario, columns, out: Path) -> int:
+    from activecab.api import run_variants
+    from activecab.outputs import write_text
+    from activecab.report.simulation_report import write_flows as _write_flows
+    from activecab.report.simulation_report import write_simulation_report as _report
+    from activecab.simulation.cascade import Settings
+    from activecab.studies.main_job import build_excitation
+
     seed = scenario.seed if args.seed is None else args.seed
     motion = build_excitation(params, scenario, csv=args.excitation, duration=args.duration,
                               speed=args.speed, seed=args.seed, columns=columns)

@@ -12,8 +12,7 @@ bladder accumulator. JSON keys name their unit (``_l_min``, ``_bar``, ``_l``, ``
 from __future__ import annotations
 
 from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
-from activecab.params import CONFIGURATIONS, resolve
-from activecab.outputs import OutputFolder, write_text
+from activecab.names import CONFIGURATIONS
 
 _LPM, _BAR, _L = 60000.0, 1e-5, 1e3
 
@@ -292,6 +291,7 @@ def study_text(st) -> str:
 # ---- commands -------------------------------------------------------------------------
 
 def _run(args) -> int:
+    from activecab.outputs import OutputFolder, write_text
     from activecab.sizing.catalogue import load_catalogue
     from activecab.sizing.flow import read_flow_dir
     from activecab.studies.sizing import sizing_study
@@ -311,11 +311,11 @@ def _run(args) -> int:
 
 
 def _run_accumulator(args) -> int:
-    from activecab.sizing.accumulator import AccumulatorSpec, size_accumulator
-
     import math
 
     from activecab.errors import InputError
+    from activecab.params import resolve
+    from activecab.sizing.accumulator import AccumulatorSpec, size_accumulator
 
     params = resolve(args.acc_config or args.config, args.acc_params or args.params)
     for flag, value in (("--delta-volume-l", args.delta_volume_l),

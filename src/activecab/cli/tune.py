@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import sys
-
-from pydantic import ValidationError
+from typing import TYPE_CHECKING
 
 from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
                                    finite_float, nonneg_int, params_from)
 from activecab.errors import InputError
-from activecab.outputs import OutputFolder, write_text
-from activecab.simulation.scenario import SCENARIOS, Scenario, load_scenario
+from activecab.names import SCENARIO_NAMES
+
+if TYPE_CHECKING:
+    from activecab.simulation.scenario import Scenario
 
 
 def register(sub) -> None:
@@ -18,7 +19,7 @@ def register(sub) -> None:
                             "seat comfort within stroke and flow (Optuna trials on Dask)")
     add_params_options(parser, config=False)
     parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
-                        help=f"built-in ({', '.join(SCENARIOS)}; default forest) or a TOML "
+                        help=f"built-in ({', '.join(SCENARIO_NAMES)}; default forest) or a TOML "
                              "file")
     parser.add_argument("--duration", type=finite_float, default=None, metavar="S")
     parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S")
@@ -41,6 +42,10 @@ def register(sub) -> None:
 
 
 def _scenario(args) -> Scenario:
+    from pydantic import ValidationError
+
+    from activecab.simulation.scenario import SCENARIOS, Scenario, load_scenario
+
     scen = load_scenario(args.scenario)
     data = scen.model_dump()
     for key in ("duration", "speed", "seed"):
@@ -59,10 +64,9 @@ def _scenario(args) -> Scenario:
 
 
 def _run(args) -> int:
+    from activecab.outputs import OutputFolder, write_text
     from activecab.sweep.run import cluster_client
-    from activecab.sweep.tune import tune
-
-    from activecab.sweep.tune import check_tune
+    from activecab.sweep.tune import check_tune, tune
 
     params = params_from(args, check=True)
     scenario = _scenario(args)

@@ -12,11 +12,7 @@ from pathlib import Path
 
 from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
 from activecab.errors import InputError
-from activecab.excitation.motion import AXES
-from activecab.excitation.signals import sine
-from activecab.report.figures import save, valve_closed_figure
-from activecab.outputs import OutputFolder, out_folder, write_text
-from activecab.studies.valve_closed import MODEL, valve_closed_response
+from activecab.names import AXES
 
 
 def register(sub) -> None:
@@ -38,6 +34,11 @@ def register(sub) -> None:
 
 
 def _run(args) -> int:
+    from activecab.excitation.signals import sine
+    from activecab.outputs import OutputFolder, out_folder, write_text
+    from activecab.report.figures import save, valve_closed_figure
+    from activecab.studies.valve_closed import MODEL, valve_closed_response
+
     params = params_from(args)
     if args.amplitude is None:
         amplitude = 0.020 if args.axis == "heave" else math.radians(3.0)

@@ -14,10 +14,10 @@ import numpy as np
 from numba import njit
 
 from activecab.mechanics.frame import Dist
+from activecab.names import AXES
 
 __all__ = ["LowerFrameMotion", "AXES", "lower_frame_at"]
 
-AXES = ("heave", "roll", "pitch")
 
 
 @dataclass(frozen=True)

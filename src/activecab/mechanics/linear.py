@@ -34,6 +34,7 @@ import numpy as np
 from activecab.mechanics.frame import Dist, State, frame_rhs, input_matrix, static_forces
 from activecab.params.flat import mechanics_array
 from activecab.params.schema import ParameterSet
+from activecab.names import AXES
 
 __all__ = [
     "PLANT_KINDS",
@@ -47,7 +48,6 @@ __all__ = [
 ]
 
 PLANT_KINDS = ("design", "with_bushings", "open_loop")
-AXES = ("heave", "roll", "pitch")
 STATE_NAMES = ("z_e", "v_bz", "phi", "r", "theta", "p", "phi_delta", "theta_delta")
 INPUT_NAMES = ("U_z", "U_phi", "U_theta")
 DIST_NAMES = ("z_l", "z_l_dot", "phi_l", "phi_l_dot", "theta_l", "theta_l_dot")

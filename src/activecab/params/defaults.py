@@ -9,11 +9,11 @@ upper frame carrying the ~2 t cabin (3.9, 4.2.3, chapter 6).
 from __future__ import annotations
 
 from activecab.errors import InputError
+from activecab.names import CONFIGURATIONS
 from activecab.params.schema import Cabin, ParameterSet
 
 __all__ = ["CONFIGURATIONS", "default"]
 
-CONFIGURATIONS: tuple[str, ...] = ("frame", "cabin")
 
 
 def default(config: str = "cabin") -> ParameterSet:

@@ -56,11 +56,11 @@ from activecab.simulation.plant import Mode, Plant, cylinder_index
 from activecab.simulation.plants import plant_class
 from activecab.simulation.plants.simplified import MODEL
 from activecab.simulation.results import TimeSeries
+from activecab.names import HARDWARE
 
 __all__ = ["HARDWARE", "CONTROLLERS", "Settings", "Cascade", "OuterController", "simulate",
            "run_with_controller", "MODEL"]
 
-HARDWARE = ("active", "passive", "locked")
 CONTROLLERS = HARDWARE  # the name of the hardware modes before laws had a registry
 
 _BANKS = {b: bank_channels(b) for b in ("outer", "pressure", "upper")}
