@@ -40,6 +40,7 @@ from activecab.hydraulics.linear import linearize, operating_point
 from activecab.hydraulics.single import actuator_rhs, static_pressures
 from activecab.mechanics.frame import static_forces
 from activecab.params.flat import cylinder_array, hydraulics_array
+from activecab.params.memo import by_params
 from activecab.params.schema import ParameterSet
 
 __all__ = ["MODES", "MODE_NAMES", "modal_masses", "modal_designs", "force_rate_gain",
@@ -61,11 +62,14 @@ def modal_masses(params: ParameterSet) -> dict[str, float]:
             "pitch": 4.0 * inertia[1, 1] / float(np.sum(np.abs(x))) ** 2}
 
 
+@by_params(maxsize=32, copy=list)
 def modal_designs(params: ParameterSet, lam: float | None = None) -> list[ImcDesign]:
     """IMC designs (5.6) for the heave, roll and pitch patterns, on their effective masses.
 
     The operating point is the static load of a quarter of the weight at mid-stroke; only
-    the carried mass differs between the modes.
+    the carried mass differs between the modes. Computed once per distinct parameter set
+    and ``lam`` within a process (:func:`activecab.params.memo.by_params`; the designs
+    are shared, treat them as read-only).
 
     Parameters
     ----------

@@ -53,6 +53,7 @@ from activecab.errors import InputError
 from activecab.excitation.motion import LowerFrameMotion
 from activecab.mechanics.frame import Dist, State, cylinder_displacements
 from activecab.params.flat import Mech, mechanics_array
+from activecab.params.memo import by_params
 from activecab.params.schema import ParameterSet
 from activecab.mechanics.frame import rk4_frame_step
 
@@ -109,7 +110,21 @@ def controller_array(params: ParameterSet, feedback_linearisation: bool = True,
         Centring strategy; default ``params.base``.
     designs : dict, optional
         :func:`activecab.control.design.design_all` of ``params`` (computed if omitted).
+
+    Notes
+    -----
+    Without ``designs``, computed once per distinct parameter set, ``feedback_linearisation``
+    and ``mode`` within a process (:func:`activecab.params.memo.by_params`; each call
+    returns a copy of the array).
     """
+    if designs is None:
+        return _controller_array(params, bool(feedback_linearisation), mode)
+    return _controller_array.uncached(params, feedback_linearisation, mode, designs)
+
+
+@by_params(maxsize=32, copy=np.copy)
+def _controller_array(params: ParameterSet, feedback_linearisation: bool = True,
+                      mode: str | None = None, designs=None) -> np.ndarray:
     mode = params.base if mode is None else mode
     if mode not in ("frame", "cabin"):
         raise InputError("mode", mode, "'frame' (stroke feedback) or 'cabin' (angular "

@@ -19,6 +19,7 @@ files, the output names (on a short run of the first valid point) and each point
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -167,7 +168,6 @@ def run_point(task: Task) -> dict:
     from activecab.simulation.cascade import Cascade, Settings
     from activecab.simulation.summary import summarize
     from activecab.studies.checks import named
-    from activecab.studies.main_job import build_excitation
 
     t0 = time.perf_counter()
     row = {"key": task.key, "index": task.index, "inputs": task.inputs,
@@ -176,7 +176,7 @@ def run_point(task: Task) -> dict:
     try:
         params, scenario = point_inputs(task, check=False)
         settings = Settings(settle_s=task.settle_s)
-        motion = build_excitation(params, scenario)
+        motion = point_motion(params, scenario)
         summaries = {}
         for ctrl in task.controllers:
             cascade = Cascade(params, motion, ctrl, scenario.seed, settings,
@@ -196,6 +196,54 @@ def run_point(task: Task) -> dict:
         row["error"] = f"diverged: {err}"
     row["wall_time_s"] = time.perf_counter() - t0
     return row
+
+
+class _MotionKey:
+    """What decides a point's excitation: the machine, terrain and environment sections,
+    the parameter set's name (the motion's label) and the scenario; carries the inputs."""
+
+    __slots__ = ("text", "params", "scenario")
+
+    def __init__(self, params, scenario):
+        self.params, self.scenario = params, scenario
+        self.text = json.dumps({"name": params.name,
+                                "forwarder": params.forwarder.model_dump(mode="json"),
+                                "terrain": params.terrain.model_dump(mode="json"),
+                                "environment": params.environment.model_dump(mode="json"),
+                                "scenario": scenario.model_dump(mode="json")},
+                               sort_keys=True)
+
+    def __hash__(self) -> int:
+        return hash(self.text)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _MotionKey) and self.text == other.text
+
+
+@functools.lru_cache(maxsize=8)
+def _cached_motion(key: _MotionKey):
+    from activecab.studies.main_job import build_excitation
+
+    return build_excitation(key.params, key.scenario)
+
+
+def point_motion(params, scenario):
+    """A point's excitation, generated once per distinct machine, terrain and scenario in
+    a worker (``functools.lru_cache``; off with ``ACTIVECAB_DESIGN_CACHE=0``).
+
+    The motion is shared between the points that have it: treat it as read-only.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    scenario : Scenario
+    """
+    from activecab.params.memo import cache_enabled
+    from activecab.studies.main_job import build_excitation
+
+    if not cache_enabled():
+        return build_excitation(params, scenario)
+    return _cached_motion(_MotionKey(params, scenario))
 
 
 def point_inputs(task: Task, check: bool = True):
