@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import sys
+import time
 from pathlib import Path
 
 from activecab.cli._common import add_overwrite_option, add_params_options, dumps
@@ -37,7 +39,13 @@ def _run(args) -> int:
 
     folder = None if args.out is None else OutputFolder(args.out, args.overwrite)
 
-    result = compare_models(params, duration=args.duration)
+    t0 = time.perf_counter()
+
+    def progress(done: int, total: int, label: str) -> None:  # a line per case on stderr
+        print(f"  compare-models: {done}/{total} {label} ({time.perf_counter() - t0:.0f} s)",
+              file=sys.stderr, flush=True)
+
+    result = compare_models(params, duration=args.duration, progress=progress)
     out = summary(result)
     if folder is not None:
         from activecab.outputs import write_text

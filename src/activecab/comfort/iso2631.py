@@ -69,6 +69,7 @@ rotations rx 0.63, ry 0.4, rz 0.2 m/rad).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -279,6 +280,11 @@ def weighting_sos(name: str, fs: float, method: str = "matched") -> np.ndarray:
     Returns
     -------
     ndarray, shape (n_sections, 6)
+
+    Notes
+    -----
+    Designed once per ``(name, fs, method)`` in a process (``functools.lru_cache``); each
+    call returns a copy.
     """
     try:
         fs = float(fs)
@@ -288,6 +294,11 @@ def weighting_sos(name: str, fs: float, method: str = "matched") -> np.ndarray:
         raise InputError("fs", fs, "a sample rate > 0 (Hz)")
     if method not in DIGITAL_METHODS:
         raise InputError("method", method, f"one of {', '.join(DIGITAL_METHODS)}")
+    return _weighting_sos(name, fs, method).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _weighting_sos(name: str, fs: float, method: str) -> np.ndarray:
     design = _matched_section if method == "matched" else _bilinear_section
     spec = _spec(name)
     f_fit = (spec.f1 / 10.0, 2.0 * spec.f2)

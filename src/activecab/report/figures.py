@@ -14,7 +14,74 @@ import numpy as np  # noqa: E402
 from activecab import __version__  # noqa: E402
 from activecab.outputs import atomic_path  # noqa: E402
 
-__all__ = ["stamp", "save", "valve_closed_figure"]
+__all__ = ["stamp", "save", "valve_closed_figure", "envelope", "plot_line", "MAX_POINTS"]
+
+#: Points a plotted line keeps at most: a longer series is drawn as its min/max envelope
+#: (:func:`envelope`); ``None`` draws every point.
+MAX_POINTS: int | None = 4000
+
+
+def envelope(t: np.ndarray, y: np.ndarray, max_points: int | None = None
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """A long series reduced to at most ``max_points`` points that look the same drawn.
+
+    The samples are cut into ``max_points // 2`` consecutive bins; each bin keeps its
+    minimum and its maximum, in their order in time, at their own times. Every extreme
+    of the series survives (a line drawn through them covers what the full line covers
+    at a figure's resolution); a series no longer than ``max_points`` is returned as is.
+
+    Parameters
+    ----------
+    t, y : ndarray
+        Times and values (one-dimensional, the same length).
+    max_points : int, optional
+        Default :data:`MAX_POINTS`; ``None`` (with ``MAX_POINTS`` ``None``) keeps all.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        The times and values kept.
+    """
+    t, y = np.asarray(t), np.asarray(y)
+    limit = MAX_POINTS if max_points is None else max_points
+    if limit is None or y.size <= limit or limit < 4:
+        return t, y
+    bins = limit // 2
+    edges = np.linspace(0, y.size, bins + 1).astype(np.int64)
+    starts = edges[:-1]
+    finite = np.where(np.isfinite(y), y, np.nan)
+    # index of each bin's min and max (reduceat on the values, then the first match)
+    lo = np.fmin.reduceat(finite, starts)
+    hi = np.fmax.reduceat(finite, starts)
+    which = np.repeat(np.arange(bins), np.diff(edges))
+    pos = np.arange(y.size)
+    big = y.size + 1
+    i_lo = np.full(bins, big)
+    i_hi = np.full(bins, big)
+    np.minimum.at(i_lo, which[finite == lo[which]], pos[finite == lo[which]])
+    np.minimum.at(i_hi, which[finite == hi[which]], pos[finite == hi[which]])
+    keep = np.concatenate([i_lo, i_hi])
+    keep = np.unique(keep[keep < big])
+    return t[keep], y[keep]
+
+
+def plot_line(ax, t: np.ndarray, y: np.ndarray, *args, **kwargs):
+    """``ax.plot(t, y, ...)`` of a series reduced by :func:`envelope` when it is long.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    t, y : ndarray
+        One-dimensional times and values.
+    *args, **kwargs
+        Passed to ``ax.plot``.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+    """
+    tt, yy = envelope(t, y)
+    return ax.plot(tt, yy, *args, **kwargs)
 
 
 def stamp(fig, params: str, excitation: str, model: str) -> None:

@@ -1,4 +1,9 @@
-"""Figures of a simulation (thesis chapter 6), each stamped with its provenance."""
+"""Figures of a simulation (thesis chapter 6), each stamped with its provenance.
+
+A time series longer than :data:`activecab.report.figures.MAX_POINTS` (4000) points is
+drawn as its min/max envelope (:func:`activecab.report.figures.plot_line`): the report of
+a long run costs seconds, not minutes, and looks the same.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +11,7 @@ import numpy as np
 from scipy import signal
 
 from activecab.comfort.spectra import frame_transmissibility, psd
-from activecab.report.figures import plt, stamp
+from activecab.report.figures import plot_line, plt, stamp
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.summary import LPM, lower_accelerations, lower_motion, upper_motion
 
@@ -44,10 +49,12 @@ def motion_figure(runs: dict[str, TimeSeries]):
     low = lower_accelerations(first)
     for j, (name, unit, scale) in enumerate(AXES):
         ax = axes[j]
-        ax.plot(first.t[sel], low[sel, j] * scale, color="0.8", lw=1.6, label="lower frame")
+        plot_line(ax, first.t[sel], low[sel, j] * scale, color="0.8", lw=1.6,
+                  label="lower frame")
         for ctrl, ts in runs.items():
             acc = upper_motion(ts)[2]
-            ax.plot(ts.t[sel], acc[sel, j] * scale, color=COLORS.get(ctrl), lw=0.8, label=ctrl)
+            plot_line(ax, ts.t[sel], acc[sel, j] * scale, color=COLORS.get(ctrl), lw=0.8,
+                      label=ctrl)
         ax.set_ylabel(f"{name} acc. ({unit})")
     axes[0].legend(fontsize=7, ncol=4)
     axes[-1].set_xlabel("time (s)")
@@ -74,12 +81,12 @@ def lowpass_figure(runs: dict[str, TimeSeries], corner_hz: float = 3.0):
     fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
     for j, name in ((1, "roll"), (2, "pitch")):
         ax = axes[j - 1]
-        ax.plot(first.t[sel], np.degrees(signal.sosfiltfilt(sos, low[:, j]))[sel],
-                color="0.7", lw=1.8, label="lower frame")
+        plot_line(ax, first.t[sel], np.degrees(signal.sosfiltfilt(sos, low[:, j]))[sel],
+                  color="0.7", lw=1.8, label="lower frame")
         for ctrl, ts in runs.items():
             up = upper_motion(ts)[0][:, j]
-            ax.plot(ts.t[sel], np.degrees(signal.sosfiltfilt(sos, up))[sel],
-                    color=COLORS.get(ctrl), lw=0.9, label=ctrl)
+            plot_line(ax, ts.t[sel], np.degrees(signal.sosfiltfilt(sos, up))[sel],
+                      color=COLORS.get(ctrl), lw=0.9, label=ctrl)
         ax.set_ylabel(f"{name} < {corner_hz:g} Hz (deg)")
     axes[0].legend(fontsize=7, ncol=4)
     axes[-1].set_xlabel("time (s)")
@@ -165,7 +172,7 @@ def stroke_figure(ts: TimeSeries, limit_m: float):
     """
     fig, ax = plt.subplots(figsize=(9, 3.6))
     for i in range(4):
-        ax.plot(ts.t, (ts["x_cyl"][:, i] - limit_m) * 1e3, lw=0.7, label=f"cyl {i + 1}")
+        plot_line(ax, ts.t, (ts["x_cyl"][:, i] - limit_m) * 1e3, lw=0.7, label=f"cyl {i + 1}")
     for s in (-1, 1):
         ax.axhline(s * limit_m * 1e3, color="C3", lw=1.0)
     ax.set_ylabel("stroke from mid (mm)")
@@ -190,11 +197,11 @@ def flow_figure(ts: TimeSeries, pump_lpm: tuple[float, float]):
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
     q = ts["q_supply"] * LPM
     for i in range(4):
-        axes[0].plot(ts.t, q[:, i], lw=0.6, label=f"cyl {i + 1}")
+        plot_line(axes[0], ts.t, q[:, i], lw=0.6, label=f"cyl {i + 1}")
     axes[0].set_ylabel("supply flow (l/min)")
     axes[0].legend(fontsize=7, ncol=4)
     total = q.sum(axis=1)
-    axes[1].plot(ts.t, total, color="k", lw=0.6, label="total")
+    plot_line(axes[1], ts.t, total, color="k", lw=0.6, label="total")
     axes[1].axhspan(*pump_lpm, color="C3", alpha=0.15, label="pump")
     axes[1].axhline(total.mean(), color="C0", lw=1.0, label=f"mean {total.mean():.1f} l/min")
     axes[1].set_ylabel("total (l/min)")
@@ -217,9 +224,10 @@ def force_figure(ts: TimeSeries, cylinder: int = 0):
     """
     fig, ax = plt.subplots(figsize=(9, 3.6))
     sel = _window(ts.t, 10.0)
-    ax.plot(ts.t[sel], ts["force_ref"][sel, cylinder] / 1e3, color="0.6", lw=1.6,
-            label="reference")
-    ax.plot(ts.t[sel], ts["force"][sel, cylinder] / 1e3, color="C0", lw=0.8, label="force")
+    plot_line(ax, ts.t[sel], ts["force_ref"][sel, cylinder] / 1e3, color="0.6", lw=1.6,
+              label="reference")
+    plot_line(ax, ts.t[sel], ts["force"][sel, cylinder] / 1e3, color="C0", lw=0.8,
+              label="force")
     ax.set_ylabel(f"cylinder {cylinder + 1} force (kN)")
     ax.set_xlabel("time (s)")
     ax.legend(fontsize=7)

@@ -58,7 +58,8 @@ class ModelComparison:
 
 def compare_models(params: ParameterSet, numerics: Numerics = Numerics(),
                    freqs=THESIS_FREQUENCIES_HZ, axes=AXES, duration: float = 16.0,
-                   convergence_case: tuple[str, float] = ("roll", 1.0)) -> ModelComparison:
+                   convergence_case: tuple[str, float] = ("roll", 1.0),
+                   progress=None) -> ModelComparison:
     """Run the comparison of 3.10 (see the module docstring).
 
     Parameters
@@ -72,19 +73,42 @@ def compare_models(params: ParameterSet, numerics: Numerics = Numerics(),
     duration : float
         Simulated time per case (s); the fit uses the last >= 4 s.
     convergence_case : (axis, freq_hz)
+    progress : callable, optional
+        Called as ``progress(done, total, label)`` after each case (``label`` names it).
     """
     t0 = time.perf_counter()
-    cases = [sine_response(params, a, f, duration=duration, numerics=numerics)
-             for a in axes for f in freqs]
-    valve = [valve_closed(params, a, amp, f, drive=d, numerics=numerics)
-             for a, amp, f in VALVE_CLOSED_CASES for d in ("feedforward", "overwrite")]
-    drive = drive_check(params, numerics=numerics)
     axis, freq = convergence_case
+    n_sine = len(axes) * len(freqs)
+    n_valve = 2 * len(VALVE_CLOSED_CASES)
+    extra = not any(a == axis and f == freq for a in axes for f in freqs)
+    total = n_sine + n_valve + 2 + int(extra)
+    done = 0
+
+    def tick(label: str) -> None:
+        nonlocal done
+        done += 1
+        if progress is not None:
+            progress(done, total, label)
+
+    cases = []
+    for a in axes:
+        for f in freqs:
+            cases.append(sine_response(params, a, f, duration=duration, numerics=numerics))
+            tick(f"{a} sine {f:g} Hz")
+    valve = []
+    for a, amp, f in VALVE_CLOSED_CASES:
+        for d in ("feedforward", "overwrite"):
+            valve.append(valve_closed(params, a, amp, f, drive=d, numerics=numerics))
+            tick(f"valve closed, {a} {f:g} Hz ({d})")
+    drive = drive_check(params, numerics=numerics)
+    tick("drive check")
     base = next((c for c in cases if c.axis == axis and c.freq_hz == freq), None)
     if base is None:
         base = sine_response(params, axis, freq, duration=duration, numerics=numerics)
+        tick(f"{axis} sine {freq:g} Hz")
     half = sine_response(params, axis, freq, duration=duration,
                          numerics=replace(numerics, timestep=numerics.timestep / 2))
+    tick(f"{axis} sine {freq:g} Hz at half the time step (convergence)")
     conv = {"axis": axis, "freq_hz": freq, "timestep_s": numerics.timestep,
             "half_timestep_s": numerics.timestep / 2,
             "amplitude": base.detailed.amplitude, "amplitude_half": half.detailed.amplitude,

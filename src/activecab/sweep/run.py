@@ -220,7 +220,11 @@ class _MotionKey:
         return isinstance(other, _MotionKey) and self.text == other.text
 
 
-@functools.lru_cache(maxsize=8)
+#: Scenarios longer than this (s) are not kept: the memory a cached motion holds.
+MOTION_CACHE_MAX_S = 120.0
+
+
+@functools.lru_cache(maxsize=32)
 def _cached_motion(key: _MotionKey):
     from activecab.studies.main_job import build_excitation
 
@@ -229,7 +233,8 @@ def _cached_motion(key: _MotionKey):
 
 def point_motion(params, scenario):
     """A point's excitation, generated once per distinct machine, terrain and scenario in
-    a worker (``functools.lru_cache``; off with ``ACTIVECAB_DESIGN_CACHE=0``).
+    a worker (``functools.lru_cache`` of 32 motions of scenarios up to
+    :data:`MOTION_CACHE_MAX_S`; off with ``ACTIVECAB_DESIGN_CACHE=0``).
 
     The motion is shared between the points that have it: treat it as read-only.
 
@@ -241,7 +246,7 @@ def point_motion(params, scenario):
     from activecab.params.memo import cache_enabled
     from activecab.studies.main_job import build_excitation
 
-    if not cache_enabled():
+    if not cache_enabled() or not scenario.duration <= MOTION_CACHE_MAX_S:
         return build_excitation(params, scenario)
     return _cached_motion(_MotionKey(params, scenario))
 
