@@ -23,7 +23,7 @@ LAYERS = [
     {"report"},
     {"sweep"},
     {"api"},
-    {"cli"},
+    {"cli", "warm"},
 ]
 LAYER = {pkg: i for i, layer in enumerate(LAYERS) for pkg in layer}
 

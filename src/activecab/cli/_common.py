@@ -55,6 +55,25 @@ def params_from(args, check: bool = False) -> ParameterSet:
     return params
 
 
+def significant(x: float | None, digits: int = 3) -> str:
+    """A number for a speed or time line: ``digits`` significant digits, never rounded to 0.
+
+    Numbers of ``digits`` or more whole digits are printed whole with thousands separators
+    (``1,234``), smaller ones with ``digits`` significant digits (``0.0123``, ``2.5``);
+    ``None`` or a non-finite number is ``n/a``.
+
+    Parameters
+    ----------
+    x : float or None
+    digits : int
+    """
+    if x is None or not math.isfinite(x):
+        return "n/a"
+    if abs(x) >= 10 ** digits:
+        return f"{x:,.0f}"
+    return f"{x:.{digits}g}"
+
+
 def add_overwrite_option(parser) -> None:
     """``--overwrite``: replace a non-empty ``--out`` folder as a whole."""
     parser.add_argument("--overwrite", action="store_true",

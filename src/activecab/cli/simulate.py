@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 
 from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
-                                   finite_float, nonneg_int, params_from)
+                                   finite_float, nonneg_int, params_from, significant)
 from activecab.errors import InputError
 from activecab.names import HARDWARE as CONTROLLERS
 from activecab.names import SCENARIO_NAMES
@@ -74,6 +74,7 @@ class _Progress:
 
 
 def _run(args) -> int:
+    start = time.perf_counter()  # the whole command's wall time counts from here
     from activecab.api import resolve_law
     from activecab.outputs import OutputFolder
     from activecab.simulation.scenario import load_scenario
@@ -87,7 +88,7 @@ def _run(args) -> int:
     columns = _columns(args.columns)
     params_from(args, check=True)  # every check of params check, before computing
     with folder as out:
-        code = _simulate(args, params, scenario, columns, out)
+        code = _simulate(args, params, scenario, columns, out, start)
     if not args.json:
         print(f"wrote {folder.final / 'summary.json'}, "
               f"{', '.join(p.name for p in sorted(folder.final.glob('*.nc')))}"
@@ -108,7 +109,7 @@ def _refuse_ineffective(args, scenario) -> None:
                          "columns, there is none")
 
 
-def _simulate(args, params, scenario, columns, out: Path) -> int:
+def _simulate(args, params, scenario, columns, out: Path, start: float) -> int:
     from activecab.api import run_variants
     from activecab.outputs import write_text
     from activecab.report.simulation_report import write_flows as _write_flows
@@ -151,7 +152,7 @@ def _simulate(args, params, scenario, columns, out: Path) -> int:
     if args.json:
         print(dumps(job.summary))
     else:
-        _print_table(job)
+        _print_table(job, time.perf_counter() - start)
     return 0
 
 
@@ -174,7 +175,7 @@ def _columns(text: str | None) -> dict[str, str] | None:
     return out
 
 
-def _print_table(job) -> None:
+def _print_table(job, command_wall_s: float) -> None:
     s = job.summary
     names = list(job.runs)
     print(f"\n{'':<26}" + "".join(f"{n:>12}" for n in names))
@@ -189,6 +190,11 @@ def _print_table(job) -> None:
             ("peak flow (l/min)", lambda d: d["flow"]["peak_total_lpm"])]
     for label, get in rows:
         print(f"{label:<26}" + "".join(f"{get(s[n]):>12.4g}" for n in names))
-    speed = s["sim_seconds_per_wall_second"]
-    print(f"\nsimulated {speed:,.0f} s per wall-clock second "
-          f"(total {s['wall_time_s']:.1f} s); directive: action 0.5, limit 1.15 m/s^2")
+    loop_wall = sum(s[n]["wall_time_s"] for n in names)
+    simulated = s["sim_seconds_per_wall_second"] * loop_wall if loop_wall > 0 else None
+    print(f"\ncompiled loop: {significant(s['sim_seconds_per_wall_second'])} simulated s "
+          f"per wall s ({significant(simulated)} simulated s in {significant(loop_wall)} s, "
+          f"{len(names)} run{'s' if len(names) != 1 else ''} with settling); whole command: "
+          f"{significant(command_wall_s)} s wall (imports, excitation, controller design, "
+          "loading the compiled kernels, summary, files, report)")
+    print("directive: action 0.5, limit 1.15 m/s^2")

@@ -6,7 +6,7 @@ import sys
 import time
 from pathlib import Path
 
-from activecab.cli._common import add_overwrite_option, dumps
+from activecab.cli._common import add_overwrite_option, dumps, significant
 from activecab.errors import InputError
 
 
@@ -102,7 +102,8 @@ def _run(args) -> int:
     else:
         print(f"{summary['points']} points ({result.ran} run now, {result.skipped} done "
               f"before, {result.failed} failed) in {result.wall_time_s:.1f} s; "
-              + (f"{summary['sim_seconds_per_wall_second']:,.0f} simulated s per wall s"
+              + (f"{significant(summary['sim_seconds_per_wall_second'])} simulated s per "
+                 "wall s (whole points: excitation, design, loop, summary)"
                  if result.ran else "nothing left to run"))
         print(f"wrote {summary['points_file']}, {summary['table']}"
               + (f" and {report}" if report else ""))

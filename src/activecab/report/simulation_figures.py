@@ -30,6 +30,11 @@ def _stamp(fig, runs: dict[str, TimeSeries]) -> None:
           f"{a.get('model', '?')}; controllers: {', '.join(runs)}")
 
 
+def _upper(runs: dict[str, TimeSeries]) -> dict:
+    """:func:`upper_motion` of each run, computed once for a figure."""
+    return {ctrl: upper_motion(ts) for ctrl, ts in runs.items()}
+
+
 def _window(t, seconds=20.0):
     end = min(t[-1], max(seconds, 0.0) + min(10.0, 0.25 * t[-1]))
     return (t >= end - seconds) & (t <= end)
@@ -47,12 +52,13 @@ def motion_figure(runs: dict[str, TimeSeries]):
     first = next(iter(runs.values()))
     sel = _window(first.t)
     low = lower_accelerations(first)
+    up = _upper(runs)
     for j, (name, unit, scale) in enumerate(AXES):
         ax = axes[j]
         plot_line(ax, first.t[sel], low[sel, j] * scale, color="0.8", lw=1.6,
                   label="lower frame")
         for ctrl, ts in runs.items():
-            acc = upper_motion(ts)[2]
+            acc = up[ctrl][2]
             plot_line(ax, ts.t[sel], acc[sel, j] * scale, color=COLORS.get(ctrl), lw=0.8,
                       label=ctrl)
         ax.set_ylabel(f"{name} acc. ({unit})")
@@ -78,13 +84,14 @@ def lowpass_figure(runs: dict[str, TimeSeries], corner_hz: float = 3.0):
     sos = signal.butter(4, corner_hz, fs=fs, output="sos")
     sel = _window(first.t)
     low = lower_motion(first)[0]
+    upper = _upper(runs)
     fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
     for j, name in ((1, "roll"), (2, "pitch")):
         ax = axes[j - 1]
         plot_line(ax, first.t[sel], np.degrees(signal.sosfiltfilt(sos, low[:, j]))[sel],
                   color="0.7", lw=1.8, label="lower frame")
         for ctrl, ts in runs.items():
-            up = upper_motion(ts)[0][:, j]
+            up = upper[ctrl][0][:, j]
             plot_line(ax, ts.t[sel], np.degrees(signal.sosfiltfilt(sos, up))[sel],
                       color=COLORS.get(ctrl), lw=0.9, label=ctrl)
         ax.set_ylabel(f"{name} < {corner_hz:g} Hz (deg)")
@@ -109,13 +116,14 @@ def psd_figure(runs: dict[str, TimeSeries], segment_s: float = 10.0):
     first = next(iter(runs.values()))
     fs = 1.0 / (first.t[1] - first.t[0])
     low = lower_accelerations(first)
+    up = _upper(runs)
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.8))
     for j, (name, unit, _) in enumerate(AXES):
         ax = axes[j]
         f, s = psd(low[:, j], fs, segment_s)
         ax.semilogy(f, s, color="0.7", lw=1.6, label="lower frame")
         for ctrl, ts in runs.items():
-            f, s = psd(upper_motion(ts)[2][:, j], fs, segment_s)
+            f, s = psd(up[ctrl][2][:, j], fs, segment_s)
             ax.semilogy(f, s, color=COLORS.get(ctrl), lw=0.9, label=ctrl)
         for edge in (1.0, 3.0, 5.0):
             ax.axvline(edge, color="0.85", lw=0.8)
