@@ -15,6 +15,7 @@ the same 70 Hz corner as the second-order one.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import control
@@ -163,12 +164,24 @@ def valve_step_matrices(h, dt: float) -> np.ndarray:
     -------
     ndarray, shape (6,)
         Phi (row-major 2x2) and Gamma (2,).
+
+    Notes
+    -----
+    Computed once per distinct spool model and step in a process (``functools.lru_cache``
+    on the four values it reads and ``dt``); each call returns a copy.
     """
-    if h[Hyd.ORDER] == 1.0:
-        a = np.array([[-1.0 / h[Hyd.TAU_V], 0.0], [0.0, 0.0]])
-        b = np.array([1.0 / h[Hyd.TAU_V], 0.0])
+    key = (float(h[Hyd.ORDER]), float(h[Hyd.TAU_V]), float(h[Hyd.OMEGA_V]),
+           float(h[Hyd.ZETA_V]), float(dt))
+    return _valve_step_matrices(*key).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _valve_step_matrices(order: float, tau_v: float, w: float, z: float,
+                         dt: float) -> np.ndarray:
+    if order == 1.0:
+        a = np.array([[-1.0 / tau_v, 0.0], [0.0, 0.0]])
+        b = np.array([1.0 / tau_v, 0.0])
     else:
-        w, z = h[Hyd.OMEGA_V], h[Hyd.ZETA_V]
         a = np.array([[0.0, 1.0], [-w * w, -2.0 * z * w]])
         b = np.array([0.0, w * w])
     m = np.zeros((3, 3))
