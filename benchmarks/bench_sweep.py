@@ -11,6 +11,7 @@ on. Two sweeps:
 Each sweep's simulated seconds per wall second is set against one ``activecab simulate
 --hardware active --duration 10`` run's compiled-loop speed (``summary.json``'s
 ``sim_seconds_per_wall_second``), measured in the same session; the ratio is printed.
+Each figure is the best of ``REPEAT`` (2) runs: the two cores are shared.
 """
 
 import json
@@ -23,6 +24,7 @@ from pathlib import Path
 from activecab.sweep.run import cluster_client, run_sweep, warm_up
 from activecab.sweep.spec import parse_spec
 
+REPEAT = 2
 OUTPUTS = ["active.comfort.aw_z", "active.stroke.max_abs_mm", "active.flow.peak_total_lpm"]
 SWEEPS = {
     "seeds": {"cabin.mass": [1500.0, 1900.0], "scenario.seed": list(range(20))},
@@ -63,12 +65,12 @@ def loop_speed() -> float:
 
 
 def main(workers: int = 2) -> None:
-    loop = loop_speed()
+    loop = max(loop_speed() for _ in range(REPEAT + 1))
     print(f"one simulate --hardware active run (10 s): compiled loop {loop:,.0f} simulated "
           "s per wall s")
     for name in SWEEPS:
         for cache in (False, True):
-            speed, wall = sweep_speed(name, cache, workers)
+            speed, wall = max(sweep_speed(name, cache, workers) for _ in range(REPEAT))
             print(f"sweep {name!r} (40 points x 10 s, {workers} workers), caches "
                   f"{'on ' if cache else 'off'}: {wall:.1f} s wall, {speed:,.1f} simulated s "
                   f"per wall s, ratio to the loop {speed / loop:.3f}")
