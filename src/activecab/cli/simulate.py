@@ -152,7 +152,7 @@ def _simulate(args, params, scenario, columns, out: Path, start: float) -> int:
     if args.json:
         print(dumps(job.summary))
     else:
-        _print_table(job, time.perf_counter() - start)
+        _print_table(job, time.perf_counter() - start, report=not args.no_report)
     return 0
 
 
@@ -175,7 +175,7 @@ def _columns(text: str | None) -> dict[str, str] | None:
     return out
 
 
-def _print_table(job, command_wall_s: float) -> None:
+def _print_table(job, command_wall_s: float, report: bool = True) -> None:
     s = job.summary
     names = list(job.runs)
     print(f"\n{'':<26}" + "".join(f"{n:>12}" for n in names))
@@ -196,5 +196,5 @@ def _print_table(job, command_wall_s: float) -> None:
           f"per wall s ({significant(simulated)} simulated s in {significant(loop_wall)} s, "
           f"{len(names)} run{'s' if len(names) != 1 else ''} with settling); whole command: "
           f"{significant(command_wall_s)} s wall (imports, excitation, controller design, "
-          "loading the compiled kernels, summary, files, report)")
+          f"loading the compiled kernels, summary, files{', report' if report else ''})")
     print("directive: action 0.5, limit 1.15 m/s^2")
