@@ -4,9 +4,30 @@ from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING, Any
 
-from activecab.jsontext import dumps, to_jsonable  # noqa: F401 (the commands' JSON)
-from activecab.params import CONFIGURATIONS, ParameterSet, resolve
+from activecab.names import CONFIGURATIONS
+
+if TYPE_CHECKING:
+    from activecab.params import ParameterSet
+
+# Nothing heavy at the top of this module or of the command modules: building the parser
+# (``activecab --help``, a refusal by argparse) must not load numpy, pydantic, the compiled
+# kernels, python-control or matplotlib. Each command imports what it needs when it runs.
+
+
+def dumps(obj: Any) -> str:
+    """:func:`activecab.jsontext.dumps`, imported when first called (the commands' JSON)."""
+    from activecab.jsontext import dumps as _dumps
+
+    return _dumps(obj)
+
+
+def to_jsonable(obj: Any) -> Any:
+    """:func:`activecab.jsontext.to_jsonable`, imported when first called."""
+    from activecab.jsontext import to_jsonable as _to_jsonable
+
+    return _to_jsonable(obj)
 
 
 def add_params_options(parser, config: bool = True) -> None:
@@ -25,11 +46,32 @@ def params_from(args, check: bool = False) -> ParameterSet:
     With ``check``, every check a simulation runs on it too
     (:func:`activecab.studies.checks.check_params`), refusals naming the file.
     """
+    from activecab.params import resolve
+
     params = resolve(getattr(args, "config", None), args.params)
     if check:
         from activecab.studies.checks import check_params
         check_params(params, args.params or f"parameter set {params.name!r}")
     return params
+
+
+def significant(x: float | None, digits: int = 3) -> str:
+    """A number for a speed or time line: ``digits`` significant digits, never rounded to 0.
+
+    Numbers of ``digits`` or more whole digits are printed whole with thousands separators
+    (``1,234``), smaller ones with ``digits`` significant digits (``0.0123``, ``2.5``);
+    ``None`` or a non-finite number is ``n/a``.
+
+    Parameters
+    ----------
+    x : float or None
+    digits : int
+    """
+    if x is None or not math.isfinite(x):
+        return "n/a"
+    if abs(x) >= 10 ** digits:
+        return f"{x:,.0f}"
+    return f"{x:.{digits}g}"
 
 
 def add_overwrite_option(parser) -> None:

@@ -3,11 +3,12 @@
 
 from __future__ import annotations
 
+import sys
+import time
 from pathlib import Path
 
 from activecab.cli._common import add_overwrite_option, add_params_options, dumps
 from activecab.errors import InputError
-from activecab.params import resolve
 
 
 def register(sub) -> None:
@@ -30,13 +31,21 @@ def _run(args) -> int:
     if not args.duration >= 8.0:
         raise InputError("--duration", args.duration, "a number of seconds >= 8 (the fit "
                          "needs the last 4 s after a 3 s fade-in)")
-    params = resolve("frame", args.params)
     from activecab.outputs import OutputFolder
+    from activecab.params import resolve
+
+    params = resolve("frame", args.params)
     from activecab.studies.compare_models import compare_models, summary
 
     folder = None if args.out is None else OutputFolder(args.out, args.overwrite)
 
-    result = compare_models(params, duration=args.duration)
+    t0 = time.perf_counter()
+
+    def progress(done: int, total: int, label: str) -> None:  # a line per case on stderr
+        print(f"  compare-models: {done}/{total} {label} ({time.perf_counter() - t0:.0f} s)",
+              file=sys.stderr, flush=True)
+
+    result = compare_models(params, duration=args.duration, progress=progress)
     out = summary(result)
     if folder is not None:
         from activecab.outputs import write_text

@@ -1,4 +1,9 @@
-"""Figures of a simulation (thesis chapter 6), each stamped with its provenance."""
+"""Figures of a simulation (thesis chapter 6), each stamped with its provenance.
+
+A time series longer than :data:`activecab.report.figures.MAX_POINTS` (4000) points is
+drawn as its min/max envelope (:func:`activecab.report.figures.plot_line`): the report of
+a long run costs seconds, not minutes, and looks the same.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +11,7 @@ import numpy as np
 from scipy import signal
 
 from activecab.comfort.spectra import frame_transmissibility, psd
-from activecab.report.figures import plt, stamp
+from activecab.report.figures import plot_line, plt, stamp
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.summary import LPM, lower_accelerations, lower_motion, upper_motion
 
@@ -23,6 +28,11 @@ def _stamp(fig, runs: dict[str, TimeSeries]) -> None:
     a = first.attrs
     stamp(fig, a.get("params", "?"), a.get("excitation", "?"),
           f"{a.get('model', '?')}; controllers: {', '.join(runs)}")
+
+
+def _upper(runs: dict[str, TimeSeries]) -> dict:
+    """:func:`upper_motion` of each run, computed once for a figure."""
+    return {ctrl: upper_motion(ts) for ctrl, ts in runs.items()}
 
 
 def _window(t, seconds=20.0):
@@ -42,12 +52,15 @@ def motion_figure(runs: dict[str, TimeSeries]):
     first = next(iter(runs.values()))
     sel = _window(first.t)
     low = lower_accelerations(first)
+    up = _upper(runs)
     for j, (name, unit, scale) in enumerate(AXES):
         ax = axes[j]
-        ax.plot(first.t[sel], low[sel, j] * scale, color="0.8", lw=1.6, label="lower frame")
+        plot_line(ax, first.t[sel], low[sel, j] * scale, color="0.8", lw=1.6,
+                  label="lower frame")
         for ctrl, ts in runs.items():
-            acc = upper_motion(ts)[2]
-            ax.plot(ts.t[sel], acc[sel, j] * scale, color=COLORS.get(ctrl), lw=0.8, label=ctrl)
+            acc = up[ctrl][2]
+            plot_line(ax, ts.t[sel], acc[sel, j] * scale, color=COLORS.get(ctrl), lw=0.8,
+                      label=ctrl)
         ax.set_ylabel(f"{name} acc. ({unit})")
     axes[0].legend(fontsize=7, ncol=4)
     axes[-1].set_xlabel("time (s)")
@@ -71,15 +84,16 @@ def lowpass_figure(runs: dict[str, TimeSeries], corner_hz: float = 3.0):
     sos = signal.butter(4, corner_hz, fs=fs, output="sos")
     sel = _window(first.t)
     low = lower_motion(first)[0]
+    upper = _upper(runs)
     fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
     for j, name in ((1, "roll"), (2, "pitch")):
         ax = axes[j - 1]
-        ax.plot(first.t[sel], np.degrees(signal.sosfiltfilt(sos, low[:, j]))[sel],
-                color="0.7", lw=1.8, label="lower frame")
+        plot_line(ax, first.t[sel], np.degrees(signal.sosfiltfilt(sos, low[:, j]))[sel],
+                  color="0.7", lw=1.8, label="lower frame")
         for ctrl, ts in runs.items():
-            up = upper_motion(ts)[0][:, j]
-            ax.plot(ts.t[sel], np.degrees(signal.sosfiltfilt(sos, up))[sel],
-                    color=COLORS.get(ctrl), lw=0.9, label=ctrl)
+            up = upper[ctrl][0][:, j]
+            plot_line(ax, ts.t[sel], np.degrees(signal.sosfiltfilt(sos, up))[sel],
+                      color=COLORS.get(ctrl), lw=0.9, label=ctrl)
         ax.set_ylabel(f"{name} < {corner_hz:g} Hz (deg)")
     axes[0].legend(fontsize=7, ncol=4)
     axes[-1].set_xlabel("time (s)")
@@ -102,13 +116,14 @@ def psd_figure(runs: dict[str, TimeSeries], segment_s: float = 10.0):
     first = next(iter(runs.values()))
     fs = 1.0 / (first.t[1] - first.t[0])
     low = lower_accelerations(first)
+    up = _upper(runs)
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.8))
     for j, (name, unit, _) in enumerate(AXES):
         ax = axes[j]
         f, s = psd(low[:, j], fs, segment_s)
         ax.semilogy(f, s, color="0.7", lw=1.6, label="lower frame")
         for ctrl, ts in runs.items():
-            f, s = psd(upper_motion(ts)[2][:, j], fs, segment_s)
+            f, s = psd(up[ctrl][2][:, j], fs, segment_s)
             ax.semilogy(f, s, color=COLORS.get(ctrl), lw=0.9, label=ctrl)
         for edge in (1.0, 3.0, 5.0):
             ax.axvline(edge, color="0.85", lw=0.8)
@@ -165,7 +180,7 @@ def stroke_figure(ts: TimeSeries, limit_m: float):
     """
     fig, ax = plt.subplots(figsize=(9, 3.6))
     for i in range(4):
-        ax.plot(ts.t, (ts["x_cyl"][:, i] - limit_m) * 1e3, lw=0.7, label=f"cyl {i + 1}")
+        plot_line(ax, ts.t, (ts["x_cyl"][:, i] - limit_m) * 1e3, lw=0.7, label=f"cyl {i + 1}")
     for s in (-1, 1):
         ax.axhline(s * limit_m * 1e3, color="C3", lw=1.0)
     ax.set_ylabel("stroke from mid (mm)")
@@ -190,11 +205,11 @@ def flow_figure(ts: TimeSeries, pump_lpm: tuple[float, float]):
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
     q = ts["q_supply"] * LPM
     for i in range(4):
-        axes[0].plot(ts.t, q[:, i], lw=0.6, label=f"cyl {i + 1}")
+        plot_line(axes[0], ts.t, q[:, i], lw=0.6, label=f"cyl {i + 1}")
     axes[0].set_ylabel("supply flow (l/min)")
     axes[0].legend(fontsize=7, ncol=4)
     total = q.sum(axis=1)
-    axes[1].plot(ts.t, total, color="k", lw=0.6, label="total")
+    plot_line(axes[1], ts.t, total, color="k", lw=0.6, label="total")
     axes[1].axhspan(*pump_lpm, color="C3", alpha=0.15, label="pump")
     axes[1].axhline(total.mean(), color="C0", lw=1.0, label=f"mean {total.mean():.1f} l/min")
     axes[1].set_ylabel("total (l/min)")
@@ -217,9 +232,10 @@ def force_figure(ts: TimeSeries, cylinder: int = 0):
     """
     fig, ax = plt.subplots(figsize=(9, 3.6))
     sel = _window(ts.t, 10.0)
-    ax.plot(ts.t[sel], ts["force_ref"][sel, cylinder] / 1e3, color="0.6", lw=1.6,
-            label="reference")
-    ax.plot(ts.t[sel], ts["force"][sel, cylinder] / 1e3, color="C0", lw=0.8, label="force")
+    plot_line(ax, ts.t[sel], ts["force_ref"][sel, cylinder] / 1e3, color="0.6", lw=1.6,
+              label="reference")
+    plot_line(ax, ts.t[sel], ts["force"][sel, cylinder] / 1e3, color="C0", lw=0.8,
+              label="force")
     ax.set_ylabel(f"cylinder {cylinder + 1} force (kN)")
     ax.set_xlabel("time (s)")
     ax.legend(fontsize=7)
