@@ -13,7 +13,8 @@ L-stable and second order with *any* J, so a Jacobian can be kept over many step
 step is :func:`iteration_matrix` (when J or h changes), :func:`ros2_first` (gives the
 second stage's argument), the caller's evaluation of f there, then :func:`ros2_second`.
 The caller owns the right-hand side, the Jacobian and every scratch array: nothing is
-allocated.
+allocated. The two stages are inlined into their callers (a call would count the
+references of its eight arrays, which costs the compiled loop about a tenth of its speed).
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ def iteration_matrix(jac, h, mat, piv, n):
     lu_factor(mat, piv, n)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ros2_first(mat, piv, f0, d, h, y, k1, yt, n):
     """First stage: ``k1`` from W k1 = f0 + d, and ``yt`` = y + h k1.
 
@@ -82,7 +83,7 @@ def ros2_first(mat, piv, f0, d, h, y, k1, yt, n):
         yt[i] = y[i] + h * k1[i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ros2_second(mat, piv, f1, k1, d, h, y, k2, n):
     """Second stage from f1 = f(t + h, yt); advances ``y`` to t + h in place.
 

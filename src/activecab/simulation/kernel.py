@@ -395,7 +395,11 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
             xv0[i] = spool[2 * i]
         plant_derivatives(y, xv0, w, mode, pm, pc, ph, pb, f0, aux)
         if mode == 0:
-            truth_3dof(y, z, a_l, f0[State.V_BZ], pc, pm, ctl.truth)
+            if k % ipo == 0:  # the outer banks read every channel
+                truth_3dof(y, z, a_l, f0[State.V_BZ], pc, pm, ctl.truth)
+            else:  # the pressure bank alone
+                for i in range(8):
+                    ctl.truth[_I0 + i] = y[Plant.CYL + i]
             _tick(k, k // ipo - tick0 if k % ipo == 0 else 0, k - k0, opt, ts_inner, pc, pm,
                   sensing, ctl, est_step, law_step)
 
