@@ -29,6 +29,7 @@ __version__ = "0.1.0"
 # public name -> module defining it (imported on first access)
 _LAZY = {
     "simulate": "activecab.api",
+    "compare_controllers": "activecab.api",
     "load_params": "activecab.api",
     "law_names": "activecab.api",
     "resolve_law": "activecab.api",

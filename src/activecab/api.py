@@ -47,8 +47,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from activecab.simulation.cascade import Settings
     from activecab.simulation.results import TimeSeries
 
-__all__ = ["VARIANTS", "THESIS_LAW", "simulate", "run_variants", "load_params", "law_names",
-           "resolve_law", "summary_units", "SimulationResult", "VariantResult"]
+__all__ = ["VARIANTS", "THESIS_LAW", "simulate", "run_variants", "compare_controllers",
+           "load_params", "law_names", "resolve_law", "summary_units", "SimulationResult", "VariantResult"]
 
 VARIANTS = ("locked", "passive", "active")
 """The variants of the main job: valves closed, spring-damper, the active cascade."""
@@ -781,3 +781,64 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
         job.summary["detailed"]["model"] = djob.summary["model"]
         detailed = SimulationResult(djob, p)
     return SimulationResult(job, p, detailed)
+
+
+def compare_controllers(params=None, *, laws=None, speeds=(1.0,), seeds=(0,),
+                        duration: float | None = None, out: str | Path | None = None,
+                        overwrite: bool = False, progress: bool | Callable = False,
+                        settings: Settings | None = None):
+    """Locked, passive and each outer-loop law (active) on the same drives.
+
+    What ``activecab compare-controllers`` runs: every speed with every seed is one
+    synthetic forest drive, all variants run on it
+    (:func:`activecab.studies.compare_controllers.compare_controllers`).
+
+    Parameters
+    ----------
+    params : str, Path, ParameterSet or mapping, optional
+        As :func:`load_params` takes it.
+    laws : sequence of str, optional
+        Registered law names; default every registered law (:func:`law_names`).
+    speeds : sequence of float
+        m/s.
+    seeds : sequence of int
+        Terrain and sensor-noise seeds.
+    duration : float, optional
+        s per drive; default the forest scenario's (60 s).
+    out : str or Path, optional
+        Also write ``comparison.json``, ``comparison.parquet`` and ``report.html`` into
+        this folder (as a unit, :class:`~activecab.outputs.OutputFolder`).
+    overwrite : bool
+        Replace a non-empty ``out``.
+    progress : bool or callable
+        ``True``: a line per run on stderr; a callable gets each run's progress dict.
+    settings : Settings, optional
+
+    Returns
+    -------
+    Comparison
+        :class:`activecab.studies.compare_controllers.Comparison` (``rows``, ``runs``,
+        ``to_pandas()``).
+    """
+    from activecab.studies.compare_controllers import compare_controllers as _compare
+    from activecab.studies.compare_controllers import write_comparison
+
+    p = load_params(params)
+    params_source = str(params) if isinstance(params, (str, Path)) and \
+        str(params) not in CONFIGURATIONS else None
+    folder = None
+    if out is not None:
+        from activecab.outputs import OutputFolder
+        folder = OutputFolder(out, overwrite, option="out")
+
+    def _line(d: dict) -> None:
+        print(f"  [{d['index']}/{d['total']}] {d['variant']} at {d['speed']:g} m/s, seed "
+              f"{d['seed']}: {d['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
+
+    report = _line if progress is True else progress if callable(progress) else None
+    cmp = _compare(p, laws, tuple(speeds), tuple(seeds), duration=duration,
+                   settings=settings, progress=report, params_source=params_source)
+    if folder is not None:
+        with folder as tmp:
+            write_comparison(cmp, tmp)
+    return cmp

@@ -19,7 +19,7 @@ from activecab.errors import InputError
 __all__ = ["main", "COMMANDS"]
 
 COMMANDS = ("simulate", "params", "model", "hydraulics", "design", "valve_closed",
-            "compare_models", "sizing", "sweep", "tune")
+            "compare_models", "compare_controllers", "sizing", "sweep", "tune")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,99 @@
+"""``activecab compare-controllers``: locked, passive and each law on the same drives."""
+
+from __future__ import annotations
+
+import sys
+import time
+
+from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
+                                   finite_float, params_from)
+from activecab.errors import InputError
+
+
+def register(sub) -> None:
+    parser = sub.add_parser("compare-controllers", help="locked, passive and each outer-loop "
+                            "law (active) on the same drives: comfort verdicts, strokes, "
+                            "flows, power, transmissibility")
+    parser.add_argument("--laws", default=None, metavar="NAME,...",
+                        help="registered laws (activecab.control.laws) run on the active "
+                             "variant; default every registered law")
+    parser.add_argument("--speeds", default="1.0", metavar="M_PER_S,...",
+                        help="speeds of the synthetic forest track (default 1.0)")
+    parser.add_argument("--seeds", default="0", metavar="N,...",
+                        help="terrain (and sensor-noise) seeds (default 0); every speed runs "
+                             "with every seed")
+    parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
+                        help="seconds per drive (default the forest scenario's, 60 s)")
+    add_params_options(parser, config=False)
+    parser.add_argument("--out", metavar="DIR", default="out/compare-controllers")
+    add_overwrite_option(parser)
+    parser.add_argument("--json", action="store_true", help="print comparison.json's rows")
+    parser.set_defaults(run=_run)
+
+
+def _split(text: str, option: str, kind, allowed: str) -> list:
+    items = [s.strip() for s in text.split(",")]
+    if not items or any(not s for s in items):
+        raise InputError(option, text, allowed)
+    try:
+        return [kind(s) for s in items]
+    except ValueError:
+        raise InputError(option, text, allowed) from None
+
+
+def _whole(text: str) -> int:
+    if not text.lstrip("+").isdigit():
+        raise ValueError(text)
+    return int(text)
+
+
+def _options(args) -> dict:
+    laws = None if args.laws is None else _split(args.laws, "--laws", str,
+                                                  "law names separated by commas")
+    speeds = _split(args.speeds, "--speeds", float, "m/s, each > 0 and <= 10, separated "
+                    "by commas")
+    seeds = _split(args.seeds, "--seeds", _whole, "whole numbers >= 0, separated by commas")
+    return {"laws": laws, "speeds": speeds, "seeds": seeds}
+
+
+def _run(args) -> int:
+    start = time.perf_counter()
+    from activecab.outputs import OutputFolder
+    from activecab.studies.compare_controllers import (check_options, compare_controllers,
+                                                       write_comparison)
+
+    chosen = _options(args)
+    names = {"laws": "--laws", "speeds": "--speeds", "seeds": "--seeds",
+             "duration": "--duration", "laws_text": args.laws,
+             "speeds_text": args.speeds, "seeds_text": args.seeds}
+    params = params_from(args)
+    laws = check_options(params, chosen["laws"], chosen["speeds"], chosen["seeds"],
+                         args.duration, names)
+    folder = OutputFolder(args.out, args.overwrite)  # refused here, before computing
+    params_from(args, check=True)
+    n_drives = len(chosen["speeds"]) * len(chosen["seeds"])
+    print(f"comparing locked, passive and {', '.join(f'active:{x}' for x in laws)} on "
+          f"{n_drives} drive{'s' if n_drives != 1 else ''}, parameter set "
+          f"{params.name!r}", file=sys.stderr)
+
+    def progress(p: dict) -> None:
+        print(f"  [{p['index']}/{p['total']}] {p['variant']} at {p['speed']:g} m/s, seed "
+              f"{p['seed']}: {p['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
+
+    cmp = compare_controllers(params, laws, chosen["speeds"], chosen["seeds"],
+                              duration=args.duration, progress=progress,
+                              params_source=args.params, options=names)
+    with folder as out:
+        write_comparison(cmp, out)
+    if args.json:
+        print(dumps(cmp.rows))
+        return 0
+    print(f"\n{'variant':<16}{'speed':>6}{'seed':>5}{'A(8)':>8}  {'VDV day':>8}  "
+          f"{'verdict':<20}{'stroke mm':>10}{'flow l/min':>11}")
+    for r in cmp.rows:
+        print(f"{r['variant']:<16}{r['speed_m_s']:>6g}{r['seed']:>5}{r['a8_m_s2']:>8.3f}  "
+              f"{r['vdv_day_m_s175']:>8.3f}  {r['verdict']:<20}{r['max_stroke_mm']:>10.1f}"
+              f"{r['mean_total_lpm']:>11.2f}")
+    print(f"\nwrote {folder.final / 'comparison.json'}, comparison.parquet and report.html "
+          f"({time.perf_counter() - start:.0f} s)")
+    return 0

@@ -1,0 +1,385 @@
+"""Controllers compared on the same drives: locked, passive and each outer-loop law.
+
+:func:`compare_controllers` builds one excitation per drive (speed x terrain seed), runs
+the ``locked`` and ``passive`` variants and the ``active`` one with each named law on it
+(:func:`activecab.api.run_variants`, i.e. :func:`~activecab.studies.main_job.run_main_job`:
+the per-run summaries are exactly those of ``summary.json``), and returns a
+:class:`Comparison` with one flat row per (variant, speed, seed). It prints and writes
+nothing: :mod:`activecab.cli.compare_controllers` does, and
+:func:`write_comparison` writes the files.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Sequence
+
+from activecab.errors import InputError
+from activecab.params.schema import ParameterSet
+from activecab.simulation.scenario import Scenario, load_scenario
+from activecab.studies.main_job import MIN_DURATION_S, build_excitation
+
+__all__ = ["Comparison", "VERDICTS", "worse_verdict", "check_options", "variant_names",
+           "compare_controllers", "comparison_row", "write_comparison"]
+
+VERDICTS = ("below action value", "above action value", "above limit value")
+"""The directive's verdicts, from the best to the worst."""
+
+_MAX_SPEED = 10.0
+
+
+def worse_verdict(a: str, b: str) -> str:
+    """The worse of two verdicts of :data:`VERDICTS`.
+
+    Parameters
+    ----------
+    a, b : str
+    """
+    return a if VERDICTS.index(a) >= VERDICTS.index(b) else b
+
+
+def check_options(params: ParameterSet, laws: Sequence[str] | None,
+                  speeds: Sequence[float], seeds: Sequence[int],
+                  duration: float | None, options: dict[str, str] | None = None
+                  ) -> tuple[str, ...]:
+    """Refuse unknown laws, bad speeds, seeds and durations before anything runs.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    laws : sequence of str or None
+        Registered law names (``None``: every registered law).
+    speeds : sequence of float
+        m/s, each > 0 and <= 10.
+    seeds : sequence of int
+        Each a whole number >= 0.
+    duration : float or None
+        s, >= 0.1 and <= 7200.
+    options : dict, optional
+        How the user named each of ``laws``, ``speeds``, ``seeds``, ``duration`` and the
+        values as typed (keys ``"laws"`` ...), for the messages; default the Python names.
+
+    Returns
+    -------
+    tuple of str
+        The laws to run.
+
+    Raises
+    ------
+    InputError
+    """
+    from activecab.control.laws import law_names
+
+    opt = {"laws": "laws", "speeds": "speeds", "seeds": "seeds", "duration": "duration",
+           **(options or {})}
+    typed = {k: opt.get(f"{k}_text") for k in ("laws", "speeds", "seeds")}
+    names = law_names()
+    laws = names if laws is None else tuple(laws)
+    if not laws:
+        raise InputError(opt["laws"], typed["laws"] or "", f"one or more of "
+                         f"{', '.join(names)}, separated by commas")
+    for law in laws:
+        if not isinstance(law, str) or law not in names:
+            raise InputError(opt["laws"], typed["laws"] or law, f"registered laws among "
+                             f"{', '.join(names)}, separated by commas; {law!r} is none")
+    if len(set(laws)) != len(laws):
+        raise InputError(opt["laws"], typed["laws"] or list(laws), "each law once")
+    if not speeds:
+        raise InputError(opt["speeds"], typed["speeds"] or "", "one or more speeds")
+    for v in speeds:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+                or not 0 < v <= _MAX_SPEED:
+            raise InputError(opt["speeds"], typed["speeds"] or v, f"m/s, each > 0 and <= "
+                             f"{_MAX_SPEED:g}, separated by commas")
+    if len(set(speeds)) != len(speeds):
+        raise InputError(opt["speeds"], typed["speeds"] or list(speeds), "each speed once")
+    if not seeds:
+        raise InputError(opt["seeds"], typed["seeds"] or "", "one or more seeds")
+    for s in seeds:
+        if isinstance(s, bool) or not isinstance(s, int) or s < 0:
+            raise InputError(opt["seeds"], typed["seeds"] or s, "whole numbers >= 0, "
+                             "separated by commas")
+    if len(set(seeds)) != len(seeds):
+        raise InputError(opt["seeds"], typed["seeds"] or list(seeds), "each seed once")
+    if duration is not None and not MIN_DURATION_S <= duration <= 7200:
+        raise InputError(opt["duration"], duration, f"seconds, >= {MIN_DURATION_S:g} and "
+                         "<= 7200")
+    return laws
+
+
+@dataclass
+class Comparison:
+    """The variants on each drive, their summaries and one flat row per run.
+
+    Attributes
+    ----------
+    params : ParameterSet
+    params_source : str or None
+        The parameter file, for the provenance.
+    laws : tuple of str
+    drives : list of dict
+        ``speed``, ``seed``, ``duration``, ``label`` of each excitation, in run order (the
+        first is the default drive).
+    runs : list of dict
+        ``variant``, ``hardware``, ``law``, ``speed``, ``seed`` and ``summary`` (the
+        variant's part of ``summary.json``, as :func:`~activecab.simulation.summary.summarize`
+        gives it) of each run.
+    rows : list of dict
+        :func:`comparison_row` of each run.
+    default_runs : dict of str to TimeSeries
+        The time series of the default drive's variants (for the transmissibility).
+    model : str
+    wall_time_s : float
+    """
+
+    params: ParameterSet
+    params_source: str | None
+    laws: tuple[str, ...]
+    drives: list[dict]
+    runs: list[dict]
+    rows: list[dict]
+    default_runs: dict = field(default_factory=dict)
+    model: str = ""
+    wall_time_s: float = 0.0
+
+    def to_dict(self) -> dict:
+        """The content of ``comparison.json``: provenance, drives, rows and summaries."""
+        return {"params": {"name": self.params.name, "base": self.params.base,
+                           "file": self.params_source},
+                "model": self.model, "laws": list(self.laws), "drives": self.drives,
+                "variants": variant_names(self.laws), "rows": self.rows,
+                "runs": self.runs, "wall_time_s": self.wall_time_s}
+
+    def to_pandas(self):
+        """The rows as a ``pandas.DataFrame`` (one per variant, speed and seed)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.rows)
+
+
+def variant_names(laws: Sequence[str]) -> list[str]:
+    """``locked``, ``passive`` and ``active:<law>`` for each law, in run order."""
+    return ["locked", "passive", *(f"active:{law}" for law in laws)]
+
+
+def comparison_row(summary: dict, variant: str, law: str | None, speed: float,
+                   seed: int) -> dict:
+    """One flat row of the comparison from a variant's summary.
+
+    Parameters
+    ----------
+    summary : dict
+        The variant's part of ``summary.json``.
+    variant : str
+        ``locked``, ``passive`` or ``active:<law>``.
+    law : str or None
+        The outer-loop law (``None`` for locked and passive).
+    speed : float
+        m/s.
+    seed : int
+        Terrain and sensor seed.
+
+    Returns
+    -------
+    dict
+        A(8) and daily VDV with axis and verdict, the combined verdict (the worse of the
+        two), a_w per axis, max stroke, mean and peak total flow and supply power, the
+        valve saturation fraction (``None`` without valves in the loop), the warnings
+        count.
+    """
+    c = summary["comfort"]
+    sat = summary.get("force", {}).get("valve_saturated_fraction")
+    return {"variant": variant, "hardware": variant.partition(":")[0], "law": law,
+            "speed_m_s": float(speed), "seed": int(seed),
+            "a8_m_s2": c["a8"], "a8_axis": c["a8_axis"], "a8_verdict": c["a8_verdict"],
+            "vdv_day_m_s175": c["vdv_day"], "vdv_axis": c["vdv_axis"],
+            "vdv_verdict": c["vdv_verdict"],
+            "verdict": worse_verdict(c["a8_verdict"], c["vdv_verdict"]),
+            **{f"aw_{ax}": c[f"aw_{ax}"] for ax in ("x", "y", "z", "roll", "pitch")},
+            "max_stroke_mm": max(summary["stroke"]["max_abs_mm"]),
+            "mean_total_lpm": summary["flow"]["mean_total_lpm"],
+            "peak_total_lpm": summary["flow"]["peak_total_lpm"],
+            "mean_supply_kw": summary["power"]["mean_supply_kw"],
+            "peak_supply_kw": summary["power"]["peak_supply_kw"],
+            "valve_saturated_fraction": sat,
+            "warnings": len(summary.get("warnings", []))}
+
+
+def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
+                        speeds: Sequence[float] = (1.0,), seeds: Sequence[int] = (0,),
+                        duration: float | None = None,
+                        scenario: Scenario | str | None = None, settings=None,
+                        progress: Callable[[dict], None] | None = None,
+                        params_source: str | None = None,
+                        options: dict[str, str] | None = None) -> Comparison:
+    """Run locked, passive and each law (active) on the same drives.
+
+    Each drive (every speed with every seed) is one synthetic excitation of the scenario;
+    all variants run on it with that seed as the sensor seed too, as ``activecab simulate
+    --speed V --seed N`` does.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    laws : sequence of str, optional
+        Registered law names; default every registered law.
+    speeds : sequence of float
+        m/s.
+    seeds : sequence of int
+    duration : float, optional
+        s; default the scenario's (the forest scenario: 60 s).
+    scenario : Scenario or str, optional
+        Default the built-in ``forest``; a measured excitation is refused.
+    settings : Settings, optional
+    progress : callable, optional
+        Called after each run with ``{"index", "total", "variant", "speed", "seed",
+        "wall_time_s"}``.
+    params_source : str, optional
+        The parameter file, for the provenance.
+    options : dict, optional
+        Option names as typed, for the messages (:func:`check_options`).
+
+    Returns
+    -------
+    Comparison
+
+    Raises
+    ------
+    InputError
+        Before anything runs: an unknown law, a bad speed, seed or duration.
+    """
+    from activecab.api import run_variants
+
+    start = time.perf_counter()
+    laws = check_options(params, laws, speeds, seeds, duration, options)
+    scenario = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    if scenario.excitation is not None:
+        raise InputError("scenario", scenario.name, "a synthetic scenario (the drives are "
+                         "speeds and seeds of the synthetic track)")
+    drives, runs, rows, default_runs, model = [], [], [], {}, ""
+    total = len(speeds) * len(seeds) * (2 + len(laws))
+    index = 0
+    for speed in speeds:
+        for seed in seeds:
+            motion = build_excitation(params, scenario, duration=duration, speed=speed,
+                                      seed=seed)
+            drives.append({"speed": float(speed), "seed": int(seed),
+                           "duration": float(motion.t[-1]), "label": motion.label})
+            jobs = [(("locked", "passive"), "thesis", None)]
+            jobs += [(("active",), law, law) for law in laws]
+            for variants, law, law_name in jobs:
+                for ctrl in variants:
+                    t0 = time.perf_counter()
+                    job = run_variants(params, motion, (ctrl,), law=law, seed=seed,
+                                       settings=settings, params_source=params_source)
+                    model = job.summary["model"]
+                    variant = ctrl if law_name is None else f"{ctrl}:{law_name}"
+                    summary = job.summary[ctrl]
+                    runs.append({"variant": variant, "hardware": ctrl, "law": law_name,
+                                 "speed": float(speed), "seed": int(seed),
+                                 "summary": summary})
+                    rows.append(comparison_row(summary, variant, law_name, speed, seed))
+                    if len(drives) == 1:
+                        default_runs[variant] = job.runs[ctrl]
+                    index += 1
+                    if progress is not None:
+                        progress({"index": index, "total": total, "variant": variant,
+                                  "speed": float(speed), "seed": int(seed),
+                                  "wall_time_s": time.perf_counter() - t0})
+    return Comparison(params=params, params_source=params_source, laws=laws, drives=drives,
+                      runs=runs, rows=rows, default_runs=default_runs, model=model,
+                      wall_time_s=time.perf_counter() - start)
+
+
+def _fmt(x, digits: int = 3) -> str:
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "-"
+    return f"{x:.{digits}g}"
+
+
+def _report(path: Path, cmp: Comparison) -> None:
+    from activecab.report.html import figure_html, table_html, write_report
+    from activecab.report.simulation_figures import transmissibility_figure
+
+    provenance = {
+        "parameter set": f"{cmp.params.name} (base {cmp.params.base}"
+                         f"{', file ' + cmp.params_source if cmp.params_source else ''})",
+        "drives": "; ".join(f"{d['label']}, {d['duration']:.0f} s" for d in cmp.drives),
+        "laws (active)": ", ".join(cmp.laws),
+        "variants": ", ".join(variant_names(cmp.laws)),
+        "model": cmp.model,
+    }
+    sections = []
+    comfort_rows, hw_rows = {}, {}
+    for row in cmp.rows:
+        key = (row["speed_m_s"], row["seed"])
+        comfort_rows.setdefault(key, []).append(
+            [row["variant"], _fmt(row["a8_m_s2"]), row["a8_axis"], row["a8_verdict"],
+             _fmt(row["vdv_day_m_s175"]), row["vdv_axis"], row["vdv_verdict"],
+             row["verdict"], _fmt(row["aw_x"]), _fmt(row["aw_y"]), _fmt(row["aw_z"]),
+             _fmt(row["aw_roll"]), _fmt(row["aw_pitch"])])
+        hw_rows.setdefault(key, []).append(
+            [row["variant"], _fmt(row["max_stroke_mm"]), _fmt(row["mean_total_lpm"]),
+             _fmt(row["peak_total_lpm"]), _fmt(row["mean_supply_kw"]),
+             _fmt(row["peak_supply_kw"]), _fmt(row["valve_saturated_fraction"]),
+             row["warnings"]])
+    comfort_head = ["variant", "A(8) (m/s^2)", "axis", "A(8) verdict",
+                    "daily VDV (m/s^1.75)", "axis", "VDV verdict", "combined verdict",
+                    "a_w,x (m/s^2)", "a_w,y (m/s^2)", "a_w,z (m/s^2)",
+                    "a_w,roll (rad/s^2)", "a_w,pitch (rad/s^2)"]
+    hw_head = ["variant", "max |stroke| (mm)", "mean flow (l/min)", "peak flow (l/min)",
+               "mean supply power (kW)", "peak supply power (kW)",
+               "valve saturated (fraction)", "warnings"]
+    for d in cmp.drives:
+        key = (d["speed"], d["seed"])
+        sections.append((f"Comfort: {d['label']}", table_html(
+            comfort_head, comfort_rows[key], "2002/44/EC daily exposure (8 h): A(8) action "
+            "0.5, limit 1.15 m/s^2; VDV action 9.1, limit 21 m/s^1.75; the combined "
+            "verdict is the worse of the two")))
+        sections.append((f"Strokes, flows, power: {d['label']}",
+                         table_html(hw_head, hw_rows[key])))
+    if cmp.default_runs:
+        fig = transmissibility_figure(cmp.default_runs)
+        sections.append((f"Transmissibility: {cmp.drives[0]['label']}", figure_html(
+            fig, "Transmissibility lower -> upper frame, heave, roll and pitch (H1 "
+                 f"estimate), each variant on the default drive ({cmp.drives[0]['label']})")))
+    write_report(path, "activecab compare-controllers", provenance, sections)
+
+
+def write_comparison(cmp: Comparison, out: str | Path, report: bool = True) -> list[Path]:
+    """Write ``comparison.json``, ``comparison.parquet`` and ``report.html`` into ``out``.
+
+    ``out`` is an existing folder (the command writes into an
+    :class:`~activecab.outputs.OutputFolder`'s temporary one).
+
+    Parameters
+    ----------
+    cmp : Comparison
+    out : str or Path
+    report : bool
+        Write ``report.html``.
+
+    Returns
+    -------
+    list of Path
+    """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from activecab.jsontext import dumps
+    from activecab.outputs import atomic_path, write_text
+
+    out = Path(out)
+    paths = [write_text(out / "comparison.json", dumps(cmp.to_dict()) + "\n")]
+    columns = list(cmp.rows[0]) if cmp.rows else []
+    table = pa.table({c: [r[c] for r in cmp.rows] for c in columns})
+    with atomic_path(out / "comparison.parquet") as tmp:
+        pq.write_table(table, tmp)
+    paths.append(out / "comparison.parquet")
+    if report:
+        _report(out / "report.html", cmp)
+        paths.append(out / "report.html")
+    return paths
