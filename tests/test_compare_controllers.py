@@ -1,0 +1,126 @@
+"""``activecab compare-controllers``: the variants on the same drives, short runs."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from activecab.cli import main
+from activecab.studies.compare_controllers import VERDICTS, worse_verdict
+
+ARGS = ["--laws", "thesis,skyhook", "--speeds", "1.0", "--seeds", "0", "--duration", "3"]
+VARIANTS = ["locked", "passive", "active:thesis", "active:skyhook"]
+
+
+@pytest.fixture(scope="module")
+def out(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("cc") / "out"
+    assert main(["compare-controllers", *ARGS, "--out", str(folder)]) == 0
+    return folder
+
+
+@pytest.fixture(scope="module")
+def comparison(out):
+    return json.loads((out / "comparison.json").read_text())
+
+
+def test_files_written(out, comparison):
+    assert sorted(p.name for p in out.iterdir()) == ["comparison.json",
+                                                     "comparison.parquet", "report.html"]
+    assert [r["variant"] for r in comparison["rows"]] == VARIANTS
+    assert comparison["drives"][0]["seed"] == 0 and comparison["drives"][0]["speed"] == 1.0
+    import pyarrow.parquet as pq
+    table = pq.read_table(out / "comparison.parquet").to_pylist()
+    assert [r["variant"] for r in table] == VARIANTS
+    assert table[0]["valve_saturated_fraction"] is None  # no valves in the loop
+    html = (out / "report.html").read_text()
+    for text in ("daily VDV", "A(8) verdict", "combined verdict", "Transmissibility",
+                 "seed 0", "skyhook", "<img"):
+        assert text in html
+
+
+def test_verdicts_consistent_with_the_summaries(comparison):
+    for row, run in zip(comparison["rows"], comparison["runs"]):
+        c = run["summary"]["comfort"]
+        assert row["variant"] == run["variant"]
+        assert (row["a8_m_s2"], row["a8_verdict"], row["a8_axis"]) == (
+            c["a8"], c["a8_verdict"], c["a8_axis"])
+        assert (row["vdv_day_m_s175"], row["vdv_verdict"]) == (c["vdv_day"], c["vdv_verdict"])
+        assert row["verdict"] == worse_verdict(c["a8_verdict"], c["vdv_verdict"])
+        assert VERDICTS.index(row["verdict"]) == max(VERDICTS.index(c["a8_verdict"]),
+                                                     VERDICTS.index(c["vdv_verdict"]))
+        assert row["max_stroke_mm"] == max(run["summary"]["stroke"]["max_abs_mm"])
+        assert row["warnings"] == len(run["summary"]["warnings"])
+
+
+def _same(a: dict, b: dict) -> None:
+    assert a["warnings"] == b["warnings"]
+    for key in ("comfort", "stroke", "flow", "power", "force", "band_rms"):
+        x, y = a.get(key) or {}, b.get(key) or {}
+        assert sorted(x) == sorted(y), key
+        for name, value in x.items():
+            if isinstance(value, (str, bool)):
+                assert value == y[name], (key, name)
+            else:
+                assert value == pytest.approx(y[name], rel=1e-12, abs=1e-300), (key, name)
+
+
+def test_numbers_equal_run_main_job(comparison):
+    from activecab.jsontext import dumps
+    from activecab.params import default
+    from activecab.simulation.scenario import load_scenario
+    from activecab.studies.main_job import build_excitation, run_main_job
+
+    params = default("cabin")
+    motion = build_excitation(params, load_scenario(None), duration=3.0, speed=1.0, seed=0)
+    job = run_main_job(params, motion, ("locked", "passive", "active"), seed=0,
+                       law="thesis")
+    summary = json.loads(dumps(job.summary))
+    runs = {r["variant"]: r["summary"] for r in comparison["runs"]}
+    for variant, ctrl in (("locked", "locked"), ("passive", "passive"),
+                          ("active:thesis", "active")):
+        _same(runs[variant], summary[ctrl])
+
+
+def test_numbers_equal_simulate_summary_json(comparison, tmp_path):
+    folder = tmp_path / "sim"
+    assert main(["simulate", "--duration", "3", "--speed", "1", "--seed", "0",
+                 "--hardware", "active", "--law", "skyhook", "--no-report",
+                 "--out", str(folder)]) == 0
+    summary = json.loads((folder / "summary.json").read_text())
+    runs = {r["variant"]: r["summary"] for r in comparison["runs"]}
+    _same(runs["active:skyhook"], summary["active"])
+
+
+@pytest.mark.parametrize("argv,option", [
+    (["--laws", "thesis,nope"], "--laws"), (["--laws", ""], "--laws"),
+    (["--speeds", "0"], "--speeds"), (["--speeds", "1,x"], "--speeds"),
+    (["--seeds", "-1"], "--seeds"), (["--seeds", "1.5"], "--seeds"),
+    (["--duration", "0.01"], "--duration")])
+def test_bad_option_refused(argv, option, tmp_path, capsys):
+    folder = tmp_path / "o"
+    assert main(["compare-controllers", *argv, "--out", str(folder)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and option in err, err
+    assert "[1/" not in err  # nothing ran
+    assert not folder.exists()
+
+
+def test_the_parser_imports_nothing_heavy():
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    probe = ("import contextlib, io, json, sys\nfrom activecab.cli import main\n"
+             "with contextlib.redirect_stdout(io.StringIO()):\n"
+             "    try:\n        main(['compare-controllers', '--help'])\n"
+             "    except SystemExit:\n        pass\nprint(json.dumps(sorted(sys.modules)))\n")
+    src = Path(__file__).resolve().parents[1] / "src"
+    proc = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          env={**os.environ, "PYTHONPATH": str(src)}, check=True)
+    loaded = set(json.loads(proc.stdout.splitlines()[-1]))
+    assert "activecab.cli.compare_controllers" in loaded
+    heavy = ("matplotlib", "control", "numba", "scipy", "mujoco", "dask", "pydantic", "numpy")
+    assert not [m for m in loaded for h in heavy if m == h or m.startswith(h + ".")]
