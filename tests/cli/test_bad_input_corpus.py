@@ -270,7 +270,9 @@ for _name, _argv in {"simulate": ["simulate", "--duration", "1", "--out", "out"]
                      "valve-closed": ["valve-closed", "--duration", "1", "--out", "out"],
                      "tune": ["tune", "--budget", "4", "--out", "out"],
                      "sweep": ["sweep", "s.toml", "--out", "out"],
-                     "compare-models": ["compare-models", "--out", "out"]}.items():
+                     "compare-models": ["compare-models", "--out", "out"],
+                     "compare-controllers": ["compare-controllers", "--duration", "1",
+                                             "--out", "out"]}.items():
     case("output folder", f"{_name}-non-empty-out")(
         lambda tmp, a=_argv: (_occupied(tmp), write(tmp, "s.toml", SWEEP), list(a))[2])
     case("output folder", f"{_name}-out-is-a-file")(
