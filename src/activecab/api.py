@@ -821,7 +821,7 @@ def compare_controllers(params=None, *, laws=None, speeds=(1.0,), seeds=(0,),
         ``to_pandas()``).
     """
     from activecab.studies.compare_controllers import compare_controllers as _compare
-    from activecab.studies.compare_controllers import write_comparison
+    from activecab.report.comparison_report import write_comparison
 
     p = load_params(params)
     params_source = str(params) if isinstance(params, (str, Path)) and \

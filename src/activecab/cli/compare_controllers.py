@@ -59,8 +59,8 @@ def _options(args) -> dict:
 def _run(args) -> int:
     start = time.perf_counter()
     from activecab.outputs import OutputFolder
-    from activecab.studies.compare_controllers import (check_options, compare_controllers,
-                                                       write_comparison)
+    from activecab.report.comparison_report import write_comparison
+    from activecab.studies.compare_controllers import check_options, compare_controllers
 
     chosen = _options(args)
     names = {"laws": "--laws", "speeds": "--speeds", "seeds": "--seeds",

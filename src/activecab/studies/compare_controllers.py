@@ -2,11 +2,11 @@
 
 :func:`compare_controllers` builds one excitation per drive (speed x terrain seed), runs
 the ``locked`` and ``passive`` variants and the ``active`` one with each named law on it
-(:func:`activecab.api.run_variants`, i.e. :func:`~activecab.studies.main_job.run_main_job`:
+(:func:`~activecab.studies.main_job.run_main_job`:
 the per-run summaries are exactly those of ``summary.json``), and returns a
 :class:`Comparison` with one flat row per (variant, speed, seed). It prints and writes
 nothing: :mod:`activecab.cli.compare_controllers` does, and
-:func:`write_comparison` writes the files.
+:func:`activecab.report.comparison_report.write_comparison` writes the files.
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Callable, Sequence
 
 from activecab.errors import InputError
@@ -23,7 +22,7 @@ from activecab.simulation.scenario import Scenario, load_scenario
 from activecab.studies.main_job import MIN_DURATION_S, build_excitation
 
 __all__ = ["Comparison", "VERDICTS", "worse_verdict", "check_options", "variant_names",
-           "compare_controllers", "comparison_row", "write_comparison"]
+           "compare_controllers", "comparison_row"]
 
 VERDICTS = ("below action value", "above action value", "above limit value")
 """The directive's verdicts, from the best to the worst."""
@@ -251,7 +250,7 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
     InputError
         Before anything runs: an unknown law, a bad speed, seed or duration.
     """
-    from activecab.api import run_variants
+    from activecab.studies.main_job import run_main_job
 
     start = time.perf_counter()
     laws = check_options(params, laws, speeds, seeds, duration, options)
@@ -273,8 +272,8 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
             for variants, law, law_name in jobs:
                 for ctrl in variants:
                     t0 = time.perf_counter()
-                    job = run_variants(params, motion, (ctrl,), law=law, seed=seed,
-                                       settings=settings, params_source=params_source)
+                    job = run_main_job(params, motion, (ctrl,), seed=seed, settings=settings,
+                                       params_source=params_source, law=law)
                     model = job.summary["model"]
                     variant = ctrl if law_name is None else f"{ctrl}:{law_name}"
                     summary = job.summary[ctrl]
@@ -292,94 +291,3 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
     return Comparison(params=params, params_source=params_source, laws=laws, drives=drives,
                       runs=runs, rows=rows, default_runs=default_runs, model=model,
                       wall_time_s=time.perf_counter() - start)
-
-
-def _fmt(x, digits: int = 3) -> str:
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "-"
-    return f"{x:.{digits}g}"
-
-
-def _report(path: Path, cmp: Comparison) -> None:
-    from activecab.report.html import figure_html, table_html, write_report
-    from activecab.report.simulation_figures import transmissibility_figure
-
-    provenance = {
-        "parameter set": f"{cmp.params.name} (base {cmp.params.base}"
-                         f"{', file ' + cmp.params_source if cmp.params_source else ''})",
-        "drives": "; ".join(f"{d['label']}, {d['duration']:.0f} s" for d in cmp.drives),
-        "laws (active)": ", ".join(cmp.laws),
-        "variants": ", ".join(variant_names(cmp.laws)),
-        "model": cmp.model,
-    }
-    sections = []
-    comfort_rows, hw_rows = {}, {}
-    for row in cmp.rows:
-        key = (row["speed_m_s"], row["seed"])
-        comfort_rows.setdefault(key, []).append(
-            [row["variant"], _fmt(row["a8_m_s2"]), row["a8_axis"], row["a8_verdict"],
-             _fmt(row["vdv_day_m_s175"]), row["vdv_axis"], row["vdv_verdict"],
-             row["verdict"], _fmt(row["aw_x"]), _fmt(row["aw_y"]), _fmt(row["aw_z"]),
-             _fmt(row["aw_roll"]), _fmt(row["aw_pitch"])])
-        hw_rows.setdefault(key, []).append(
-            [row["variant"], _fmt(row["max_stroke_mm"]), _fmt(row["mean_total_lpm"]),
-             _fmt(row["peak_total_lpm"]), _fmt(row["mean_supply_kw"]),
-             _fmt(row["peak_supply_kw"]), _fmt(row["valve_saturated_fraction"]),
-             row["warnings"]])
-    comfort_head = ["variant", "A(8) (m/s^2)", "axis", "A(8) verdict",
-                    "daily VDV (m/s^1.75)", "axis", "VDV verdict", "combined verdict",
-                    "a_w,x (m/s^2)", "a_w,y (m/s^2)", "a_w,z (m/s^2)",
-                    "a_w,roll (rad/s^2)", "a_w,pitch (rad/s^2)"]
-    hw_head = ["variant", "max |stroke| (mm)", "mean flow (l/min)", "peak flow (l/min)",
-               "mean supply power (kW)", "peak supply power (kW)",
-               "valve saturated (fraction)", "warnings"]
-    for d in cmp.drives:
-        key = (d["speed"], d["seed"])
-        sections.append((f"Comfort: {d['label']}", table_html(
-            comfort_head, comfort_rows[key], "2002/44/EC daily exposure (8 h): A(8) action "
-            "0.5, limit 1.15 m/s^2; VDV action 9.1, limit 21 m/s^1.75; the combined "
-            "verdict is the worse of the two")))
-        sections.append((f"Strokes, flows, power: {d['label']}",
-                         table_html(hw_head, hw_rows[key])))
-    if cmp.default_runs:
-        fig = transmissibility_figure(cmp.default_runs)
-        sections.append((f"Transmissibility: {cmp.drives[0]['label']}", figure_html(
-            fig, "Transmissibility lower -> upper frame, heave, roll and pitch (H1 "
-                 f"estimate), each variant on the default drive ({cmp.drives[0]['label']})")))
-    write_report(path, "activecab compare-controllers", provenance, sections)
-
-
-def write_comparison(cmp: Comparison, out: str | Path, report: bool = True) -> list[Path]:
-    """Write ``comparison.json``, ``comparison.parquet`` and ``report.html`` into ``out``.
-
-    ``out`` is an existing folder (the command writes into an
-    :class:`~activecab.outputs.OutputFolder`'s temporary one).
-
-    Parameters
-    ----------
-    cmp : Comparison
-    out : str or Path
-    report : bool
-        Write ``report.html``.
-
-    Returns
-    -------
-    list of Path
-    """
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
-    from activecab.jsontext import dumps
-    from activecab.outputs import atomic_path, write_text
-
-    out = Path(out)
-    paths = [write_text(out / "comparison.json", dumps(cmp.to_dict()) + "\n")]
-    columns = list(cmp.rows[0]) if cmp.rows else []
-    table = pa.table({c: [r[c] for r in cmp.rows] for c in columns})
-    with atomic_path(out / "comparison.parquet") as tmp:
-        pq.write_table(table, tmp)
-    paths.append(out / "comparison.parquet")
-    if report:
-        _report(out / "report.html", cmp)
-        paths.append(out / "report.html")
-    return paths

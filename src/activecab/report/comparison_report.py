@@ -1,0 +1,103 @@
+"""The controller comparison's files: ``comparison.json``, ``comparison.parquet`` and
+``report.html`` (:func:`write_comparison`), from a
+:class:`~activecab.studies.compare_controllers.Comparison`."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from activecab.studies.compare_controllers import Comparison, variant_names
+
+__all__ = ["write_comparison"]
+
+
+def _fmt(x, digits: int = 3) -> str:
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "-"
+    return f"{x:.{digits}g}"
+
+
+def _report(path: Path, cmp: Comparison) -> None:
+    from activecab.report.html import figure_html, table_html, write_report
+    from activecab.report.simulation_figures import transmissibility_figure
+
+    provenance = {
+        "parameter set": f"{cmp.params.name} (base {cmp.params.base}"
+                         f"{', file ' + cmp.params_source if cmp.params_source else ''})",
+        "drives": "; ".join(f"{d['label']}, {d['duration']:.0f} s" for d in cmp.drives),
+        "laws (active)": ", ".join(cmp.laws),
+        "variants": ", ".join(variant_names(cmp.laws)),
+        "model": cmp.model,
+    }
+    sections = []
+    comfort_rows, hw_rows = {}, {}
+    for row in cmp.rows:
+        key = (row["speed_m_s"], row["seed"])
+        comfort_rows.setdefault(key, []).append(
+            [row["variant"], _fmt(row["a8_m_s2"]), row["a8_axis"], row["a8_verdict"],
+             _fmt(row["vdv_day_m_s175"]), row["vdv_axis"], row["vdv_verdict"],
+             row["verdict"], _fmt(row["aw_x"]), _fmt(row["aw_y"]), _fmt(row["aw_z"]),
+             _fmt(row["aw_roll"]), _fmt(row["aw_pitch"])])
+        hw_rows.setdefault(key, []).append(
+            [row["variant"], _fmt(row["max_stroke_mm"]), _fmt(row["mean_total_lpm"]),
+             _fmt(row["peak_total_lpm"]), _fmt(row["mean_supply_kw"]),
+             _fmt(row["peak_supply_kw"]), _fmt(row["valve_saturated_fraction"]),
+             row["warnings"]])
+    comfort_head = ["variant", "A(8) (m/s^2)", "axis", "A(8) verdict",
+                    "daily VDV (m/s^1.75)", "axis", "VDV verdict", "combined verdict",
+                    "a_w,x (m/s^2)", "a_w,y (m/s^2)", "a_w,z (m/s^2)",
+                    "a_w,roll (rad/s^2)", "a_w,pitch (rad/s^2)"]
+    hw_head = ["variant", "max |stroke| (mm)", "mean flow (l/min)", "peak flow (l/min)",
+               "mean supply power (kW)", "peak supply power (kW)",
+               "valve saturated (fraction)", "warnings"]
+    for d in cmp.drives:
+        key = (d["speed"], d["seed"])
+        sections.append((f"Comfort: {d['label']}", table_html(
+            comfort_head, comfort_rows[key], "2002/44/EC daily exposure (8 h): A(8) action "
+            "0.5, limit 1.15 m/s^2; VDV action 9.1, limit 21 m/s^1.75; the combined "
+            "verdict is the worse of the two")))
+        sections.append((f"Strokes, flows, power: {d['label']}",
+                         table_html(hw_head, hw_rows[key])))
+    if cmp.default_runs:
+        fig = transmissibility_figure(cmp.default_runs)
+        sections.append((f"Transmissibility: {cmp.drives[0]['label']}", figure_html(
+            fig, "Transmissibility lower -> upper frame, heave, roll and pitch (H1 "
+                 f"estimate), each variant on the default drive ({cmp.drives[0]['label']})")))
+    write_report(path, "activecab compare-controllers", provenance, sections)
+
+
+def write_comparison(cmp: Comparison, out: str | Path, report: bool = True) -> list[Path]:
+    """Write ``comparison.json``, ``comparison.parquet`` and ``report.html`` into ``out``.
+
+    ``out`` is an existing folder (the command writes into an
+    :class:`~activecab.outputs.OutputFolder`'s temporary one).
+
+    Parameters
+    ----------
+    cmp : Comparison
+    out : str or Path
+    report : bool
+        Write ``report.html``.
+
+    Returns
+    -------
+    list of Path
+    """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from activecab.jsontext import dumps
+    from activecab.outputs import atomic_path, write_text
+
+    out = Path(out)
+    paths = [write_text(out / "comparison.json", dumps(cmp.to_dict()) + "\n")]
+    columns = list(cmp.rows[0]) if cmp.rows else []
+    table = pa.table({c: [r[c] for r in cmp.rows] for c in columns})
+    with atomic_path(out / "comparison.parquet") as tmp:
+        pq.write_table(table, tmp)
+    paths.append(out / "comparison.parquet")
+    if report:
+        _report(out / "report.html", cmp)
+        paths.append(out / "report.html")
+    return paths
