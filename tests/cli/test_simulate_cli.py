@@ -162,3 +162,57 @@ def test_hardware_and_law_by_their_names(tmp_path, capsys):
                  "--out", str(tmp_path / "c")]) == 2
     err = capsys.readouterr().err
     assert "law" in err and "thesis" in err and "Traceback" not in err
+
+
+def _fake_job(path="tests/simulation/data/default_summary_before_redesign.json"):
+    from pathlib import Path
+    from types import SimpleNamespace
+    summary = json.loads((Path(__file__).parents[1] / "simulation" / "data"
+                          / Path(path).name).read_text())
+    names = ("locked", "passive", "active")
+    for n in names:
+        summary[n].setdefault("wall_time_s", 1.0)
+    summary.setdefault("sim_seconds_per_wall_second", 10.0)
+    return SimpleNamespace(summary=summary, runs=dict.fromkeys(names), comfort={})
+
+
+def test_table_shows_both_verdicts_and_the_worse(capsys):
+    from activecab.cli.simulate import _print_table
+    from activecab.comfort import directive
+    job = _fake_job()
+    _print_table(job, 3.0)
+    out = capsys.readouterr().out
+    lines = {line[:30].strip(): line[30:].split("  ") for line in out.splitlines()}
+    cells = lambda label: [c.strip() for c in lines[label] if c.strip()]  # noqa: E731
+    assert cells("A(8) (m/s^2), axis")[2] == "0.4173 (z)"
+    assert cells("A(8) verdict") == ["above action", "above action", "below action"]
+    assert cells("daily VDV (m/s^1.75), axis")[2] == "9.906 (z)"
+    assert cells("daily VDV verdict") == ["above limit", "above action", "above action"]
+    assert cells("directive (worse of the two)") == ["above limit", "above action",
+                                                     "above action"]
+    for value in (directive.ACTION_A8, directive.LIMIT_A8, directive.ACTION_VDV,
+                  directive.LIMIT_VDV):
+        assert f"{value:g} m/s^" in out.splitlines()[-1]
+    # the active run's MTVV/a_w,z is 1.59/0.417 = 3.8 > 1.5: the additional methods apply
+    assert "ISO 2631-1 6.3:" in out and "active MTVV/a_w 3.8 (z)" in out
+    assert "6.3" not in out.splitlines()[-1]
+
+
+def test_additional_methods_only_when_called_for():
+    from activecab.cli.simulate import additional_methods
+    calm = {"aw_x": 1.0, "crest_x": 3.0, "mtvv_x": 1.2, "vdv_x": 1.0,
+            "aw_y": 0.0, "crest_y": 20.0, "mtvv_y": 5.0}
+    assert additional_methods(calm, 16.0) == []
+    shocks = dict(calm, crest_x=9.5, vdv_x=4.0, aw_z=1.0, mtvv_z=1.6, mtvv_x=1.7)
+    assert additional_methods(shocks, 16.0) == ["crest factor 9.5 (x)", "MTVV/a_w 1.7 (x)",
+                                               "VDV/(a_w T^1/4) 2 (x)"]
+    assert additional_methods(shocks, None) == ["crest factor 9.5 (x)", "MTVV/a_w 1.7 (x)"]
+
+
+def test_summary_has_the_combined_verdict(run):
+    _, out = run
+    summary = json.loads((out / "summary.json").read_text())
+    from activecab.comfort.directive import worse
+    for ctrl in ("locked", "passive", "active"):
+        c = summary[ctrl]["comfort"]
+        assert c["verdict"] == worse(c["a8_verdict"], c["vdv_verdict"])

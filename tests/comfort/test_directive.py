@@ -53,3 +53,14 @@ def test_bad_durations_are_input_errors():
         d.a8({"x": 0, "y": 0, "z": 1}, 0.0)
     with pytest.raises(InputError):
         d.daily_vdv({"x": 0, "y": 0, "z": 1}, -1.0, 3600.0)
+
+
+def test_worse_of_the_verdicts():
+    from activecab.comfort.directive import VERDICTS, worse
+    assert worse("below action value", "above action value") == "above action value"
+    assert worse("above limit value", "below action value") == "above limit value"
+    assert worse(VERDICTS[0]) == VERDICTS[0]
+    with pytest.raises(InputError):
+        worse("fine")
+    with pytest.raises(InputError):
+        worse()

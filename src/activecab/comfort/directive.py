@@ -35,6 +35,8 @@ __all__ = [
     "a8",
     "daily_vdv",
     "verdict",
+    "VERDICTS",
+    "worse",
     "exposure",
 ]
 
@@ -122,6 +124,33 @@ def verdict(value: float, action: float, limit: float) -> str:
     return "below action value"
 
 
+VERDICTS = ("below action value", "above action value", "above limit value")  # mild first
+
+
+def worse(*verdicts: str) -> str:
+    """The worst of :func:`verdict`'s answers: the directive's verdict on A(8) and VDV.
+
+    The directive lets the daily exposure be assessed by A(8) or by the daily VDV; a run
+    reads as the worse of the two.
+
+    Parameters
+    ----------
+    *verdicts : str
+        Answers of :func:`verdict` (at least one).
+
+    Returns
+    -------
+    str
+        The one furthest along :data:`VERDICTS`.
+    """
+    if not verdicts:
+        raise InputError("verdicts", "none", "at least one verdict")
+    for v in verdicts:
+        if v not in VERDICTS:
+            raise InputError("verdict", v, f"one of {', '.join(VERDICTS)}")
+    return max(verdicts, key=VERDICTS.index)
+
+
 @dataclass(frozen=True)
 class Exposure:
     """A day's exposure against the directive."""
@@ -133,6 +162,11 @@ class Exposure:
     vdv_day: float            # m/s^1.75
     vdv_axis: str
     vdv_verdict: str
+
+    @property
+    def verdict(self) -> str:
+        """The worse of :attr:`a8_verdict` and :attr:`vdv_verdict` (:func:`worse`)."""
+        return worse(self.a8_verdict, self.vdv_verdict)
 
 
 def exposure(aw: dict[str, float], vdv: dict[str, float], measured_s: float,

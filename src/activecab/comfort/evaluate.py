@@ -90,6 +90,11 @@ class ComfortResult:
     basic_method_ok: bool = True
 
     @property
+    def verdict(self) -> str:
+        """The directive's combined verdict: the worse of A(8)'s and the daily VDV's."""
+        return directive.worse(self.a8_verdict, self.vdv_verdict)
+
+    @property
     def crest_z(self) -> float:
         return self.crest["z"]
 
@@ -102,7 +107,7 @@ class ComfortResult:
         out: dict[str, float | str] = {}
         for name in ("aw_x", "aw_y", "aw_z", "aw_roll", "aw_pitch", "aw_yaw", "vtv",
                      "vtv_health", "vdv_x", "vdv_y", "vdv_z", "a8", "a8_axis",
-                     "a8_verdict", "vdv_day", "vdv_axis", "vdv_verdict", "exposure_s"):
+                     "a8_verdict", "vdv_day", "vdv_axis", "vdv_verdict", "verdict", "exposure_s"):
             out[f"comfort.{name}"] = getattr(self, name)
         for axis, value in self.crest.items():
             out[f"comfort.crest_{axis}"] = value
