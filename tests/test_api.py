@@ -285,7 +285,8 @@ def test_the_command_line_names_a_python_law_as_file_or_module(tmp_path, monkeyp
     assert main(["simulate", "--duration", "2", "--controller", "active", "--law", law,
                  "--out", str(out), "--no-report", "--json"]) == 0
     s = json.loads((out / "summary.json").read_text())
-    assert s["law"] == {"name": law, "kind": "python"} and list(s)[-3:-2] == ["active"]
+    assert s["law"] == {"name": law, "kind": "python"}
+    assert list(s)[-4:] == ["active", "wall_time_s", "sim_seconds_per_wall_second", "units"]
     monkeypatch.chdir(tmp_path)  # a module beside you, as `python -m` finds it
     assert activecab.resolve_law("hold_law:Hold")[0] == "hold_law:Hold"
     capsys.readouterr()

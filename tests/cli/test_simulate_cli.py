@@ -216,3 +216,34 @@ def test_summary_has_the_combined_verdict(run):
     for ctrl in ("locked", "passive", "active"):
         c = summary[ctrl]["comfort"]
         assert c["verdict"] == worse(c["a8_verdict"], c["vdv_verdict"])
+
+
+def test_summary_json_has_a_unit_for_every_leaf(run):
+    from activecab.simulation.units import summary_units
+    _, out = run
+    summary = json.loads((out / "summary.json").read_text())
+    units = summary["units"]
+    assert units == summary_units(summary) and not any(k.startswith("units.") for k in units)
+    assert units["active.comfort.a8"] == "m/s^2"
+    assert units["active.comfort.vdv_day"] == "m/s^1.75"
+    assert units["active.comfort.verdict"] == ""
+    assert units["locked.stroke.max_abs_mm"] == "mm"
+    assert units["active.flow.mean_total_lpm"] == "l/min"
+    assert units["excitation.duration"] == "s"
+
+    def leaves(d, prefix=""):
+        for key, value in d.items():
+            if isinstance(value, dict):
+                yield from leaves(value, f"{prefix}{key}.")
+            else:
+                yield f"{prefix}{key}", value
+
+    numeric = 0
+    for key, value in leaves({k: v for k, v in summary.items() if k != "units"}):
+        assert key in units, key
+        items = value if isinstance(value, list) else [value]
+        if items and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                         for v in items):
+            numeric += 1
+            assert units[key], key
+    assert numeric > 50

@@ -137,6 +137,8 @@ def _simulate(args, params, scenario, columns, out: Path, start: float) -> int:
                                 params_source=args.params, plant="detailed")
         job.summary["detailed"] = {c: detailed.summary[c] for c in order}
         job.summary["detailed"]["model"] = detailed.summary["model"]
+        from activecab.simulation.units import summary_units
+        job.summary["units"] = summary_units(job.summary)  # with the detailed runs' leaves
         for ctrl, ts in detailed.runs.items():
             ts.write_netcdf(out / f"{ctrl}_detailed.nc")
     write_text(out / "summary.json", dumps(job.summary) + "\n")

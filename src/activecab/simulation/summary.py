@@ -17,9 +17,10 @@ from activecab.comfort.evaluate import ComfortResult
 from activecab.mechanics.kinematics import euler_accelerations
 from activecab.params.schema import ParameterSet
 from activecab.simulation.results import TimeSeries
+from activecab.simulation.units import summary_units
 
 __all__ = ["upper_motion", "lower_motion", "lower_accelerations", "comfort_of", "summarize",
-           "run_warnings", "LPM"]
+           "run_warnings", "summary_units", "LPM"]
 
 LPM = 60000.0  # (l/min) per (m^3/s)
 

@@ -22,6 +22,7 @@ from activecab.simulation.plants import plant_class, plant_names
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.scenario import Scenario
 from activecab.simulation.summary import comfort_of, summarize
+from activecab.simulation.units import summary_units
 
 __all__ = ["MainJob", "PLANTS", "MIN_DURATION_S", "build_excitation", "run_main_job"]
 
@@ -172,4 +173,5 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         "wall_time_s": time.perf_counter() - wall0,
         "sim_seconds_per_wall_second": simulated / sim_wall if sim_wall > 0 else None,
     }
+    summary["units"] = summary_units(summary)  # every leaf's unit, by dotted key
     return MainJob(motion=motion, runs=runs, summary=summary, comfort=comfort)
