@@ -67,3 +67,13 @@ def test_design_command_reports_the_heave_loop_on_the_cascade(tmp_path, capsys):
     assert cas["design_plant"] == "ideal"
     assert cas["margins"]["peak_sensitivity_db"] > 9.0     # 10.7 dB near 3.3 Hz
     assert cas["transmissibility"]["4"] > 1.15
+
+
+def test_design_prints_both_gain_margins_labelled(capsys):
+    assert main(["design", "--config", "cabin"]) == 0
+    out = capsys.readouterr().out
+    rows = {line[:26].strip(): line[26:].split() for line in out.splitlines()}
+    upper = [float(v) for v in rows["gain margin, upper (dB)"][:3]]
+    lower = [float(v) for v in rows["gain margin, lower (dB)"][:3]]
+    assert all(u > 6.0 for u in upper) and all(v < -6.0 for v in lower)
+    assert "gain margin (dB)" not in out and "GM up (dB)" in out and "GM low (dB)" in out

@@ -19,7 +19,10 @@ REQUIREMENTS = {
     "amplitude_ratio": "~1 at 0.5 Hz, clearly < 1 near 2 Hz, ~1 at 3 Hz and up",
 }
 KEYS = ("rise_time_s", "overshoot_pct", "settling_time_s", "bandwidth_rad_s",
-        "gain_margin_db", "phase_margin_deg", "attenuation_up_to_hz")
+        "gain_margin_db", "gain_margin_upper_db", "gain_margin_lower_db", "phase_margin_deg",
+        "attenuation_up_to_hz")
+# the printed table: both gain margins labelled, not python-control's nearest-to-0-dB one
+TABLE_KEYS = tuple(k for k in KEYS if k != "gain_margin_db")
 
 
 def register(sub) -> None:
@@ -71,16 +74,19 @@ def print_tables(study: DesignStudy) -> None:
     print(f"reference low-pass corner: {study.reference_lowpass_hz:.3g} Hz\n")
     labels = {"rise_time_s": "rise time (s)", "overshoot_pct": "overshoot (%)",
               "settling_time_s": "settling time 2 % (s)", "bandwidth_rad_s":
-              "bandwidth (rad/s)", "gain_margin_db": "gain margin (dB)",
+              "bandwidth (rad/s)", "gain_margin_upper_db": "gain margin, upper (dB)",
+              "gain_margin_lower_db": "gain margin, lower (dB)",
               "phase_margin_deg": "phase margin (deg)", "attenuation_up_to_hz":
               "|S| < 1 up to (Hz)"}
     axes = list(study.axes)
     print(f"{'index (Tables 4.1-4.3)':<26}" + "".join(f"{a:>12}" for a in axes)
           + "   thesis")
-    for k in KEYS:
+    for k in TABLE_KEYS:
         print(f"{labels[k]:<26}" + "".join(f"{_fmt(study.axes[a].indices[k]):>12}"
                                            for a in axes)
               + f"   {REQUIREMENTS.get(k, '')}")
+    print("  gain margin: upper, the gain increase to instability; lower, the gain reduction "
+          "to instability of a conditionally stable loop (-inf: none)")
     print(f"\n{'closed loop (3-DOF)':<26}{'f (Hz)':>8}{'ratio':>9}{'linear':>9}"
           f"{'phase':>9}{'stroke (mm)':>13}{'force (kN)':>12}")
     for a in axes:
@@ -89,18 +95,18 @@ def print_tables(study: DesignStudy) -> None:
                   f"{r.amplitude_ratio_linear:>9.3f}{r.phase_deg:>9.1f}"
                   f"{1000 * r.stroke_used_m:>13.1f}{r.force_peak_n / 1000:>12.2f}")
     print(f"  thesis: {REQUIREMENTS['amplitude_ratio']}")
-    print(f"\n{'robustness (open-loop plant)':<30}{'max |pole|':>11}{'GM (dB)':>9}"
-          f"{'GM- (dB)':>10}{'PM (deg)':>10}")
+    print(f"\n{'robustness (open-loop plant)':<30}{'max |pole|':>11}{'GM up (dB)':>12}"
+          f"{'GM low (dB)':>12}{'PM (deg)':>10}")
     for a in axes:
         rb = study.axes[a].robustness["open_loop"]
-        print(f"{a:<30}{rb['max_pole_abs']:>11.4f}{_fmt(rb['gain_margin_db']):>9}"
-              f"{_fmt(rb['gain_reduction_margin_db']):>10}{rb['phase_margin_deg']:>10.1f}")
+        print(f"{a:<30}{rb['max_pole_abs']:>11.4f}{_fmt(rb['gain_margin_db']):>12}"
+              f"{_fmt(rb['gain_reduction_margin_db']):>12}{rb['phase_margin_deg']:>10.1f}")
     heave = study.axes.get("heave")
     if heave is not None and heave.cascade:
         m = heave.cascade["margins"]
         print(f"\nheave on the cascade (IMC force loop, 50 Hz hold; design plant "
               f"{heave.cascade['design_plant']!r}): PM {m['phase_margin_deg']:.1f} deg, "
-              f"GM {_fmt(m['gain_margin_db'])} dB, peak |S| {m['peak_sensitivity_db']:.1f} "
+              f"GM upper {_fmt(m['gain_margin_db'])} dB, peak |S| {m['peak_sensitivity_db']:.1f} "
               f"dB at {m['peak_sensitivity_hz']:.2f} Hz")
         print("  linear |z_u/z_l|: " + ", ".join(
             f"{f} Hz {v:.2f}" for f, v in heave.cascade["transmissibility"].items()))

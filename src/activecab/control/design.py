@@ -359,10 +359,26 @@ def indices(design: AxisDesign) -> dict[str, float]:
     ``bandwidth_rad_s``, ``gain_margin_db``, ``phase_margin_deg``, plus
     ``crossover_rad_s``, ``phase_crossover_rad_s``, ``attenuation_up_to_hz``,
     ``peak_sensitivity_db`` and the gains.
+
+    ``gain_margin_db`` is python-control's single margin, the one nearest 0 dB: for a
+    conditionally stable loop (the PID on an integrating plant) the lower one, negative.
+    ``gain_margin_upper_db`` (the gain increase to instability; ``inf`` if none) and
+    ``gain_margin_lower_db`` (the gain reduction to instability; ``-inf`` if none) give
+    both.
+
+    Parameters
+    ----------
+    design : AxisDesign
+
+    Returns
+    -------
+    dict of str to float
     """
     T_ry = design.T_ry
     info = control.step_info(T_ry, SettlingTimeThreshold=0.02, RiseTimeLimits=(0.1, 0.9))
     gm, pm, _, wpc, wgc, _ = _stability_margins(design.L)
+    gms = np.atleast_1d(np.asarray(_stability_margins(design.L, returnall=True)[0], float))
+    up, lo = gms[np.isfinite(gms) & (gms > 1)], gms[np.isfinite(gms) & (gms < 1)]
     w, s_mag, _ = sensitivity_response(design)
     c = design.pid
     return {
@@ -371,6 +387,8 @@ def indices(design: AxisDesign) -> dict[str, float]:
         "settling_time_s": float(info["SettlingTime"]),
         "bandwidth_rad_s": bandwidth(T_ry),
         "gain_margin_db": float(20 * math.log10(gm)) if np.isfinite(gm) else float("inf"),
+        "gain_margin_upper_db": float(20 * np.log10(up.min())) if up.size else float("inf"),
+        "gain_margin_lower_db": float(20 * np.log10(lo.max())) if lo.size else float("-inf"),
         "phase_margin_deg": float(pm),
         "crossover_rad_s": float(wgc),
         "phase_crossover_rad_s": float(wpc),
