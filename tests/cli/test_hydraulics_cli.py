@@ -31,3 +31,13 @@ def test_unwritable_out_is_one_line_error(tmp_path, capsys):
     assert main(["hydraulics", "--out", str(blocker / "sub")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("activecab: error: --out") and len(err.strip().splitlines()) == 1
+
+
+def test_text_output_has_units_and_sensible_digits(capsys):
+    assert main(["hydraulics"]) == 0
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if "valve corner" in x)
+    assert "{" not in line and "order1" not in line
+    assert "first-order" in line and "second-order" in line and line.endswith(" Hz")
+    import re
+    assert all(len(n.partition(".")[2]) <= 1 for n in re.findall(r"\d+\.\d+", line))

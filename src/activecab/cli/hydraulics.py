@@ -76,15 +76,20 @@ def summary(rep: HydraulicsReport) -> dict:
     }
 
 
+_ORDER_NAMES = {"order1": "first-order", "order2": "second-order"}
+
+
 def _print(rep: HydraulicsReport, s: dict) -> None:
     lin = s["linearisation"]
     print(f"hydraulics of parameter set {rep.params!r} (base {rep.base}); one cylinder "
           f"carrying {rep.mass_kg:g} kg")
-    print(f"  valve corner: {s['valve']['corner_hz']}")
-    print(f"  end stop: overshoot {rep.end_stop.max_overshoot_m:.2e} m, leaves the stop "
+    print("  valve corner (-3 dB, unit-gain spool model): " + ", ".join(
+        f"{_ORDER_NAMES.get(k, k)} {v:.1f} Hz" for k, v in s["valve"]["corner_hz"].items()))
+    print(f"  end stop: overshoot {rep.end_stop.max_overshoot_m * 1e3:.3g} mm, leaves the stop "
           f"{rep.end_stop.leave_delay_s * 1e3:.1f} ms after the command reverses")
-    print("  oil-column resonance: " + ", ".join(f"{k} {v:.1f} Hz"
-                                                 for k, v in rep.bulk.resonance_hz.items()))
+    print("  oil-column resonance: " + ", ".join(
+        f"{v:.1f} Hz at bulk modulus {float(k.partition('=')[2]):.3g} Pa"
+        if k.startswith("beta=") else f"{k} {v:.1f} Hz" for k, v in rep.bulk.resonance_hz.items()))
     print(f"  linearisation (U_q {lin['point']['u_v']:.4f} V, P_Lq "
           f"{lin['point']['p_l_pa'] / 1e5:.2f} bar): FD error {lin['fd_max_rel_error']:.1e}; "
           f"step {lin['step_small_v']:g} V error {lin['step_error_small']:.2%} (P_L), "
