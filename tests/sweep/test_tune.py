@@ -89,3 +89,12 @@ def test_tune_searches_the_laws_design_keys():
             law_space(p, "no_design")
     finally:
         LAWS.remove("no_design")
+
+
+def test_tune_says_plainly_when_no_trial_beat_the_start():
+    from activecab.cli.tune import improvement_line
+    line = improvement_line(0.0, 4, 2.0)
+    assert line.startswith("no trial beat the starting design (4 trials") and "%" not in line
+    assert improvement_line(-0.01, 1, 2.0).startswith("no trial beat")
+    assert improvement_line(0.123, 8, 2.0).startswith("improvement 12.3 %")
+    assert improvement_line(0.1, 8, 2.0, feasible=False).endswith("met both constraints)")

@@ -14,6 +14,35 @@ if TYPE_CHECKING:
     from activecab.simulation.scenario import Scenario
 
 
+def improvement_line(improvement: float, n_trials: int, wall_time_s: float,
+                     feasible: bool = True) -> str:
+    """The closing line of ``tune``: the improvement, or plainly that none was found.
+
+    Parameters
+    ----------
+    improvement : float
+        Relative reduction of the objective, best against start (0.2 = 20 % lower).
+    n_trials : int
+        Trials run.
+    wall_time_s : float
+        Wall time of the search (s).
+    feasible : bool
+        Whether the best point met both constraints.
+
+    Returns
+    -------
+    str
+    """
+    trials = f"{n_trials} trial{'s' if n_trials != 1 else ''}"
+    if not improvement > 0:
+        text = (f"no trial beat the starting design ({trials} in {wall_time_s:.1f} s): "
+                "tuned.toml holds the starting values; a larger --budget may find better")
+    else:
+        text = (f"improvement {100 * improvement:.3g} % of the objective over the starting "
+                f"design ({trials} in {wall_time_s:.1f} s)")
+    return text + ("" if feasible else " (no trial met both constraints)")
+
+
 def register(sub) -> None:
     parser = sub.add_parser("tune", help="tune the outer-loop gains and filter corners for "
                             "seat comfort within stroke and flow (Optuna trials on Dask)")
@@ -117,7 +146,7 @@ def _run(args) -> int:
     print(f"{'peak flow (l/min)':<30}{so['flow_lpm']:>12.4g}{bo['flow_lpm']:>12.4g}"
           f"{lim['flow_max_lpm']:>12.4g}")
     print(f"{'objective':<30}{so['objective']:>12.4g}{bo['objective']:>12.4g}")
-    print(f"\nimprovement {100 * result.improvement:.1f} % in {result.wall_time_s:.1f} s"
-          f"{'' if bo['feasible'] else ' (no trial met both constraints)'}")
+    print("\n" + improvement_line(result.improvement, len(result.trials),
+                                  result.wall_time_s, bo["feasible"]))
     print(f"wrote {toml_path} (use: --params {toml_path}) and {out / 'tune.json'}")
     return 0
