@@ -109,3 +109,27 @@ def test_outputs_are_ordinary_readable_files(tmp_path):
     from activecab.outputs import write_text
     path = write_text(tmp_path / "x.txt", "hello")
     assert path.stat().st_mode & 0o777 == 0o644
+
+
+@pytest.mark.parametrize("command", ["simulate", "tune", "sweep"])
+def test_every_option_of_the_long_commands_shows_its_default(command):
+    import argparse
+
+    from activecab.cli import build_parser
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    parser = sub.choices[command]
+    for action in parser._actions:
+        if isinstance(action, argparse._HelpAction) or not action.option_strings:
+            continue
+        assert action.help and "default" in action.help, (command, action.option_strings)
+
+
+def test_help_names_the_forest_scenarios_values():
+    from activecab.cli import build_parser
+    from activecab.simulation.scenario import SCENARIOS
+    forest = SCENARIOS["forest"]
+    import argparse
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    text = " ".join(sub.choices["simulate"].format_help().split())
+    assert f"forest {forest.duration:g} s" in text and f"forest {forest.speed:g} m/s" in text
+    assert f"forest {forest.seed}" in text

@@ -30,14 +30,23 @@ def to_jsonable(obj: Any) -> Any:
     return _to_jsonable(obj)
 
 
-def add_params_options(parser, config: bool = True) -> None:
-    """``--config`` and ``--params``, the parameter-set options every command takes."""
+def add_params_options(parser, config: bool = True, params_help: str | None = None) -> None:
+    """``--config`` and ``--params``, the parameter-set options every command takes.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+    config : bool
+        Add ``--config`` too.
+    params_help : str, optional
+        Help text of ``--params`` (default: "TOML file overriding the defaults").
+    """
     if config:
         parser.add_argument("--config", choices=CONFIGURATIONS, default=None,
                             help="named default configuration (default: cabin, or the "
                                  "file's base)")
     parser.add_argument("--params", metavar="FILE", default=None,
-                        help="TOML file overriding the defaults")
+                        help=params_help or "TOML file overriding the defaults")
 
 
 def params_from(args, check: bool = False) -> ParameterSet:

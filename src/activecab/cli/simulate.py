@@ -19,16 +19,24 @@ def register(sub) -> None:
     parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
                         help=f"built-in ({', '.join(SCENARIO_NAMES)}; default forest) or a TOML "
                              "file")
-    add_params_options(parser, config=False)
+    add_params_options(parser, config=False,
+                       params_help="TOML file overriding the defaults (default: the built-in "
+                                   "cabin set)")
     parser.add_argument("--excitation", metavar="FILE.csv", default=None,
-                        help="measured lower-frame motion instead of the synthetic track")
+                        help="measured lower-frame motion instead of the synthetic track "
+                             "(default: the scenario's excitation, the synthetic track)")
     parser.add_argument("--columns", default=None, metavar="NAME=COLUMN,...",
                         help="map the measured file's column names, e.g. "
-                             "time_s=t,heave_acc_m_s2=az,roll_rate_rad_s=gx,pitch_rate_rad_s=gy")
-    parser.add_argument("--duration", type=finite_float, default=None, metavar="S")
-    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S")
+                             "time_s=t,heave_acc_m_s2=az,roll_rate_rad_s=gx,pitch_rate_rad_s=gy "
+                             "(default: the file's own column names)")
+    parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
+                        help="simulated time in s (default: the scenario's; forest 60 s)")
+    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S",
+                        help="terrain speed of the synthetic track in m/s (default: the "
+                             "scenario's; forest 1 m/s)")
     parser.add_argument("--seed", type=nonneg_int, default=None,
-                        help="seed of the synthetic terrain and of the sensor noise")
+                        help="seed of the synthetic terrain and of the sensor noise (default: the "
+                             "scenario's; forest 0)")
     parser.add_argument("--hardware", "--controller", dest="controller",
                         choices=(*CONTROLLERS, "all"), default="all",
                         help="the variants: valves locked, passive spring-dampers, active "
@@ -44,11 +52,14 @@ def register(sub) -> None:
                         default="simplified",
                         help="the 3-DOF model, the MuJoCo linkage (slower), or both on the "
                              "same excitation (the detailed runs under 'detailed' in "
-                             "summary.json and in the report)")
-    parser.add_argument("--out", metavar="DIR", default="out/simulate")
+                             "summary.json and in the report; default simplified)")
+    parser.add_argument("--out", metavar="DIR", default="out/simulate",
+                        help="output folder (default out/simulate)")
     add_overwrite_option(parser)
-    parser.add_argument("--no-report", action="store_true", help="skip report.html")
-    parser.add_argument("--json", action="store_true", help="print summary.json")
+    parser.add_argument("--no-report", action="store_true",
+                        help="skip report.html (default: write it)")
+    parser.add_argument("--json", action="store_true",
+                        help="print summary.json instead of the table (default: the table)")
     parser.set_defaults(run=_run)
 
 

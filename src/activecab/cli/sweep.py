@@ -19,12 +19,16 @@ def register(sub) -> None:
                              "a local cluster of one worker process per core)")
     parser.add_argument("--workers", type=int, default=None, metavar="N",
                         help="worker processes of the local cluster (default: one per core)")
-    parser.add_argument("--out", metavar="DIR", default="out/sweep")
+    parser.add_argument("--out", metavar="DIR", default="out/sweep",
+                        help="output folder (default out/sweep)")
     parser.add_argument("--resume", action="store_true",
-                        help="continue the sweep in DIR, skipping the points already done")
+                        help="continue the sweep in DIR, skipping the points already done "
+                             "(default: start afresh)")
     add_overwrite_option(parser)
-    parser.add_argument("--no-report", action="store_true", help="skip report.html")
-    parser.add_argument("--json", action="store_true", help="print the run's summary as JSON")
+    parser.add_argument("--no-report", action="store_true",
+                        help="skip report.html (default: write it)")
+    parser.add_argument("--json", action="store_true",
+                        help="print the run's summary as JSON (default: two lines of text)")
     parser.set_defaults(run=_run)
 
 

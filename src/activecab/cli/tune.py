@@ -46,14 +46,20 @@ def improvement_line(improvement: float, n_trials: int, wall_time_s: float,
 def register(sub) -> None:
     parser = sub.add_parser("tune", help="tune the outer-loop gains and filter corners for "
                             "seat comfort within stroke and flow (Optuna trials on Dask)")
-    add_params_options(parser, config=False)
+    add_params_options(parser, config=False,
+                       params_help="TOML file overriding the defaults (default: the built-in "
+                                   "cabin set)")
     parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
                         help=f"built-in ({', '.join(SCENARIO_NAMES)}; default forest) or a TOML "
                              "file")
-    parser.add_argument("--duration", type=finite_float, default=None, metavar="S")
-    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S")
+    parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
+                        help="simulated time in s (default: the scenario's; forest 60 s)")
+    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S",
+                        help="terrain speed of the synthetic track in m/s (default: the "
+                             "scenario's; forest 1 m/s)")
     parser.add_argument("--seed", type=nonneg_int, default=None,
-                        help="terrain and sensor-noise seed of the scenario")
+                        help="terrain and sensor-noise seed of the scenario (default: the "
+                             "scenario's; forest 0)")
     parser.add_argument("--budget", type=int, default=64, metavar="N",
                         help="number of trials (default 64)")
     parser.add_argument("--law", default="thesis", metavar="NAME",
@@ -63,13 +69,16 @@ def register(sub) -> None:
                         help="weighted seat acceleration to minimise: A(8), all axes "
                              "(default), or a_w,z alone")
     parser.add_argument("--sampler-seed", type=nonneg_int, default=0,
-                        help="seed of the optimiser")
+                        help="seed of the optimiser (default 0)")
     parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
                         help="a running Dask scheduler (default: a local cluster)")
-    parser.add_argument("--workers", type=int, default=None, metavar="N")
-    parser.add_argument("--out", metavar="DIR", default="out/tune")
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="worker processes of the local cluster (default: one per core)")
+    parser.add_argument("--out", metavar="DIR", default="out/tune",
+                        help="output folder (default out/tune)")
     add_overwrite_option(parser)
-    parser.add_argument("--json", action="store_true", help="print tune.json")
+    parser.add_argument("--json", action="store_true",
+                        help="print tune.json instead of the table (default: the table)")
     parser.set_defaults(run=_run)
 
 
