@@ -247,3 +247,12 @@ def test_summary_json_has_a_unit_for_every_leaf(run):
             numeric += 1
             assert units[key], key
     assert numeric > 50
+
+
+def test_wrote_line_names_every_file(tmp_path, capsys):
+    out = tmp_path / "sim"
+    assert main(["simulate", "--duration", "3", "--hardware", "active", "--no-report",
+                 "--out", str(out)]) == 0
+    line = capsys.readouterr().out.strip().splitlines()[-1]
+    assert line.startswith("wrote ") and "active.nc" in line and "flows.csv" in line
+    assert (out / "flows.csv").is_file()

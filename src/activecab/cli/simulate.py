@@ -101,8 +101,9 @@ def _run(args) -> int:
     with folder as out:
         code = _simulate(args, params, scenario, columns, out, start)
     if not args.json:
-        print(f"wrote {folder.final / 'summary.json'}, "
-              f"{', '.join(p.name for p in sorted(folder.final.glob('*.nc')))}"
+        extra = [p.name for p in sorted(folder.final.glob("*.nc"))]
+        extra += [p.name for p in sorted(folder.final.glob("*.csv"))]
+        print(f"wrote {folder.final / 'summary.json'}, {', '.join(extra)}"
               + ("" if args.no_report else f" and {folder.final / 'report.html'}"))
     return code
 
