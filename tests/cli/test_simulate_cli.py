@@ -194,7 +194,7 @@ def test_table_shows_both_verdicts_and_the_worse(capsys):
                   directive.LIMIT_VDV):
         assert f"{value:g} m/s^" in out.splitlines()[-1]
     # the active run's MTVV/a_w,z is 1.59/0.417 = 3.8 > 1.5: the additional methods apply
-    assert "ISO 2631-1 6.3:" in out and "active MTVV/a_w 3.8 (z)" in out
+    assert "ISO 2631-1 6.3 calls for the additional methods" in out and "active MTVV/a_w 3.8 (z)" in out
     assert "6.3" not in out.splitlines()[-1]
 
 

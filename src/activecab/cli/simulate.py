@@ -254,7 +254,7 @@ def _print_table(job, command_wall_s: float, report: bool = True) -> None:
             ("peak flow (l/min)", lambda d: d["flow"]["peak_total_lpm"])]
     for label, get in rows:
         print(f"{label:<{_LABEL}}" + "".join(f"{get(s[n]):>{_CELL}.4g}" for n in names))
-    print(f"{'directive 2002/44/EC:':<{_LABEL}}")
+    print("directive 2002/44/EC:")
     texts = [("A(8) (m/s^2), axis", lambda c: f"{c['a8']:.4g} ({c['a8_axis']})"),
              ("  A(8) verdict", lambda c: _short(c["a8_verdict"])),
              ("daily VDV (m/s^1.75), axis", lambda c: f"{c['vdv_day']:.4g} ({c['vdv_axis']})"),
@@ -272,10 +272,10 @@ def _print_table(job, command_wall_s: float, report: bool = True) -> None:
         if found:
             calls[n] = found
     if calls:
-        print("ISO 2631-1 6.3: " + "; ".join(f"{n} {', '.join(f)}" for n, f in calls.items())
-              + f" (limits {CREST_LIMIT:g}, {MTVV_RATIO_LIMIT:g}, {VDV_RATIO_LIMIT:g}) call for "
-              "the additional methods, so the r.m.s. A(8) may underestimate the shocks and "
-              "the daily VDV verdict is the one to read")
+        print(f"ISO 2631-1 6.3 calls for the additional methods (crest factor > {CREST_LIMIT:g}, "
+              f"MTVV/a_w > {MTVV_RATIO_LIMIT:g} or VDV/(a_w T^1/4) > {VDV_RATIO_LIMIT:g}): "
+              + "; ".join(f"{n} {', '.join(f)}" for n, f in calls.items())
+              + "; the r.m.s. A(8) may underestimate the shocks, read the daily VDV verdict")
     loop_wall = sum(s[n]["wall_time_s"] for n in names)
     simulated = s["sim_seconds_per_wall_second"] * loop_wall if loop_wall > 0 else None
     print(f"\ncompiled loop: {significant(s['sim_seconds_per_wall_second'])} simulated s "
