@@ -121,3 +121,22 @@ def test_report_rows_and_comparison_table():
     assert len(table) == len(rows)
     assert comfort_reaction(0.2) == "not uncomfortable"
     assert comfort_reaction(0.55) == "a little uncomfortable / fairly uncomfortable"
+
+
+def test_report_rows_give_the_combined_verdict_and_each_runs_mtvv_ratio():
+    q, qd, qdd = _sine(0, 0.02, 2.0)
+    r = evaluate(T, q, qd, qdd, PARAMS)
+    rows = comfort_rows(r)
+    combined = next(row for row in rows if row.quantity.startswith("directive 2002/44/EC"))
+    assert combined.verdict == r.verdict == directive_worse(r.a8_verdict, r.vdv_verdict)
+    mtvv = next(row for row in rows if row.quantity == "MTVV z")
+    assert mtvv.verdict.startswith(f"MTVV/a_w {r.mtvv['z'] / r.aw_z:.2f}")
+    _, table = comparison_rows({"locked": r, "active": r})
+    line = next(t for t in table if t[0].startswith("directive 2002/44/EC"))
+    assert line[2:4] == [r.verdict, r.verdict] and "nan" not in " ".join(line)
+    assert "MTVV/a_w" in next(t for t in table if t[0] == "MTVV z")[2]
+
+
+def directive_worse(*verdicts):
+    from activecab.comfort.directive import worse
+    return worse(*verdicts)

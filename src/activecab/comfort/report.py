@@ -6,6 +6,7 @@ field of :class:`~activecab.comfort.evaluate.ComfortResult`, formatted here only
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from activecab.comfort import directive
@@ -58,7 +59,8 @@ def comfort_rows(r: ComfortResult) -> list[ComfortRow]:
                    comfort_reaction(r.vtv)),
         ComfortRow("VDV z over the record", r.vdv_z, "m/s^1.75"),
         ComfortRow("MTVV z", r.mtvv["z"], "m/s^2",
-                   f"MTVV / a_w = {r.mtvv['z'] / r.aw_z:.2f}" if r.aw_z > 0 else ""),
+                   "MTVV / a_w <= 1.5 for the r.m.s. method (ISO 2631-1 6.3)",
+                   _mtvv_verdict(r.mtvv["z"], r.aw_z)),
         ComfortRow("crest factor z", r.crest["z"], "1", "<= 9 for the r.m.s. method",
                    "ok" if r.basic_method_ok else "use VDV"),
         ComfortRow(f"A(8), {hours:g} h a day (axis {r.a8_axis})", r.a8, "m/s^2",
@@ -66,6 +68,8 @@ def comfort_rows(r: ComfortResult) -> list[ComfortRow]:
         ComfortRow(f"daily VDV, {hours:g} h a day (axis {r.vdv_axis})", r.vdv_day,
                    "m/s^1.75", f"action {directive.ACTION_VDV:g}, limit "
                    f"{directive.LIMIT_VDV:g}", r.vdv_verdict),
+        ComfortRow("directive 2002/44/EC (the worse of A(8) and daily VDV)", math.nan, "",
+                   "either measure is allowed; the worse verdict applies", r.verdict),
     ]
     for key, value in r.band_rms.items():
         if key.startswith("z_"):
@@ -76,12 +80,30 @@ def comfort_rows(r: ComfortResult) -> list[ComfortRow]:
     return rows
 
 
+def _mtvv_verdict(mtvv: float, aw: float) -> str:
+    """``"MTVV/a_w 1.23, ok"``, or ``"..., use VDV"`` above ISO 2631-1's 1.5."""
+    if not aw > 0:
+        return ""
+    ratio = mtvv / aw
+    return f"MTVV/a_w {ratio:.2f}, {'ok' if ratio <= 1.5 else 'use VDV'}"
+
+
 def comparison_rows(results: dict[str, ComfortResult]
                     ) -> tuple[list[str], list[list[str]]]:
     """Side-by-side table of several runs (e.g. locked, passive, active).
 
     Returns the header (``quantity``, ``unit``, one column per run, ``reference``) and the
-    rows as formatted strings, verdicts in brackets after the value.
+    rows as formatted strings, verdicts in brackets after the value (the combined
+    directive row holds the verdict alone).
+
+    Parameters
+    ----------
+    results : dict of str to ComfortResult
+
+    Returns
+    -------
+    header : list of str
+    rows : list of list of str
     """
     names = list(results)
     per_run = [comfort_rows(results[n]) for n in names]
@@ -91,7 +113,11 @@ def comparison_rows(results: dict[str, ComfortResult]
         cells = []
         for run in per_run:
             row = run[i]
-            cells.append(f"{row.value:.4g}" + (f" ({row.verdict})" if row.verdict else ""))
+            if math.isnan(row.value):  # a verdict without a number of its own
+                cells.append(row.verdict)
+            else:
+                cells.append(f"{row.value:.4g}" + (f" ({row.verdict})" if row.verdict
+                                                   else ""))
         reference = first.reference if "1.4 a_w" not in first.reference else ""
         rows.append([first.quantity, first.unit, *cells, reference])
     return header, rows
