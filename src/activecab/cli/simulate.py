@@ -19,16 +19,24 @@ def register(sub) -> None:
     parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
                         help=f"built-in ({', '.join(SCENARIO_NAMES)}; default forest) or a TOML "
                              "file")
-    add_params_options(parser, config=False)
+    add_params_options(parser, config=False,
+                       params_help="TOML file overriding the defaults (default: the built-in "
+                                   "cabin set)")
     parser.add_argument("--excitation", metavar="FILE.csv", default=None,
-                        help="measured lower-frame motion instead of the synthetic track")
+                        help="measured lower-frame motion instead of the synthetic track "
+                             "(default: the scenario's excitation, the synthetic track)")
     parser.add_argument("--columns", default=None, metavar="NAME=COLUMN,...",
                         help="map the measured file's column names, e.g. "
-                             "time_s=t,heave_acc_m_s2=az,roll_rate_rad_s=gx,pitch_rate_rad_s=gy")
-    parser.add_argument("--duration", type=finite_float, default=None, metavar="S")
-    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S")
+                             "time_s=t,heave_acc_m_s2=az,roll_rate_rad_s=gx,pitch_rate_rad_s=gy "
+                             "(default: the file's own column names)")
+    parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
+                        help="simulated time in s (default: the scenario's; forest 60 s)")
+    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S",
+                        help="terrain speed of the synthetic track in m/s (default: the "
+                             "scenario's; forest 1 m/s)")
     parser.add_argument("--seed", type=nonneg_int, default=None,
-                        help="seed of the synthetic terrain and of the sensor noise")
+                        help="seed of the synthetic terrain and of the sensor noise (default: the "
+                             "scenario's; forest 0)")
     parser.add_argument("--hardware", "--controller", dest="controller",
                         choices=(*CONTROLLERS, "all"), default="all",
                         help="the variants: valves locked, passive spring-dampers, active "
@@ -44,11 +52,14 @@ def register(sub) -> None:
                         default="simplified",
                         help="the 3-DOF model, the MuJoCo linkage (slower), or both on the "
                              "same excitation (the detailed runs under 'detailed' in "
-                             "summary.json and in the report)")
-    parser.add_argument("--out", metavar="DIR", default="out/simulate")
+                             "summary.json and in the report; default simplified)")
+    parser.add_argument("--out", metavar="DIR", default="out/simulate",
+                        help="output folder (default out/simulate)")
     add_overwrite_option(parser)
-    parser.add_argument("--no-report", action="store_true", help="skip report.html")
-    parser.add_argument("--json", action="store_true", help="print summary.json")
+    parser.add_argument("--no-report", action="store_true",
+                        help="skip report.html (default: write it)")
+    parser.add_argument("--json", action="store_true",
+                        help="print summary.json instead of the table (default: the table)")
     parser.set_defaults(run=_run)
 
 
@@ -90,8 +101,9 @@ def _run(args) -> int:
     with folder as out:
         code = _simulate(args, params, scenario, columns, out, start)
     if not args.json:
-        print(f"wrote {folder.final / 'summary.json'}, "
-              f"{', '.join(p.name for p in sorted(folder.final.glob('*.nc')))}"
+        extra = [p.name for p in sorted(folder.final.glob("*.nc"))]
+        extra += [p.name for p in sorted(folder.final.glob("*.csv"))]
+        print(f"wrote {folder.final / 'summary.json'}, {', '.join(extra)}"
               + ("" if args.no_report else f" and {folder.final / 'report.html'}"))
     return code
 
@@ -137,6 +149,8 @@ def _simulate(args, params, scenario, columns, out: Path, start: float) -> int:
                                 params_source=args.params, plant="detailed")
         job.summary["detailed"] = {c: detailed.summary[c] for c in order}
         job.summary["detailed"]["model"] = detailed.summary["model"]
+        from activecab.simulation.units import summary_units
+        job.summary["units"] = summary_units(job.summary)  # with the detailed runs' leaves
         for ctrl, ts in detailed.runs.items():
             ts.write_netcdf(out / f"{ctrl}_detailed.nc")
     write_text(out / "summary.json", dumps(job.summary) + "\n")
@@ -175,21 +189,93 @@ def _columns(text: str | None) -> dict[str, str] | None:
     return out
 
 
+_LABEL, _CELL = 30, 16
+CREST_LIMIT, MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT = 9.0, 1.5, 1.75  # ISO 2631-1 6.3.1
+
+
+def _short(verdict: str) -> str:
+    """``"above action value"`` as ``"above action"`` (the table's cells are narrow)."""
+    return verdict.removesuffix(" value")
+
+
+def additional_methods(comfort: dict, duration_s: float | None) -> list[str]:
+    """What in one run calls for the additional methods of ISO 2631-1 6.3, in words.
+
+    On the translational seat axes (x, y, z) with a non-zero a_w: a crest factor above 9,
+    MTVV/a_w above 1.5, VDV/(a_w T^(1/4)) above 1.75 (T the measured duration).
+
+    Parameters
+    ----------
+    comfort : dict
+        A variant's ``comfort`` summary (``crest_*``, ``mtvv_*``, ``aw_*``, ``vdv_*``).
+    duration_s : float or None
+        The measured duration T (s); without it the VDV ratio is not checked.
+
+    Returns
+    -------
+    list of str
+        The largest value of each criterion exceeded, with its axis, e.g.
+        ``["MTVV/a_w 1.6 (z)"]``; empty when the basic r.m.s. method suffices.
+    """
+    ratios = {"crest factor": {}, "MTVV/a_w": {}, "VDV/(a_w T^1/4)": {}}
+    for axis in ("x", "y", "z"):
+        aw = comfort.get(f"aw_{axis}") or 0.0
+        if aw <= 0:
+            continue
+        if comfort.get(f"crest_{axis}") is not None:
+            ratios["crest factor"][axis] = comfort[f"crest_{axis}"]
+        if comfort.get(f"mtvv_{axis}") is not None:
+            ratios["MTVV/a_w"][axis] = comfort[f"mtvv_{axis}"] / aw
+        if comfort.get(f"vdv_{axis}") is not None and duration_s:
+            ratios["VDV/(a_w T^1/4)"][axis] = comfort[f"vdv_{axis}"] / (aw * duration_s ** 0.25)
+    found = []
+    for (name, values), limit in zip(ratios.items(),
+                                     (CREST_LIMIT, MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT)):
+        if values:
+            axis = max(values, key=values.get)
+            if values[axis] > limit:
+                found.append(f"{name} {values[axis]:.3g} ({axis})")
+    return found
+
+
 def _print_table(job, command_wall_s: float, report: bool = True) -> None:
+    from activecab.comfort import directive
+
     s = job.summary
     names = list(job.runs)
-    print(f"\n{'':<26}" + "".join(f"{n:>12}" for n in names))
+    print(f"\n{'':<{_LABEL}}" + "".join(f"{n:>{_CELL}}" for n in names))
     rows = [("a_w,z seat (m/s^2)", lambda d: d["comfort"]["aw_z"]),
             ("a_w,x seat (m/s^2)", lambda d: d["comfort"]["aw_x"]),
             ("a_w,y seat (m/s^2)", lambda d: d["comfort"]["aw_y"]),
-            ("A(8) (m/s^2)", lambda d: d["comfort"]["a8"]),
             ("VDV_z (m/s^1.75)", lambda d: d["comfort"]["vdv_z"]),
             ("z band 1-3 Hz (m/s^2)", lambda d: d["band_rms"]["z_1_3hz"]),
             ("max stroke (mm)", lambda d: max(d["stroke"]["max_abs_mm"])),
             ("mean flow (l/min)", lambda d: d["flow"]["mean_total_lpm"]),
             ("peak flow (l/min)", lambda d: d["flow"]["peak_total_lpm"])]
     for label, get in rows:
-        print(f"{label:<26}" + "".join(f"{get(s[n]):>12.4g}" for n in names))
+        print(f"{label:<{_LABEL}}" + "".join(f"{get(s[n]):>{_CELL}.4g}" for n in names))
+    print("directive 2002/44/EC:")
+    texts = [("A(8) (m/s^2), axis", lambda c: f"{c['a8']:.4g} ({c['a8_axis']})"),
+             ("  A(8) verdict", lambda c: _short(c["a8_verdict"])),
+             ("daily VDV (m/s^1.75), axis", lambda c: f"{c['vdv_day']:.4g} ({c['vdv_axis']})"),
+             ("  daily VDV verdict", lambda c: _short(c["vdv_verdict"])),
+             ("directive (worse of the two)", lambda c: _short(c.get("verdict") or directive.worse(
+                 c["a8_verdict"], c["vdv_verdict"])))]
+    for label, get in texts:
+        print(f"{label:<{_LABEL}}" + "".join(f"{get(s[n]['comfort']):>{_CELL}}" for n in names))
+    comfort = getattr(job, "comfort", None) or {}
+    calls = {}
+    for n in names:
+        duration = (comfort[n].duration_s if n in comfort
+                    else (s.get("excitation") or {}).get("duration"))
+        found = additional_methods(s[n]["comfort"], duration)
+        if found:
+            calls[n] = found
+    if calls:
+        print(f"ISO 2631-1 6.3 calls for the additional methods (crest factor > {CREST_LIMIT:g}, "
+              f"MTVV/a_w > {MTVV_RATIO_LIMIT:g} or VDV/(a_w T^1/4) > {VDV_RATIO_LIMIT:g}): "
+              + "; ".join(f"{n} {', '.join(f)}" for n, f in calls.items())
+              + "; the r.m.s. A(8) may underestimate the shocks, read the daily VDV verdict")
     loop_wall = sum(s[n]["wall_time_s"] for n in names)
     simulated = s["sim_seconds_per_wall_second"] * loop_wall if loop_wall > 0 else None
     print(f"\ncompiled loop: {significant(s['sim_seconds_per_wall_second'])} simulated s "
@@ -197,4 +283,6 @@ def _print_table(job, command_wall_s: float, report: bool = True) -> None:
           f"{len(names)} run{'s' if len(names) != 1 else ''} with settling); whole command: "
           f"{significant(command_wall_s)} s wall (imports, excitation, controller design, "
           f"loading the compiled kernels, summary, files{', report' if report else ''})")
-    print("directive: action 0.5, limit 1.15 m/s^2")
+    print(f"directive 2002/44/EC: action value {directive.ACTION_A8:g} m/s^2 A(8) or "
+          f"{directive.ACTION_VDV:g} m/s^1.75 daily VDV, limit value {directive.LIMIT_A8:g} "
+          f"m/s^2 or {directive.LIMIT_VDV:g} m/s^1.75; the worse of the two verdicts applies")
