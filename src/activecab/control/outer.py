@@ -58,7 +58,7 @@ from activecab.params.schema import ParameterSet
 from activecab.mechanics.frame import rk4_frame_step
 
 __all__ = ["Ctl", "CState", "controller_array", "controller_state", "controller_reset",
-           "controller_step", "thesis_forces", "thesis_reset",
+           "controller_step", "thesis_forces", "thesis_reset", "linearised_allocation",
            "run_closed_loop", "ClosedLoopRun", "simulate"]
 
 
@@ -243,6 +243,44 @@ def controller_step(ctl, cs, x, w, a_l, z, p, F):
                          z, p, F)
 
 
+@njit(cache=True, inline="always")
+def linearised_allocation(fl, u_z, t_phi, t_theta, phi, theta, r, q, phi_d, theta_d, p, F):
+    """Steps 4-5: feedback linearisation (switchable) and the closed-form allocation.
+
+    A law that computes a net heave force and two torques for the linear design plants
+    4.14-4.15 hands them here: with ``fl`` the cylinders' projection c = cos(phi_d)
+    cos(theta_d), the weight, the cabin's centrifugal force (3.32) and its tipping
+    torques (3.33-3.36) are compensated; without it only the weight is fed forward and
+    A_eq is taken at zero angles.
+
+    Parameters
+    ----------
+    fl : bool
+        Feedback linearisation on.
+    u_z, t_phi, t_theta : float
+        Net heave force (N) and roll and pitch torques (N m) of the linear design.
+    phi, theta : float
+        Upper frame's roll and pitch (rad).
+    r, q : float
+        Its body roll and pitch rates (rad/s).
+    phi_d, theta_d : float
+        Roll and pitch of the upper over the lower frame (rad).
+    p : ndarray
+        Mechanical parameters.
+    F : ndarray, shape (4,)
+        Receives the cylinder forces (N).
+    """
+    m, g, s = p[Mech.MASS], p[Mech.G], p[Mech.STATIC_MOMENT]
+    if fl:
+        c = math.cos(phi_d) * math.cos(theta_d)
+        u_z = (u_z + m * g * math.cos(phi) * math.cos(theta) - s * (r * r + q * q)) / c
+        t_phi -= (g * s * math.cos(theta) + p[Mech.COEFF_ROD]) * math.sin(phi)
+        t_theta -= (g * s + p[Mech.COEFF_ROD]) * math.sin(theta)
+        closed_form_kernel(u_z, t_phi, t_theta, phi_d, theta_d, p, F)
+    else:
+        closed_form_kernel(u_z + m * g, t_phi, t_theta, 0.0, 0.0, p, F)
+
+
 @njit(cache=True)
 def thesis_forces(ctl, cs, phi, theta, r, q, z_rel, phi_d, theta_d, a_l, z, p, F):
     """Steps 1-5 on the measured quantities: the four cylinder forces ``F`` (N).
@@ -288,15 +326,8 @@ def thesis_forces(ctl, cs, phi, theta, r, q, z_rel, phi_d, theta_d, a_l, z, p, F
         dtheta = chain_step(d, cs[CState.D_PITCH:CState.D_PITCH + 2], theta_d)
         t_phi -= ctl[Ctl.AD_ROLL_K] * phi_d + ctl[Ctl.AD_ROLL_D] * dphi
         t_theta -= ctl[Ctl.AD_PITCH_K] * theta_d + ctl[Ctl.AD_PITCH_D] * dtheta
-    m, g, s = p[Mech.MASS], p[Mech.G], p[Mech.STATIC_MOMENT]
-    if ctl[Ctl.FL] > 0.5:
-        c = math.cos(phi_d) * math.cos(theta_d)
-        u_z = (u_z + m * g * math.cos(phi) * math.cos(theta) - s * (r * r + q * q)) / c
-        t_phi -= (g * s * math.cos(theta) + p[Mech.COEFF_ROD]) * math.sin(phi)
-        t_theta -= (g * s + p[Mech.COEFF_ROD]) * math.sin(theta)
-        closed_form_kernel(u_z, t_phi, t_theta, phi_d, theta_d, p, F)
-    else:
-        closed_form_kernel(u_z + m * g, t_phi, t_theta, 0.0, 0.0, p, F)
+    linearised_allocation(ctl[Ctl.FL] > 0.5, u_z, t_phi, t_theta, phi, theta, r, q, phi_d,
+                          theta_d, p, F)
     if not cabin:
         for i in range(4):
             zd = chain_step(d, cs[CState.D_STROKE + 2 * i:CState.D_STROKE + 2 * i + 2], z[i])

@@ -35,7 +35,8 @@ force U_z, its weight m g cos(phi) cos(theta) and the centrifugal term m_cab h_c
 p^2) over c = cos(phi_d) cos(theta_d); the design also asks that the centring stiffness
 alone exceed the tipping stiffness (I w_c^2 = 48 kN m/rad in roll with the cabin), so a
 mismatch of the cancellation cannot tip it. The allocation is
-:func:`activecab.control.allocation.closed_form_kernel`. The law has no state.
+:func:`activecab.control.outer.linearised_allocation` (feedback linearisation and the
+closed-form allocation, shared with the thesis' law). The law has no state.
 """
 
 from __future__ import annotations
@@ -45,10 +46,10 @@ import math
 import numpy as np
 from numba import njit
 
-from activecab.control.allocation import closed_form_kernel
 from activecab.control.design import axis_inertia
 from activecab.control.estimate import Est
 from activecab.control.interface import LAW_STEP, BuiltLaw, Law
+from activecab.control.outer import linearised_allocation
 from activecab.errors import InputError
 from activecab.numerics.layout import layout
 from activecab.params.flat import Mech
@@ -199,18 +200,8 @@ def skyhook_forces(coef, est, pm, forces):
             u1 = u
         else:
             u2 = u
-    phi, theta = est[Est.PHI], est[Est.THETA]
-    r, q = est[Est.R], est[Est.P]
-    phi_d, theta_d = est[Est.PHI_D], est[Est.THETA_D]
-    m, g, s = pm[Mech.MASS], pm[Mech.G], pm[Mech.STATIC_MOMENT]
-    if coef[Coef.FL] > 0.5:
-        c = math.cos(phi_d) * math.cos(theta_d)
-        u0 = (u0 + m * g * math.cos(phi) * math.cos(theta) - s * (r * r + q * q)) / c
-        u1 -= (g * s * math.cos(theta) + pm[Mech.COEFF_ROD]) * math.sin(phi)
-        u2 -= (g * s + pm[Mech.COEFF_ROD]) * math.sin(theta)
-        closed_form_kernel(u0, u1, u2, phi_d, theta_d, pm, forces)
-    else:
-        closed_form_kernel(u0 + m * g, u1, u2, 0.0, 0.0, pm, forces)
+    linearised_allocation(coef[Coef.FL] > 0.5, u0, u1, u2, est[Est.PHI], est[Est.THETA],
+                          est[Est.R], est[Est.P], est[Est.PHI_D], est[Est.THETA_D], pm, forces)
 
 
 @njit(cache=True)
