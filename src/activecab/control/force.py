@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 from enum import IntEnum
 
 import control
@@ -41,6 +40,7 @@ from activecab.hydraulics.linear import LinearHydraulics, linearize
 from activecab.hydraulics.single import Log, track_peaks, log_sample, ros2_step, One
 from activecab.hydraulics.valve import valve_tf
 from activecab.params.flat import Cyl
+from activecab.params.memo import by_params
 from activecab.params.schema import ParameterSet
 
 __all__ = ["Imc", "ImcDesign", "design_imc", "closed_loop", "bandwidth_hz",
@@ -249,9 +249,9 @@ def lambda_for_bandwidth(params: ParameterSet, target_hz: float | None = None,
     return float(brentq(lambda lam: bandwidth(lam) - target, 1e-3, 0.05, xtol=1e-7))
 
 
-@lru_cache(maxsize=256)
-def _default_lambda(params_json: str) -> float:
-    return lambda_for_bandwidth(ParameterSet.model_validate_json(params_json))
+@by_params(maxsize=256)
+def _solved_lambda(params: ParameterSet) -> float:
+    return lambda_for_bandwidth(params)
 
 
 def default_lambda(params: ParameterSet) -> float:
@@ -260,15 +260,15 @@ def default_lambda(params: ParameterSet) -> float:
     Derived, never stored: it follows ``control.inner_bandwidth_hz``, the filter order,
     the sample time and everything the linearised cylinder depends on, unless
     ``control.force_loop_lambda`` pins it. Cached per
-    distinct parameter set within a process (``functools.lru_cache``: a sweep designs
-    each set once).
+    distinct parameter set within a process (:func:`activecab.params.memo.by_params`, as
+    the other designs: a sweep designs each set once).
 
     Parameters
     ----------
     params : ParameterSet
     """
     pinned = params.control.force_loop_lambda
-    return pinned if pinned is not None else _default_lambda(params.model_dump_json())
+    return pinned if pinned is not None else _solved_lambda(params)
 
 
 @njit(cache=True)

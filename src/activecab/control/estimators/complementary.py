@@ -29,8 +29,8 @@ from numba import njit
 
 from activecab.control.discrete import chain_reset, chain_step, section
 from activecab.control.estimate import Est
+from activecab.control.estimators.readings import direct_readings
 from activecab.control.interface import ESTIMATOR_STEP, Estimator
-from activecab.mechanics.kinematics import pose_from_strokes
 from activecab.numerics.layout import layout
 from activecab.params.flat import Mech
 from activecab.params.schema import ParameterSet
@@ -68,25 +68,6 @@ def build(params: ParameterSet, options) -> tuple[np.ndarray, np.ndarray]:
 
 
 @njit(cache=True)
-def _common(c, s, meas, pm, est):
-    """Everything but the filters' own updates: pose, strokes, forces, lower frame."""
-    mid = c[Coef.MID]
-    for i in range(4):
-        est[Est.S1 + i] = meas[Meas.POS_1 + i] - mid
-    z_d, phi_d, theta_d = pose_from_strokes(est[Est.S1:Est.S1 + 4], pm[Mech.X1:Mech.X1 + 4],
-                                            pm[Mech.Y1:Mech.Y1 + 4])
-    est[Est.Z_REL] = z_d
-    est[Est.PHI_D] = phi_d
-    est[Est.THETA_D] = theta_d
-    est[Est.R] = meas[Meas.GYRO_R]
-    est[Est.P] = meas[Meas.GYRO_P]
-    est[Est.A_LOWER] = meas[Meas.ACC_LOWER] - pm[Mech.G]
-    for i in range(4):
-        est[Est.F1 + i] = (meas[Meas.P_A1 + 2 * i] * c[Coef.A_A]
-                           - meas[Meas.P_B1 + 2 * i] * c[Coef.A_B])
-
-
-@njit(cache=True)
 def reset(c, s, meas, pm, est):
     """Settle the estimator on the measurement ``meas`` of a suspension at rest.
 
@@ -105,7 +86,7 @@ def reset(c, s, meas, pm, est):
     s[St.THETA] = meas[Meas.INCL_THETA]
     s[St.V] = 0.0
     s[St.Z] = 0.0
-    _common(c, s, meas, pm, est)
+    direct_readings(c[Coef.MID], c[Coef.A_A], c[Coef.A_B], meas, pm, est)
     d = c[Coef.D_FILT:Coef.D_FILT + 4]
     for i in range(4):
         chain_reset(d, s[St.D_STROKE + 2 * i:St.D_STROKE + 2 * i + 2], est[Est.S1 + i])
@@ -135,7 +116,7 @@ def step(c, s, meas, pm, est):
     s[St.PHI] = alpha * (s[St.PHI] + meas[Meas.GYRO_R] * ts) + (1.0 - alpha) * meas[Meas.INCL_PHI]
     s[St.THETA] = (alpha * (s[St.THETA] + meas[Meas.GYRO_P] * ts)
                    + (1.0 - alpha) * meas[Meas.INCL_THETA])
-    _common(c, s, meas, pm, est)
+    direct_readings(c[Coef.MID], c[Coef.A_A], c[Coef.A_B], meas, pm, est)
     est[Est.PHI] = s[St.PHI]
     est[Est.THETA] = s[St.THETA]
     a_v = meas[Meas.ACC_UPPER] * math.cos(s[St.PHI]) * math.cos(s[St.THETA]) - pm[Mech.G]

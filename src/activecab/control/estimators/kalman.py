@@ -68,8 +68,9 @@ import numpy as np
 from numba import njit
 
 from activecab.control.estimate import Est
+from activecab.control.estimators.readings import direct_readings
 from activecab.control.interface import ESTIMATOR_STEP, Estimator
-from activecab.mechanics.kinematics import pose_from_strokes, stroke_rates
+from activecab.mechanics.kinematics import stroke_rates
 from activecab.numerics.layout import layout
 from activecab.params.flat import Mech
 from activecab.params.schema import ParameterSet
@@ -324,23 +325,13 @@ def _inputs(s, meas, pm, u):
 @njit(cache=True)
 def _readings(c, meas, pm, est, y):
     """Strokes, relative pose readings, forces, lower acceleration; the vector y."""
-    mid = c[Coef.MID]
-    for i in range(4):
-        est[Est.S1 + i] = meas[Meas.POS_1 + i] - mid
-    z_d, phi_d, theta_d = pose_from_strokes(est[Est.S1:Est.S1 + 4], pm[Mech.X1:Mech.X1 + 4],
-                                            pm[Mech.Y1:Mech.Y1 + 4])
-    y[0] = z_d
+    direct_readings(c[Coef.MID], c[Coef.A_A], c[Coef.A_B], meas, pm, est)
+    y[0] = est[Est.Z_REL]
     y[1] = 0.0
     y[2] = meas[Meas.INCL_PHI]
-    y[3] = phi_d
+    y[3] = est[Est.PHI_D]
     y[4] = meas[Meas.INCL_THETA]
-    y[5] = theta_d
-    est[Est.R] = meas[Meas.GYRO_R]
-    est[Est.P] = meas[Meas.GYRO_P]
-    est[Est.A_LOWER] = meas[Meas.ACC_LOWER] - pm[Mech.G]
-    for i in range(4):
-        est[Est.F1 + i] = (meas[Meas.P_A1 + 2 * i] * c[Coef.A_A]
-                           - meas[Meas.P_B1 + 2 * i] * c[Coef.A_B])
+    y[5] = est[Est.THETA_D]
 
 
 @njit(cache=True)
