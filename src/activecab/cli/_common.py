@@ -83,6 +83,24 @@ def significant(x: float | None, digits: int = 3) -> str:
     return f"{x:.{digits}g}"
 
 
+def add_scenario_overrides(parser, seed_help: str) -> None:
+    """``--duration``, ``--speed`` and ``--seed``: a scenario's values overridden.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+    seed_help : str
+        What the seed seeds, for the command's help (the default is appended).
+    """
+    parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
+                        help="simulated time in s (default: the scenario's; forest 60 s)")
+    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S",
+                        help="terrain speed of the synthetic track in m/s (default: the "
+                             "scenario's; forest 1 m/s)")
+    parser.add_argument("--seed", type=nonneg_int, default=None,
+                        help=f"{seed_help} (default: the scenario's; forest 0)")
+
+
 def add_overwrite_option(parser) -> None:
     """``--overwrite``: replace a non-empty ``--out`` folder as a whole."""
     parser.add_argument("--overwrite", action="store_true",

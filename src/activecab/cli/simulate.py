@@ -6,8 +6,8 @@ import sys
 import time
 from pathlib import Path
 
-from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
-                                   finite_float, nonneg_int, params_from, significant)
+from activecab.cli._common import (add_overwrite_option, add_params_options, add_scenario_overrides,
+                                   dumps, params_from, significant)
 from activecab.errors import InputError
 from activecab.names import HARDWARE as CONTROLLERS
 from activecab.names import SCENARIO_NAMES
@@ -29,14 +29,7 @@ def register(sub) -> None:
                         help="map the measured file's column names, e.g. "
                              "time_s=t,heave_acc_m_s2=az,roll_rate_rad_s=gx,pitch_rate_rad_s=gy "
                              "(default: the file's own column names)")
-    parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
-                        help="simulated time in s (default: the scenario's; forest 60 s)")
-    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S",
-                        help="terrain speed of the synthetic track in m/s (default: the "
-                             "scenario's; forest 1 m/s)")
-    parser.add_argument("--seed", type=nonneg_int, default=None,
-                        help="seed of the synthetic terrain and of the sensor noise (default: the "
-                             "scenario's; forest 0)")
+    add_scenario_overrides(parser, "seed of the synthetic terrain and of the sensor noise")
     parser.add_argument("--hardware", "--controller", dest="controller",
                         choices=(*CONTROLLERS, "all"), default="all",
                         help="the variants: valves locked, passive spring-dampers, active "

@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 from typing import TYPE_CHECKING
 
-from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
-                                   finite_float, nonneg_int, params_from)
+from activecab.cli._common import (add_overwrite_option, add_params_options, add_scenario_overrides,
+                                   dumps, nonneg_int, params_from)
 from activecab.errors import InputError
 from activecab.names import SCENARIO_NAMES
 
@@ -52,14 +52,7 @@ def register(sub) -> None:
     parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
                         help=f"built-in ({', '.join(SCENARIO_NAMES)}; default forest) or a TOML "
                              "file")
-    parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
-                        help="simulated time in s (default: the scenario's; forest 60 s)")
-    parser.add_argument("--speed", type=finite_float, default=None, metavar="M_PER_S",
-                        help="terrain speed of the synthetic track in m/s (default: the "
-                             "scenario's; forest 1 m/s)")
-    parser.add_argument("--seed", type=nonneg_int, default=None,
-                        help="terrain and sensor-noise seed of the scenario (default: the "
-                             "scenario's; forest 0)")
+    add_scenario_overrides(parser, "terrain and sensor-noise seed of the scenario")
     parser.add_argument("--budget", type=int, default=64, metavar="N",
                         help="number of trials (default 64)")
     parser.add_argument("--law", default="thesis", metavar="NAME",
