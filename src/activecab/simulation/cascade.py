@@ -284,9 +284,10 @@ class Cascade:
         return (self.k - self.n_settle) * self.ts
 
     def _advance(self, k_end: int) -> None:
-        noise = self._noise.block(self.k, k_end)
+        noise_o, noise_i, noise_u = self._noise.block(self.k, k_end)
+        sensing = self.sensing._replace(noise_o=noise_o, noise_i=noise_i, noise_u=noise_u)
         t0 = time.perf_counter()
-        self.n_log = self.plant.advance(self, k_end, noise)
+        self.n_log = self.plant.advance(self, k_end, sensing)
         self.wall_time_s += time.perf_counter() - t0
         self.k = k_end
         if not self.plant.finite():

@@ -6,8 +6,9 @@ sensors, the estimator, the law and the log) with
 
 ``name``, ``model``
     Registry name and a one-line description of the model (for the provenance);
-``advance(run, k_end, noise)``
-    integrate from the driver's sample ``run.k`` to ``k_end``, calling
+``advance(run, k_end, sensing)``
+    integrate from the driver's sample ``run.k`` to ``k_end`` (``sensing``: the banks
+    with the segment's noise, assembled by the driver), calling
     :func:`activecab.simulation.kernel.controller_tick` at every force-loop sample of an
     active run (the measurement and the logging are the plant's: it alone knows its true
     state), and return the number of log rows;

@@ -185,17 +185,17 @@ class DetailedPlant:
         truth[Meas.ACC_UPPER] = vdot + g * math.cos(x[State.PHI]) * math.cos(x[State.THETA])
         truth[Meas.P_A1:Meas.P_A1 + 8] = self.pressures
 
-    def advance(self, run, k_end: int, noise) -> int:
+    def advance(self, run, k_end: int, sensing) -> int:
         """Step MuJoCo and the hydraulics from ``run.k`` to ``k_end``; returns the log rows.
 
         Parameters
         ----------
         run : Cascade
         k_end : int
-        noise : tuple of ndarray
-            The segment's sensor noise (outer, inner, upper).
+        sensing : Sensing
+            The driver's sensor banks with the segment's noise
+            (:class:`~activecab.simulation.kernel.Sensing`).
         """
-        sensing = run.sensing._replace(noise_o=noise[0], noise_i=noise[1], noise_u=noise[2])
         k0 = run.k
         tick0 = first_outer_sample(k0, run.inner_per_outer)
         mdl, p, ctl = self.mj, run.params, run.ctl

@@ -42,17 +42,17 @@ class SimplifiedPlant:
         """The plant state (:class:`~activecab.simulation.plant.Plant`)."""
         return self.integ.y
 
-    def advance(self, run, k_end: int, noise) -> int:
+    def advance(self, run, k_end: int, sensing) -> int:
         """Integrate from ``run.k`` to ``k_end``; returns the log rows.
 
         Parameters
         ----------
         run : Cascade
         k_end : int
-        noise : tuple of ndarray
-            The segment's sensor noise (outer, inner, upper).
+        sensing : Sensing
+            The driver's sensor banks with the segment's noise
+            (:class:`~activecab.simulation.kernel.Sensing`).
         """
-        sensing = run.sensing._replace(noise_o=noise[0], noise_i=noise[1], noise_u=noise[2])
         return run_segment(run.k, k_end, -run.n_settle * run.ts, run.ts, run.opt,
                            run.plant_arrays, run.drive, sensing, run.ctl, self.integ,
                            run.log, run.n_log, run.estimator.step, run.law_step)
