@@ -41,6 +41,7 @@ from activecab.control.modal import Warp, modal_designs, warp_gains
 from activecab.errors import InputError
 from activecab.excitation.motion import LowerFrameMotion, lower_frame_at
 from activecab.hydraulics.linear import operating_point
+from activecab.jsontext import to_jsonable
 from activecab.hydraulics.locked import holding_pressures
 from activecab.hydraulics.single import static_pressures
 from activecab.hydraulics.valve import valve_step_matrices
@@ -403,13 +404,15 @@ class Cascade:
         return ts
 
     def provenance(self) -> dict:
-        """Parameter set, excitation, model, hardware, law, estimator and settings of this run."""
+        """Parameter set, excitation, model, hardware, law (with what its design found),
+        estimator and settings of this run."""
         s = self.settings
         return {"params": self.params.name, "params_base": self.params.base,
                 "excitation": self.motion.label, "excitation_meta": self.motion.meta,
                 "model": self.plant.model, "plant": self.plant.name,
                 "controller": self.hardware, "hardware": self.hardware,
                 "law": self.law.name if self.hardware == "active" else None,
+                "law_design": to_jsonable(self.law_info),
                 "estimator": self.estimator.name,
                 "sensor_seed": self.seed,
                 "sensors": "on" if self.params.sensors.enabled else "off",
