@@ -188,9 +188,9 @@ def test_law_names_come_from_the_registry():
 
     law = register_law(dataclasses.replace(get_law("thesis"), name="thesis_copy"))
     try:
-        assert activecab.law_names() == ("thesis", "skyhook", "hybrid", "thesis_copy")
+        assert activecab.law_names() == ("thesis", "skyhook", "hybrid", "lqg", "thesis_copy")
         assert activecab.resolve_law("thesis_copy", default("frame")) == ("thesis_copy", None)
-        with pytest.raises(InputError, match="one of thesis, skyhook, hybrid, thesis_copy"):
+        with pytest.raises(InputError, match="one of thesis, skyhook, hybrid, lqg, thesis_copy"):
             activecab.resolve_law("nope")
     finally:
         LAWS.remove(law.name)

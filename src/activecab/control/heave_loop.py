@@ -100,9 +100,10 @@ def margins(L: control.LTI, n: int = 20000) -> dict[str, float]:
     From the frequency response on a dense log grid up to Nyquist (python-control 0.10's
     ``stability_margins`` misses the gain crossover of these high-order sampled loops):
     every crossing of |L| = 1 and of the phase -180 deg is located by linear
-    interpolation. The PID loop on an integrating plant is conditionally stable: the
-    phase is below -180 deg at low frequency, where |L| >> 1; only the crossings with
-    |L| < 1 (upward margins) count as gain margins.
+    interpolation; at the Nyquist frequency, where the response is real, a negative
+    |L| < 1 is a phase crossover too. The PID loop on an integrating plant is
+    conditionally stable: the phase is below -180 deg at low frequency, where |L| >> 1;
+    only the crossings with |L| < 1 (upward margins) count as gain margins.
 
     Parameters
     ----------
@@ -150,6 +151,12 @@ def margins(L: control.LTI, n: int = 20000) -> dict[str, float]:
         if cos[j] < 0 and mag[j] < 1.0:
             gms.append(-20 * math.log10(mag[j]))
             wps.append(w[j])
+    # a sampled loop's response is real at the Nyquist frequency: negative there, the
+    # phase sits on -180 deg at the grid's end without crossing it
+    end = complex(np.squeeze(L(-1.0)))
+    if end.real < 0 and abs(end) < 1.0 and abs(end.imag) <= 1e-9 * abs(end):
+        gms.append(-20 * math.log10(abs(end)))
+        wps.append(math.pi / ts)
     if gms:
         k = int(np.argmin(gms))
         out["gain_margin_db"] = float(gms[k])

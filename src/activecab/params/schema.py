@@ -421,6 +421,21 @@ class Control(_Section):
                                    "groundhook in the hybrid law, F = -G (alpha v_upper - "
                                    "(1 - alpha) v_lower) (Ahmadian 2004); 1 is skyhook, "
                                    "0.5 a passive damper of G / 2", ge=0, le=1)
+    # ---- LQG law (activecab.control.laws.lqg, on activecab.control.axis_model) -------
+    lqg_accel_rms: float = quantity(0.1, "m/s^2", "estimate", "Bryson scale of the ISO "
+                                    "2631-1 weighted seat accelerations in the LQ cost "
+                                    "(times their directive factors): the r.m.s. the "
+                                    "design would accept", gt=0)
+    lqg_stroke_rms_mm: float = quantity(20.0, "mm", "estimate", "Bryson scale of the "
+                                        "strokes in the LQ cost (per cylinder; the roll and "
+                                        "pitch angles that move a cylinder this far): a "
+                                        "fifth of the +/-100 mm stroke", gt=0)
+    lqg_force_rms_kn: float = quantity(5.0, "kN", "estimate", "Bryson scale of each "
+                                       "cylinder's dynamic force reference in the LQ cost",
+                                       gt=0)
+    lqg_drift_hz: float = quantity(0.3, "Hz", "estimate", "corner of the lower frame's "
+                                   "coloured-noise model in the LQ design (its motion "
+                                   "below it is what the design treats as slow)", gt=0)
     warp_bandwidth_hz: float = quantity(15.0, "Hz", "estimate", "crossover of the warp "
                                         "force loop (activecab.control.warp; not in the "
                                         "thesis), as the force loops' 15 Hz", gt=0)

@@ -19,6 +19,7 @@ LAWS = Registry("law", {
     "thesis": "activecab.control.laws.thesis:LAW",
     "skyhook": "activecab.control.laws.skyhook:LAW",
     "hybrid": "activecab.control.laws.hybrid:LAW",
+    "lqg": "activecab.control.laws.lqg:LAW",
 }, option="--law")
 
 DEFAULT_LAW = "thesis"
