@@ -11,7 +11,9 @@ That code stored the force loops' IMC time constant as a parameter
 ``control.inner_bandwidth_hz`` (6.7924 ms with the cabin), so the test pins the earlier
 value through ``control.force_loop_lambda``: what it checks is that the redesign of the
 controller architecture changed no result. (With the derived value the default active
-run's A(8) moves from 0.41734 to 0.41758 m/s^2.)
+run's A(8) moves from 0.41734 to 0.41758 m/s^2.) The stroke guard
+(:mod:`activecab.control.stroke_guard`, which came later and is on by default) is
+turned off for the same reason: with it the default active run's A(8) is 0.425 m/s^2.
 """
 
 from __future__ import annotations
@@ -49,7 +51,8 @@ def _compare(ref, new, path, bad):
 
 def test_default_scenario_summary_unchanged_by_the_redesign():
     reference = json.loads(REFERENCE.read_text())
-    params = from_mapping({"name": "cabin", "control": {"force_loop_lambda": 0.00679}})
+    params = from_mapping({"name": "cabin", "control": {"force_loop_lambda": 0.00679,
+                                                      "stroke_guard": False}})
     scenario = load_scenario(None)
     job = run_main_job(params, build_excitation(params, scenario),
                        ("locked", "passive", "active"), seed=scenario.seed)

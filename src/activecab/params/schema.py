@@ -421,6 +421,24 @@ class Control(_Section):
                                    "groundhook in the hybrid law, F = -G (alpha v_upper - "
                                    "(1 - alpha) v_lower) (Ahmadian 2004); 1 is skyhook, "
                                    "0.5 a passive damper of G / 2", ge=0, le=1)
+    # ---- stroke guard (activecab.control.stroke_guard), after every law --------------
+    stroke_guard: bool = quantity(True, "1", "estimate", "the stroke-dependent centring "
+                                  "added to every active law's force references once the "
+                                  "strokes pass stroke_guard_mm (beyond the thesis: the cab "
+                                  "follows the lower frame more instead of striking its "
+                                  "end stops when the excitation exceeds the stroke)")
+    stroke_guard_mm: float = quantity(40.0, "mm", "estimate", "stroke (from mid-stroke) "
+                                      "where the guard starts", gt=0)
+    stroke_guard_full_mm: float = quantity(90.0, "mm", "estimate", "stroke where the "
+                                           "guard's centring is whole", gt=0)
+    stroke_guard_hz: float = quantity(1.0, "Hz", "estimate", "heave natural frequency of "
+                                      "the guard's whole centring (a quarter of the mass "
+                                      "per cylinder)", gt=0)
+    stroke_guard_zeta: float = quantity(0.7, "1", "estimate", "damping ratio of the "
+                                        "guard's whole centring", ge=0)
+    stroke_guard_hold_s: float = quantity(5.0, "s", "estimate", "decay time of the "
+                                          "guard's stroke envelope (how long it keeps "
+                                          "centring after the strokes came back)", gt=0)
     # ---- LQG law (activecab.control.laws.lqg, on activecab.control.axis_model) -------
     lqg_accel_rms: float = quantity(0.1, "m/s^2", "estimate", "Bryson scale of the ISO "
                                     "2631-1 weighted seat accelerations in the LQ cost "

@@ -38,6 +38,7 @@ from activecab.control.force import new_controller_state
 from activecab.control.interface import Law, OuterController
 from activecab.control.laws import DEFAULT_LAW, get_law
 from activecab.control.modal import Warp, modal_designs, warp_gains
+from activecab.control.stroke_guard import Guard, guard_coefficients
 from activecab.errors import InputError
 from activecab.excitation.motion import LowerFrameMotion, lower_frame_at
 from activecab.hydraulics.linear import operating_point
@@ -271,7 +272,8 @@ class Cascade:
             imc_s=np.ascontiguousarray(np.vstack([new_controller_state(d, 1)
                                                   for d in designs])),
             warp=warp, f_ref=f0.copy(), f_override=np.zeros(4), u=np.full(4, op.u),
-            ubuf=np.full((delay + 1, 4), op.u), f_meas=np.zeros(4), cmd=np.zeros(4))
+            ubuf=np.full((delay + 1, 4), op.u), f_meas=np.zeros(4), cmd=np.zeros(4),
+            guard=guard_coefficients(p) if mode == Mode.ACTIVE else np.zeros(Guard.SIZE))
 
     # ---- running --------------------------------------------------------------------
     @property

@@ -9,7 +9,8 @@ samples. It knows no control law: at each sample it hands the plant's true value
   (:mod:`activecab.sensors`), the estimator (:mod:`activecab.control.estimators`) updates
   the state estimate and the law (:mod:`activecab.control.laws`) sets the four force
   references, held until the next outer sample (zero-order hold); or a caller's Python
-  controller supplies them (``Opt.OVERRIDE``);
+  controller supplies them (``Opt.OVERRIDE``); the stroke guard
+  (:mod:`activecab.control.stroke_guard`) adds its bump-stop forces to either;
 - every force-loop sample (500 Hz): the pressure sensors give the cylinder forces and the
   modal force loops (:func:`activecab.control.modal.force_loop_step`) the valve
   commands, held (and delayed by ``delay`` samples, thesis 9.2 item 3).
@@ -53,6 +54,7 @@ from numba import njit, types
 from activecab.control.estimate import Est
 from activecab.control.interface import ARRAY, ESTIMATOR_STEP, LAW_STEP
 from activecab.control.modal import force_loop_step
+from activecab.control.stroke_guard import guard_forces
 from activecab.excitation.motion import lower_frame_at
 from activecab.hydraulics.cylinder import working_volumes
 from activecab.hydraulics.valve import valve_advance
@@ -154,6 +156,7 @@ class ControlArrays(NamedTuple):
     ubuf: np.ndarray        # (delay + 1, 4) the commands' delay ring
     f_meas: np.ndarray      # (4,) scratch: measured forces (N)
     cmd: np.ndarray         # (4,) scratch: commands before the delay (V)
+    guard: np.ndarray       # the stroke guard (control.stroke_guard.Guard)
 
 
 class Integration(NamedTuple):
@@ -173,7 +176,7 @@ _F = types.float64
 _PLANT_T = types.NamedUniTuple(ARRAY, 6, PlantArrays)  # homogeneous: numba types it so
 _DRIVE_T = types.NamedTuple([_A2, ARRAY, _F, _F], Drive)
 _SENSING_T = types.NamedTuple([_A2, ARRAY, _A2, ARRAY, _A2, ARRAY, _A2, _A2, _A2], Sensing)
-_CONTROL_T = types.NamedTuple([ARRAY] * 7 + [_A2, _A2] + [ARRAY] * 4 + [_A2, ARRAY, ARRAY],
+_CONTROL_T = types.NamedTuple([ARRAY] * 7 + [_A2, _A2] + [ARRAY] * 4 + [_A2, ARRAY, ARRAY, ARRAY],
                               ControlArrays)
 _INTEG_T = types.NamedTuple([ARRAY, ARRAY, _A2, ARRAY, _A2, ARRAY], Integration)
 _LAW_T = types.FunctionType(LAW_STEP)
@@ -197,6 +200,7 @@ def _tick(k, row_o, row_i, opt, ts_inner, pc, pm, sensing, ctl, est_step, law_st
                 ctl.f_ref[i] = ctl.f_override[i]
         else:
             law_step(ctl.law_coef, ctl.law_state, meas, ctl.est, pm, ctl.f_ref)
+        guard_forces(ctl.guard, ctl.est, ctl.f_ref)
     f_meas = ctl.f_meas
     for i in range(4):
         f_meas[i] = meas[_I0 + 2 * i] * pc[Cyl.A_A] - meas[_I0 + 2 * i + 1] * pc[Cyl.A_B]
