@@ -46,7 +46,10 @@ import numpy as np
 from activecab.errors import InputError
 from activecab.params.schema import Environment
 
-__all__ = ["SeatMotion", "seat_point", "seat_motion"]
+__all__ = ["SeatMotion", "seat_point", "seat_motion", "seat_accelerations", "SEAT_AXES"]
+
+SEAT_AXES = ("x", "y", "z", "rx", "ry", "rz")
+"""The columns of :func:`seat_accelerations`: ISO translations (m/s^2), rotations (rad/s^2)."""
 
 
 @dataclass(frozen=True)
@@ -131,6 +134,36 @@ def seat_motion(t, position, velocity, acceleration, point, g: float = Environme
             raise InputError(name, a.shape, f"shape ({t.size}, 3): heave, roll, pitch")
         if not np.all(np.isfinite(a)):
             raise InputError(name, None, "finite values")
+    acc = seat_accelerations(q, qd, qdd, point, g)
+    r = np.asarray(point, dtype=float).reshape(3)
+    x, y, z, rx, ry, rz = (np.ascontiguousarray(acc[:, j]) for j in range(6))
+    return SeatMotion(t=t, x=x, y=y, z=z, rx=rx, ry=ry, rz=rz,
+                      point=(float(r[0]), float(r[1]), float(r[2])))
+
+
+def seat_accelerations(position, velocity, acceleration, point,
+                       g: float = Environment().g) -> np.ndarray:
+    """The seat's six accelerations, columns :data:`SEAT_AXES`, pointwise (no checks).
+
+    The arithmetic of :func:`seat_motion` without its checks of the time vector, for a
+    record that arrives in chunks of any length.
+
+    Parameters
+    ----------
+    position, velocity, acceleration : ndarray, shape (N, 3)
+        Heave, roll, pitch of the upper frame and their derivatives (see
+        :func:`seat_motion`).
+    point : array_like, shape (3,)
+        Seat point from O in body axes (m).
+    g : float
+        Gravity (m/s^2).
+
+    Returns
+    -------
+    ndarray, shape (N, 6)
+        ISO x, y, z (m/s^2) and rx, ry, rz (rad/s^2).
+    """
+    q, qd, qdd = (np.asarray(a, dtype=float) for a in (position, velocity, acceleration))
     r = np.asarray(point, dtype=float).reshape(3)
     phi, th = q[:, 1], q[:, 2]
     dphi, dth = qd[:, 1], qd[:, 2]
@@ -144,6 +177,5 @@ def seat_motion(t, position, velocity, acceleration, point, g: float = Environme
     f = ((zdd + g)[:, None] * u + np.cross(alpha, rr)
          + np.cross(omega, np.cross(omega, rr)))
     f[:, 2] -= g
-    return SeatMotion(t=t, x=-f[:, 0], y=-f[:, 1], z=f[:, 2].copy(),
-                      rx=-alpha[:, 0], ry=-alpha[:, 1], rz=alpha[:, 2].copy(),
-                      point=(float(r[0]), float(r[1]), float(r[2])))
+    return np.column_stack([-f[:, 0], -f[:, 1], f[:, 2], -alpha[:, 0], -alpha[:, 1],
+                            alpha[:, 2]])

@@ -27,7 +27,7 @@ from activecab.params.schema import Comfort
 
 _SEGMENT = Comfort().psd_segment
 
-__all__ = ["BANDS", "band_key", "psd", "band_rms", "Transmissibility", "transmissibility",
+__all__ = ["BANDS", "band_key", "psd", "band_rms", "band_rms_of_psd", "Transmissibility", "transmissibility",
            "frame_transmissibility"]
 
 BANDS: tuple[tuple[float, float], ...] = ((0.0, 1.0), (1.0, 3.0), (3.0, 5.0))
@@ -86,6 +86,25 @@ def band_rms(x, fs: float, bands=BANDS, segment_s: float = _SEGMENT) -> list[flo
         Band edges (Hz).
     """
     f, p = psd(x, fs, segment_s)
+    return band_rms_of_psd(f, p, bands)
+
+
+def band_rms_of_psd(f: np.ndarray, p: np.ndarray, bands=BANDS) -> list[float]:
+    """R.m.s. in each band from a one-sided PSD ``p`` on the uniform frequencies ``f``.
+
+    Each bin counts as the interval f_k +/- df/2 with the fraction of it inside the band
+    (see the module doc); :func:`band_rms` and the chunked comfort evaluation
+    (:mod:`activecab.comfort.accumulate`) both use it.
+
+    Parameters
+    ----------
+    f : ndarray
+        Frequencies (Hz), uniformly spaced from 0.
+    p : ndarray
+        PSD (unit^2/Hz) at ``f``.
+    bands : sequence of (float, float)
+        Band edges (Hz).
+    """
     df = f[1] - f[0]
     lo_edge = np.maximum(f - df / 2.0, 0.0)
     hi_edge = f + df / 2.0

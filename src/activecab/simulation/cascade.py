@@ -56,6 +56,7 @@ from activecab.simulation.kernel import (STOP_REFINE, ControlArrays, Drive, Log,
 from activecab.simulation.plant import Mode, Plant, cylinder_index, truth_3dof
 from activecab.simulation.plants import plant_class
 from activecab.simulation.plants.simplified import MODEL
+from activecab.simulation.logged import log_series
 from activecab.simulation.results import TimeSeries
 from activecab.names import HARDWARE
 
@@ -143,12 +144,19 @@ class Cascade:
         The outer-loop law of an ``active`` run (:mod:`activecab.control.laws`).
     plant : {"simplified", "detailed"}
         The plant (:mod:`activecab.simulation.plants`).
+    sink : object, optional
+        Receives the log as it comes: ``sink.feed(chunk)`` with each segment's rows as a
+        :class:`~activecab.simulation.results.TimeSeries` (no provenance), so the run
+        holds one segment of log instead of all of it (:mod:`activecab.simulation.stream`).
+        A plant that needs the whole log to finish it (``streams`` false: the detailed
+        plant's differentiated accelerations) keeps it and feeds it once at the end.
+        With a sink, :meth:`result` is not available.
     """
 
     def __init__(self, params: ParameterSet, motion: LowerFrameMotion,
                  hardware: str = "active", seed: int = 0,
                  settings: Settings | None = None, law: str | Law = DEFAULT_LAW,
-                 plant: str = "simplified"):
+                 plant: str = "simplified", sink=None):
         if hardware not in HARDWARE:
             raise InputError("--hardware", hardware, f"one of {', '.join(HARDWARE)}")
         self.params, self.motion, self.hardware = params, motion, hardware
@@ -168,10 +176,25 @@ class Cascade:
         self.k = 0  # next force-loop sample, counted from the start of settling
         self._build()
         self.plant = plant_class(plant)(self)
-        n_rows = (self.n_total + s.log_every - 1) // s.log_every
-        self.log = np.zeros((n_rows, Log.SIZE + (Est.SIZE if s.log_estimate else 0)))
+        self.n_rows = self.rows(params, motion, s)
+        self.sink = sink
+        self._streaming = sink is not None and getattr(self.plant, "streams", False)
+        width = Log.SIZE + (Est.SIZE if s.log_estimate else 0)
+        self.log = np.zeros((0 if self._streaming else self.n_rows, width))
         self.n_log = 0
+        self.rows_fed = 0  # log rows handed to the sink
         self.wall_time_s = 0.0
+
+    @staticmethod
+    def rows(params: ParameterSet, motion: LowerFrameMotion,
+             settings: Settings | None = None) -> int:
+        """The log rows a run of ``motion`` makes (from t = 0, every ``log_every``)."""
+        s = settings or Settings()
+        ts = params.control.inner_ts
+        n_total = int(math.floor(motion.t[-1] / ts + 1e-9)) + 1
+        n_settle = int(round(s.settle_s / ts))
+        up = lambda k: -(-k // s.log_every)  # noqa: E731 - ceil(k / log_every)
+        return up(n_settle + n_total) - up(n_settle)  # samples k with k % log_every == 0
 
     @property
     def controller(self) -> str:
@@ -287,12 +310,22 @@ class Cascade:
     def _advance(self, k_end: int) -> None:
         noise_o, noise_i, noise_u = self._noise.block(self.k, k_end)
         sensing = self.sensing._replace(noise_o=noise_o, noise_i=noise_i, noise_u=noise_u)
+        if self._streaming:  # room for this segment's rows (one segment of log is kept)
+            need = (k_end - self.k) // self.settings.log_every + 2
+            if self.log.shape[0] < need:
+                self.log = np.zeros((need, self.log.shape[1]))
         t0 = time.perf_counter()
         self.n_log = self.plant.advance(self, k_end, sensing)
         self.wall_time_s += time.perf_counter() - t0
         self.k = k_end
         if not self.plant.finite():
             raise FloatingPointError(f"the simulation diverged before t = {self.time:.3f} s")
+        if self.sink is not None and (self._streaming or self.done) and self.n_log:
+            # the sink's own rows: the buffer is reused by the next segment
+            self.sink.feed(log_series(self.plant.finish(self.log[:self.n_log].copy())))
+            self.rows_fed += self.n_log
+            if self._streaming:
+                self.n_log = 0
 
     def run(self, until: float | None = None,
             progress: Callable[[float, float], None] | None = None,
@@ -359,49 +392,10 @@ class Cascade:
 
     # ---- results --------------------------------------------------------------------
     def result(self) -> TimeSeries:
-        """The logged time series with units and provenance."""
-        L = self.plant.finish(self.log[:self.n_log])
-        ts = TimeSeries(L[:, Log.T].copy(), attrs=self.provenance())
-        f = lambda i: L[:, Log.FRAME + i]  # noqa: E731
-        d = lambda i: L[:, Log.DFRAME + i]  # noqa: E731
-        ts.add("z_e", f(State.Z_E), "m", "upper-frame heave of O, earth frame")
-        ts.add("v_bz", f(State.V_BZ), "m/s", "upper-frame heave velocity, body frame")
-        ts.add("phi", f(State.PHI), "rad", "upper-frame roll")
-        ts.add("r", f(State.R), "rad/s", "upper-frame body roll rate")
-        ts.add("theta", f(State.THETA), "rad", "upper-frame pitch")
-        ts.add("p", f(State.P), "rad/s", "upper-frame body pitch rate")
-        ts.add("phi_delta", f(State.PHI_D), "rad", "roll of upper over lower frame")
-        ts.add("theta_delta", f(State.THETA_D), "rad", "pitch of upper over lower frame")
-        ts.add("v_bz_dot", d(State.V_BZ), "m/s^2", "body heave acceleration")
-        ts.add("r_dot", d(State.R), "rad/s^2", "body roll acceleration")
-        ts.add("p_dot", d(State.P), "rad/s^2", "body pitch acceleration")
-        w = L[:, Log.W:Log.W + Dist.SIZE]
-        ts.add("z_l", w[:, Dist.Z_L], "m", "lower-frame heave")
-        ts.add("z_l_dot", w[:, Dist.Z_L_DOT], "m/s", "lower-frame heave velocity")
-        ts.add("phi_l", w[:, Dist.PHI_L], "rad", "lower-frame roll")
-        ts.add("phi_l_dot", w[:, Dist.PHI_L_DOT], "rad/s", "lower-frame roll rate")
-        ts.add("theta_l", w[:, Dist.THETA_L], "rad", "lower-frame pitch")
-        ts.add("theta_l_dot", w[:, Dist.THETA_L_DOT], "rad/s", "lower-frame pitch rate")
-        ts.add("z_l_ddot", L[:, Log.A_L], "m/s^2", "lower-frame heave acceleration")
-        four = "cylinders 1 FL, 2 FR, 3 RL, 4 RR"
-        ts.add("x_cyl", L[:, Log.X:Log.X + 4], "m", f"cylinder positions from retracted; {four}")
-        ts.add("force", L[:, Log.F:Log.F + 4], "N", f"cylinder forces on the frame; {four}")
-        ts.add("force_ref", L[:, Log.F_REF:Log.F_REF + 4], "N", f"force references; {four}")
-        ts.add("u_valve", L[:, Log.U:Log.U + 4], "V", f"valve commands; {four}")
-        ts.add("p_a", L[:, Log.PA:Log.PA + 4], "Pa", f"piston-side pressures; {four}")
-        ts.add("p_b", L[:, Log.PB:Log.PB + 4], "Pa", f"rod-side pressures; {four}")
-        ts.add("q_a", L[:, Log.Q_A:Log.Q_A + 4], "m^3/s", f"flows into A; {four}")
-        ts.add("q_supply", L[:, Log.Q_SUP:Log.Q_SUP + 4], "m^3/s",
-               f"flows drawn from the supply; {four}")
-        if L.shape[1] >= Log.SIZE + Est.SIZE:
-            e = L[:, Log.SIZE:]
-            for name, unit in ESTIMATE_UNITS.items():
-                i = int(Est[name])
-                wide = name in ("S1", "SD1", "F1")
-                ts.add(f"est_{name.lower().rstrip('1')}", e[:, i:i + 4] if wide else e[:, i],
-                       unit, f"state estimate {name} (control.estimate)"
-                       + (f"; {four}" if wide else ""))
-        return ts
+        """The logged time series with units and provenance (not with a ``sink``)."""
+        if self.sink is not None:
+            raise RuntimeError("a run with a sink hands its log to the sink; it keeps none")
+        return log_series(self.plant.finish(self.log[:self.n_log]), self.provenance())
 
     def provenance(self) -> dict:
         """Parameter set, excitation, model, hardware, law (with what its design found),

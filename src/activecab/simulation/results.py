@@ -1,8 +1,9 @@
 """The result of a simulation: named time series with units, and its provenance.
 
-Written as NetCDF (classic format through SciPy, no further dependency), which keeps each
-variable's unit and description and the run's provenance as attributes and opens in xarray,
-netCDF4, MATLAB or ncdump. Files are written to a temporary name and renamed. In memory,
+Written as NetCDF-4 (:mod:`activecab.simulation.netcdf`: HDF5 through h5netcdf, chunked
+and compressed, CF attributes), which keeps each variable's unit and long name and the
+run's provenance as attributes and opens in xarray, netCDF4, MATLAB or ncdump. Files are
+written to a temporary name and renamed. In memory,
 :meth:`TimeSeries.to_xarray` and :meth:`TimeSeries.to_pandas` give the same data as an
 ``xarray.Dataset`` (a ``cylinder`` dimension) or a ``pandas.DataFrame`` (xarray and pandas
 are imported only then).
@@ -10,14 +11,10 @@ are imported only then).
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.io import netcdf_file
-
-from activecab.errors import InputError
 from activecab.outputs import atomic_path
 
 __all__ = ["CORNERS", "Series", "TimeSeries", "read_netcdf"]
@@ -133,77 +130,56 @@ class TimeSeries:
         df.attrs = {"units": units, "provenance": dict(self.attrs)}
         return df
 
+    def variables(self):
+        """The series as :class:`~activecab.simulation.netcdf.Variable` records."""
+        from activecab.simulation.netcdf import Variable
+
+        return [Variable(name, 0 if v.values.ndim == 1 else v.values.shape[1], v.unit,
+                         v.description or name) for name, v in self.series.items()]
+
     def write_netcdf(self, path: str | Path) -> Path:
-        """Write the dataset as NetCDF (classic, 64-bit offsets) atomically.
+        """Write the dataset as NetCDF-4 (HDF5, compressed) atomically.
+
+        The layout of :mod:`activecab.simulation.netcdf`: a ``cylinder`` dimension with
+        the corners, CF attributes (``units``, ``long_name``), the provenance.
 
         Parameters
         ----------
         path : str or Path
         """
+        from activecab.simulation.netcdf import NetCDFWriter
+
         with atomic_path(path) as tmp:
-            f = netcdf_file(tmp, "w", version=2)
+            w = NetCDFWriter(tmp, self.t.size, self.variables(), self.attrs, CORNERS)
             try:
-                for key, value in self.attrs.items():
-                    setattr(f, key, value if isinstance(value, str) else json.dumps(value))
-                f.createDimension("time", self.t.size)
-                t = f.createVariable("time", "f8", ("time",))
-                t[:] = self.t
-                t.units = "s"
-                for name, s in self.series.items():
-                    dims = ("time",)
-                    if s.values.ndim == 2:
-                        dim = f"{name}_index"
-                        f.createDimension(dim, s.values.shape[1])
-                        dims = ("time", dim)
-                    v = f.createVariable(name, "f8", dims)
-                    v[:] = s.values
-                    v.units = s.unit
-                    v.description = s.description
-            finally:
-                f.close()
+                w.write(self.t, {name: s.values for name, s in self.series.items()})
+                w.close()
+            except BaseException:
+                w.abort()
+                raise
         return Path(path)
 
 
 def _flat_attrs(attrs: dict) -> dict:
-    """Provenance as NetCDF-storable attributes: text and numbers kept, the rest JSON."""
-    return {k: v if isinstance(v, (str, int, float)) and not isinstance(v, bool)
-            else json.dumps(v, default=_plain) for k, v in attrs.items()}
+    """Provenance as NetCDF-storable attributes (:func:`activecab.simulation.netcdf.flat_attrs`)."""
+    from activecab.simulation.netcdf import flat_attrs
 
-
-def _plain(obj):
-    return obj.tolist() if hasattr(obj, "tolist") else str(obj)
+    return flat_attrs(attrs)
 
 
 def read_netcdf(path: str | Path) -> TimeSeries:
-    """Read a dataset written by :meth:`TimeSeries.write_netcdf`.
+    """Read a dataset written by :meth:`TimeSeries.write_netcdf` or ``activecab simulate``.
+
+    NetCDF-4 files of this version and the NetCDF-3 files of earlier ones.
 
     Parameters
     ----------
     path : str or Path
     """
-    try:
-        f = netcdf_file(path, "r", mmap=False)
-    except (OSError, TypeError, ValueError) as err:
-        raise InputError(str(path), None, f"not a readable NetCDF result file ({err})") from None
-    try:
-        def text(v):
-            return v.decode() if isinstance(v, bytes) else str(v)
+    from activecab.simulation.netcdf import read_arrays
 
-        attrs = {}
-        for key, value in f._attributes.items():
-            value = text(value)
-            try:
-                attrs[key] = json.loads(value)
-            except ValueError:
-                attrs[key] = value
-        if "time" not in f.variables:
-            raise InputError(str(path), None, "has no 'time' variable")
-        ts = TimeSeries(np.array(f.variables["time"][:]), attrs=attrs)
-        for name, v in f.variables.items():
-            if name == "time":
-                continue
-            ts.series[name] = Series(np.array(v[:]), text(getattr(v, "units", "")),
-                                     text(getattr(v, "description", "")))
-        return ts
-    finally:
-        f.close()
+    attrs, t, variables = read_arrays(path)
+    ts = TimeSeries(t, attrs=attrs)
+    for name, (values, unit, description) in variables.items():
+        ts.series[name] = Series(values, unit, description)
+    return ts

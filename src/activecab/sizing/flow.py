@@ -19,6 +19,9 @@ read from a directory (:func:`read_flow_dir`) in this documented format:
     (cylinders 1 FL, 2 FR, 3 RL, 4 RR); the optional ``fi_n`` is the force cylinder i
     exerts on the upper frame, N, positive pushing (extending). Columns may come in any
     order; other columns are ignored.
+``DIR/flows.parquet`` (read first when present)
+    The same columns as a Parquet table (``activecab simulate`` writes it as the run
+    goes: :class:`FlowParquetFile`); exact float64, compressed.
 ``DIR/summary.json`` (optional)
     A JSON object; its keys ``label``, ``params``, ``excitation``, ``model`` are kept as
     provenance.
@@ -48,7 +51,7 @@ from activecab.params.schema import ParameterSet
 __all__ = ["FlowSeries", "FlowStats", "PowerStats", "DeficitEvent", "PumpDeficit",
            "supply_flow", "cylinder_velocity", "flow_stats", "power_stats",
            "pump_deficit", "thesis_demand", "read_flow_dir", "write_flow_dir",
-           "FLOW_COLUMNS", "FORCE_COLUMNS"]
+           "FlowParquetFile", "FLOW_COLUMNS", "FORCE_COLUMNS"]
 
 FLOW_COLUMNS = ("q1_m3_s", "q2_m3_s", "q3_m3_s", "q4_m3_s")
 FORCE_COLUMNS = ("f1_n", "f2_n", "f3_n", "f4_n")
@@ -450,7 +453,12 @@ def read_flow_dir(directory: str | Path) -> FlowSeries:
     directory = Path(directory)
     if not directory.is_dir():
         raise InputError(str(directory), None, "not a directory; expected one holding "
-                         "flows.csv (columns time_s," + ",".join(FLOW_COLUMNS) + ")")
+                         "flows.parquet or flows.csv (columns time_s,"
+                         + ",".join(FLOW_COLUMNS) + ")")
+    if (directory / "flows.parquet").is_file():
+        data, has_force, path = _read_parquet(directory / "flows.parquet")
+        n = data.shape[0]
+        return _series_of(directory, path, data, n, has_force)
     path = directory / "flows.csv"
     if not path.exists():
         raise InputError(str(path), None, "cannot read (no such file); expected columns time_s,"
@@ -478,6 +486,32 @@ def read_flow_dir(directory: str | Path) -> FlowSeries:
         n = -1
     if n < 0:
         data, n = _parse_rows(path, rows, header, cols, index)
+    return _series_of(directory, path, data, n, has_force)
+
+
+def _read_parquet(path: Path):
+    """The columns of ``flows.parquet`` as one array; whether it has the forces."""
+    import pyarrow.parquet as pq
+
+    try:
+        table = pq.read_table(path)
+    except Exception as err:  # noqa: BLE001 - pyarrow raises many kinds
+        raise InputError(str(path), None, f"not a readable Parquet file ({err})") from None
+    names = table.column_names
+    missing = [c for c in ("time_s",) + FLOW_COLUMNS if c not in names]
+    if missing:
+        raise InputError(str(path), ",".join(names), "must have the columns "
+                         f"time_s,{','.join(FLOW_COLUMNS)} (missing {', '.join(missing)})")
+    has_force = all(c in names for c in FORCE_COLUMNS)
+    cols = ("time_s",) + FLOW_COLUMNS + (FORCE_COLUMNS if has_force else ())
+    data = np.column_stack([table.column(c).to_numpy().astype(float) for c in cols])
+    if not np.all(np.isfinite(data)):
+        raise InputError(str(path), None, "finite numbers in every column")
+    return data, has_force, path
+
+
+def _series_of(directory: Path, path: Path, data: np.ndarray, n: int,
+               has_force: bool) -> FlowSeries:
     if n < 2:
         raise InputError(str(path), None, f"{n} data row(s); at least 2 needed")
     meta: dict = {"file": str(path)}
@@ -503,8 +537,9 @@ def write_flow_dir(directory: str | Path, series: FlowSeries,
     """Write ``series`` as ``DIR/flows.csv`` (and ``summary`` as ``DIR/summary.json``).
 
     The format :func:`read_flow_dir` reads, written atomically; for a simulation to hand
-    its flows to ``activecab sizing --from DIR``. Values are written with 17 significant
-    digits, so a round trip is exact.
+    its flows to ``activecab sizing --from DIR``. Values are written with the shortest
+    digits that read back exactly (Arrow's CSV writer, vectorised), so a round trip is
+    exact.
 
     Parameters
     ----------
@@ -521,8 +556,92 @@ def write_flow_dir(directory: str | Path, series: FlowSeries,
     if series.force is not None:
         cols += FORCE_COLUMNS
         data = np.column_stack([data, series.force])
-    body = "\n".join(",".join(f"{v:.17g}" for v in row) for row in data)
-    write_text(directory / "flows.csv", ",".join(cols) + "\n" + body + "\n")
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+
+    from activecab.outputs import atomic_path
+
+    table = pa.table({c: data[:, j] for j, c in enumerate(cols)})
+    with atomic_path(directory / "flows.csv") as tmp:  # vectorised, shortest exact digits
+        pacsv.write_csv(table, tmp, pacsv.WriteOptions(quoting_style="none"))
     if summary is not None:
         write_text(directory / "summary.json", json.dumps(summary, indent=2) + "\n")
     return directory
+
+
+class FlowParquetFile:
+    """``flows.parquet`` written as a run goes (row groups of :data:`ROW_GROUP` rows).
+
+    Written to a temporary name and renamed onto ``path`` by :meth:`close`; the
+    provenance ``meta`` (JSON) goes into the file's metadata as ``activecab``.
+
+    Parameters
+    ----------
+    path : str or Path
+    meta : dict
+        Provenance (label, excitation).
+    with_force : bool
+        Write the columns ``f1_n`` ... ``f4_n`` too.
+    """
+
+    ROW_GROUP = 250_000
+
+    def __init__(self, path, meta: dict, with_force: bool = True):
+        from contextlib import ExitStack
+
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        from activecab.outputs import atomic_path
+
+        self.cols = ["time_s", *FLOW_COLUMNS] + (list(FORCE_COLUMNS) if with_force else [])
+        self._stack = ExitStack()
+        tmp = self._stack.enter_context(atomic_path(path))
+        schema = pa.schema([(c, pa.float64()) for c in self.cols],
+                           metadata={"activecab": json.dumps(meta, default=str)})
+        self._pa = pa
+        self._writer = pq.ParquetWriter(tmp, schema, compression="zstd")
+        self._buf: list[np.ndarray] = []
+        self._rows = 0
+
+    def write_arrays(self, t: np.ndarray, q: np.ndarray, force: np.ndarray | None = None) -> None:
+        """Append rows: time (s), signed supply flows (m^3/s, four), forces (N, four).
+
+        Parameters
+        ----------
+        t : ndarray, shape (n,)
+        q : ndarray, shape (n, 4)
+        force : ndarray, shape (n, 4), optional
+        """
+        parts = [t[:, None], q] + ([force] if len(self.cols) > 5 else [])
+        self._buf.append(np.column_stack(parts))
+        self._rows += t.size
+        if self._rows >= self.ROW_GROUP:
+            self._flush()
+
+    def _flush(self) -> None:
+        if not self._buf:
+            return
+        data = np.concatenate(self._buf)
+        self._writer.write_table(self._pa.table({c: data[:, j]
+                                                 for j, c in enumerate(self.cols)}))
+        self._buf, self._rows = [], 0
+
+    def close(self) -> None:
+        """Write the rest and rename the file into place."""
+        try:
+            self._flush()
+            self._writer.close()
+        except BaseException as err:
+            self._stack.__exit__(type(err), err, err.__traceback__)
+            raise
+        self._stack.close()
+
+    def abort(self) -> None:
+        """Remove the unfinished file."""
+        try:
+            self._writer.close()
+        except Exception:  # noqa: BLE001 - already failing
+            pass
+        err = RuntimeError("aborted")
+        self._stack.__exit__(RuntimeError, err, None)

@@ -9,8 +9,11 @@ writes nothing (:mod:`activecab.cli.simulate` does).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from pathlib import Path
+from dataclasses import dataclass, field
 from typing import Callable
+
+import numpy as np
 
 from activecab import excitation
 from activecab.errors import InputError
@@ -21,13 +24,19 @@ from activecab.simulation.cascade import CONTROLLERS, Cascade, Settings, run_wit
 from activecab.simulation.plants import plant_class, plant_names
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.scenario import Scenario
+from activecab.simulation.stream import RunStream
 from activecab.simulation.summary import comfort_of, summarize
 from activecab.simulation.units import summary_units
 
-__all__ = ["MainJob", "PLANTS", "MIN_DURATION_S", "build_excitation", "run_main_job"]
+__all__ = ["MainJob", "PLANTS", "MIN_DURATION_S", "MAX_DURATION_S", "FORMATS",
+           "build_excitation", "run_main_job", "variant_files", "store_every"]
 
 MIN_DURATION_S = 0.1
 """Shortest run (s): five outer-loop samples of the thesis' 50 Hz."""
+MAX_DURATION_S = 28800.0
+"""Longest run (s): the directive's 8-hour reference day."""
+FORMATS = ("netcdf", "mat")
+"""File formats of the stored series: NetCDF-4 (``.nc``) or MATLAB (``.mat``)."""
 
 
 @dataclass
@@ -38,16 +47,32 @@ class MainJob:
     ----------
     motion : LowerFrameMotion
     runs : dict of str to TimeSeries
+        Empty for a streamed job (:func:`run_main_job` with ``out``).
     summary : dict
         The content of ``summary.json``.
     comfort : dict of str to ComfortResult
         The seat comfort of each run.
+    digests : dict of str to RunDigest
+        What the report draws of each run (made from ``runs`` when asked for).
     """
 
     motion: LowerFrameMotion
     runs: dict[str, TimeSeries]
     summary: dict
     comfort: dict
+    digests: dict = field(default_factory=dict)
+
+    @property
+    def variants(self) -> list[str]:
+        """The variants run, in order (also when streamed: ``runs`` is then empty)."""
+        return list(self.comfort)
+
+    def digest(self, variant: str):
+        """The report's digest of a variant (:mod:`activecab.simulation.digest`)."""
+        if variant not in self.digests:
+            from activecab.simulation.digest import digest_of
+            self.digests[variant] = digest_of(self.runs[variant])
+        return self.digests[variant]
 
 
 def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None = None,
@@ -69,9 +94,9 @@ def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None =
     columns : dict, optional
         Column names of a measured file (:func:`activecab.excitation.measured.load_csv`).
     """
-    if duration is not None and not MIN_DURATION_S <= duration <= 7200:
+    if duration is not None and not MIN_DURATION_S <= duration <= MAX_DURATION_S:
         raise InputError("--duration", duration, f"seconds, >= {MIN_DURATION_S:g} (a few "
-                         "outer-loop samples) and <= 7200")
+                         f"outer-loop samples) and <= {MAX_DURATION_S:g} (an 8-hour shift)")
     if csv is not None:  # a measured file given directly: all of it unless told otherwise
         return _measured(params, csv, duration, columns, "--duration")
     if scenario.excitation is not None:
@@ -105,7 +130,9 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
                  seed: int = 0, settings: Settings | None = None,
                  progress: Callable[[str, float, float], None] | None = None,
                  params_source: str | None = None, plant: str = "simplified",
-                 law=DEFAULT_LAW, law_name: str | None = None) -> MainJob:
+                 law=DEFAULT_LAW, law_name: str | None = None, *,
+                 out: str | Path | None = None, fmt: str = "netcdf", log_every: int = 1,
+                 suffix: str = "") -> MainJob:
     """Run each controller on the motion and summarise.
 
     Parameters
@@ -131,6 +158,20 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
     law_name : str, optional
         The law's name in the summary (default: the registry name, or the Python law's
         class).
+    out : str or Path, optional
+        Stream the runs: each run's log is consumed as it comes
+        (:class:`~activecab.simulation.stream.RunStream`) and written into this folder
+        as ``<variant><suffix>.nc`` (or ``.mat``) and, for ``active``, ``flows.parquet``;
+        the job then keeps no time series (``runs`` empty; ``digests`` for the report),
+        so memory does not grow with the duration. Without it the runs are kept in
+        memory and summarised whole (:func:`~activecab.simulation.summary.summarize`).
+    fmt : {"netcdf", "mat"}
+        Format of the stored series.
+    log_every : int
+        Store every how many logged rows one (:func:`store_every` of a rate).
+    suffix : str
+        Appended to the variants' file names (``_detailed``); no flows are written
+        with a suffix.
     """
     if plant not in PLANTS:
         raise InputError("--plant", plant, f"one of {', '.join(PLANTS)}")
@@ -142,28 +183,50 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
     if law_name is None:
         law_name = law if python_law is None else (
             f"{type(law).__module__}.{type(law).__qualname__}")
-    for ctrl in controllers:
-        if python_law is not None and ctrl == "active":
-            cascade = Cascade(params, motion, ctrl, seed, settings, plant=plant)
-            run_with_controller(cascade, python_law)
-        else:
-            cascade = Cascade(params, motion, ctrl, seed, settings, plant=plant,
-                              law=law if python_law is None else DEFAULT_LAW)
-            cascade.run(progress=None if progress is None else
-                        (lambda t, t_end, c=ctrl: progress(c, t, t_end)))
-        sim_wall += cascade.wall_time_s
-        runs[ctrl] = cascade.result()
-        if python_law is not None and ctrl == "active":
-            runs[ctrl].attrs["law"] = law_name
-        comfort[ctrl] = comfort_of(runs[ctrl], params)
-        per[ctrl] = summarize(runs[ctrl], params, ctrl, comfort[ctrl])
-        per[ctrl]["wall_time_s"] = cascade.wall_time_s
+    digests = {}
     meta = dict(motion.meta)
+    exc = {"kind": meta.get("kind"), "seed": meta.get("seed"),
+           "speed": meta.get("speed_m_s"), "duration": float(motion.t[-1]),
+           "label": motion.label, "file": meta.get("file")}
+    if fmt not in FORMATS:
+        raise InputError("--format", fmt, f"one of {', '.join(FORMATS)}")
+    for ctrl in controllers:
+        python = python_law is not None and ctrl == "active"
+        stream = None
+        if out is not None:
+            n_rows = Cascade.rows(params, motion, settings)
+            stream = RunStream(params, ctrl, n_rows, log_every)
+            stream.sinks = variant_files(out, ctrl, stream.n_stored, fmt, suffix, exc)
+        cascade = Cascade(params, motion, ctrl, seed, settings, plant=plant,
+                          law=law if python_law is None else DEFAULT_LAW, sink=stream)
+        if stream is not None:
+            stream.attrs = cascade.provenance()
+            if python:
+                stream.attrs["law"] = law_name
+        try:
+            if python:
+                run_with_controller(cascade, python_law)
+            else:
+                cascade.run(progress=None if progress is None else
+                            (lambda t, t_end, c=ctrl: progress(c, t, t_end)))
+            if stream is not None:
+                per[ctrl], comfort[ctrl] = stream.finish()
+                digests[ctrl] = stream.digest
+        except BaseException:
+            if stream is not None:
+                stream.abort()
+            raise
+        sim_wall += cascade.wall_time_s
+        if stream is None:
+            runs[ctrl] = cascade.result()
+            if python:
+                runs[ctrl].attrs["law"] = law_name
+            comfort[ctrl] = comfort_of(runs[ctrl], params)
+            per[ctrl] = summarize(runs[ctrl], params, ctrl, comfort[ctrl])
+        per[ctrl]["wall_time_s"] = cascade.wall_time_s
     simulated = len(controllers) * (motion.t[-1] + (settings or Settings()).settle_s)
     summary = {
-        "excitation": {"kind": meta.get("kind"), "seed": meta.get("seed"),
-                       "speed": meta.get("speed_m_s"), "duration": float(motion.t[-1]),
-                       "label": motion.label, "file": meta.get("file")},
+        "excitation": exc,
         "params": {"name": params.name, "base": params.base, "file": params_source},
         "model": model,
         "plant": plant,
@@ -174,4 +237,89 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         "sim_seconds_per_wall_second": simulated / sim_wall if sim_wall > 0 else None,
     }
     summary["units"] = summary_units(summary)  # every leaf's unit, by dotted key
-    return MainJob(motion=motion, runs=runs, summary=summary, comfort=comfort)
+    return MainJob(motion=motion, runs=runs, summary=summary, comfort=comfort,
+                   digests=digests)
+
+
+def store_every(params: ParameterSet, rate_hz: float | None,
+                settings: Settings | None = None, option: str = "--log-rate") -> int:
+    """Every how many logged rows one is stored for a stored rate ``rate_hz`` (Hz).
+
+    The log runs at the force loops' rate over ``Settings.log_every`` (250 Hz by
+    default); a stored rate is that rate divided by a whole number (250, 125, 83.3,
+    62.5, 50, ... Hz). ``None`` keeps every row.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    rate_hz : float or None
+    settings : Settings, optional
+    option : str
+        The option as typed, for the message.
+    """
+    log_hz = 1.0 / (params.control.inner_ts * (settings or Settings()).log_every)
+    if rate_hz is None:
+        return 1
+    allowed = (f"a rate in Hz of {log_hz:g} / n for a whole n >= 1 (the log's rate "
+               f"divided: {log_hz:g}, {log_hz / 2:g}, {log_hz / 5:g}, {log_hz / 10:g}, "
+               f"... Hz)")
+    if not (isinstance(rate_hz, (int, float)) and rate_hz > 0):
+        raise InputError(option, rate_hz, allowed)
+    n = log_hz / rate_hz
+    if abs(n - round(n)) > 1e-9 * n or round(n) < 1:
+        raise InputError(option, rate_hz, allowed)
+    return int(round(n))
+
+
+def variant_files(out, ctrl: str, n_stored: int, fmt: str = "netcdf", suffix: str = "",
+                  excitation: dict | None = None) -> list:
+    """The files a streamed variant writes into ``out`` (sinks of a RunStream).
+
+    ``<ctrl><suffix>.nc`` (:class:`~activecab.simulation.netcdf.NetCDFFile`) or ``.mat``
+    (:class:`~activecab.simulation.matfile.MatFile`), and for ``active`` without a
+    suffix ``flows.parquet`` (:class:`~activecab.sizing.flow.FlowParquetFile`: the input
+    of ``activecab sizing --from DIR``).
+
+    Parameters
+    ----------
+    out : str or Path
+    ctrl : str
+    n_stored : int
+        Rows of the stored series.
+    fmt : {"netcdf", "mat"}
+    suffix : str
+    excitation : dict, optional
+        The summary's ``excitation`` (the flows' provenance).
+    """
+    from activecab.simulation.results import CORNERS
+
+    out = Path(out)
+    if fmt == "mat":
+        from activecab.simulation.matfile import MatFile
+        files = [MatFile(out / f"{ctrl}{suffix}.mat", CORNERS)]
+    else:
+        from activecab.simulation.netcdf import NetCDFFile
+        files = [NetCDFFile(out / f"{ctrl}{suffix}.nc", n_stored, CORNERS)]
+    if ctrl == "active" and not suffix:
+        files.append(_Flows(out / "flows.parquet", {"label": "activecab simulate",
+                                                     "excitation": excitation}))
+    return files
+
+
+class _Flows:
+    """The active run's signed supply flows and forces into ``flows.parquet``."""
+
+    def __init__(self, path, meta):
+        from activecab.sizing.flow import FlowParquetFile
+        self.file = FlowParquetFile(path, meta)
+
+    def write(self, chunk) -> None:
+        signed = chunk["q_a"]  # + into A (extension), - into B
+        q = np.where(signed >= 0, chunk["q_supply"], -chunk["q_supply"])
+        self.file.write_arrays(chunk.t, q, chunk["force"])
+
+    def close(self) -> None:
+        self.file.close()
+
+    def abort(self) -> None:
+        self.file.abort()

@@ -30,6 +30,7 @@ class SimplifiedPlant:
 
     name = "simplified"
     model = MODEL
+    streams = True  # the log needs no finishing: it can be handed on segment by segment
 
     def __init__(self, run):
         self.integ = Integration(y=run.y0.copy(), spool=run.spool0.copy(),
