@@ -142,14 +142,15 @@ def test_report_and_folder_are_those_of_the_command(result, tmp_path):
     # one writer for both (the bytes were compared when it moved out of the command); the
     # command imports them when it runs, so that building the parser stays cheap
     source = inspect.getsource(cli_simulate._simulate)
-    assert "from activecab.report.simulation_report import write_flows as" in source
+    assert "run_variants" in source and '"out": out' in source  # the runs stream into out
     assert "from activecab.report.simulation_report import write_simulation_report" in source
     cli = tmp_path / "cli"
     assert main(["simulate", "--duration", str(DURATION), "--seed", str(SEED),
                  "--out", str(cli), "--no-report"]) == 0
     api = result.save(tmp_path / "api", report=False)
     assert {p.name for p in api.iterdir()} == {p.name for p in cli.iterdir()}
-    assert (api / "flows.csv").read_bytes() == (cli / "flows.csv").read_bytes()
+    import pyarrow.parquet as pq
+    assert pq.read_table(api / "flows.parquet").equals(pq.read_table(cli / "flows.parquet"))
     a, c = (json.loads((d / "summary.json").read_text()) for d in (api, cli))
     assert _drop_wall(a) == _drop_wall(c)
     from activecab.simulation.results import read_netcdf

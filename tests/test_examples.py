@@ -103,7 +103,7 @@ def test_example_script_runs(script, tmp_path):
                           env=_env(), capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     if script == "simulate.py":
-        assert {"summary.json", "active.nc", "flows.csv"} <= {
+        assert {"summary.json", "active.nc", "flows.parquet"} <= {
             p.name for p in (tmp_path / "out").iterdir()}
         assert "a_w,z" in proc.stdout and "max |stroke| FL" in proc.stdout
     if script == "centring_law.py":

@@ -474,8 +474,9 @@ class SimulationResult:
     def save(self, out: str | Path, report: bool = True) -> Path:
         """Write the output folder of ``activecab simulate``.
 
-        ``summary.json``, ``<variant>.nc`` (and ``<variant>_detailed.nc``), ``flows.csv``
-        when ``active`` ran, and ``report.html``.
+        ``summary.json``, ``<variant>.nc`` (and ``<variant>_detailed.nc``) with the seat
+        accelerations raw and weighted, ``flows.parquet`` when ``active`` ran, and
+        ``report.html``: the files ``activecab simulate`` writes, by the same writers.
 
         Parameters
         ----------
@@ -491,18 +492,17 @@ class SimulationResult:
         """
         from activecab.jsontext import dumps
         from activecab.outputs import write_text
-        from activecab.report.simulation_report import write_flows
+        from activecab.studies.main_job import write_files
 
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         if self.detailed is not None:
             for c, v in self.detailed.items():
-                v.write_netcdf(out / f"{c}_detailed.nc")
+                write_files(out, v.timeseries, self.params, c, "_detailed",
+                            self.summary["excitation"])
         write_text(out / "summary.json", dumps(self.summary) + "\n")
         for c, v in self.items():
-            v.write_netcdf(out / f"{c}.nc")
-        if "active" in self:
-            write_flows(out, self["active"].timeseries, self.summary)
+            write_files(out, v.timeseries, self.params, c, "", self.summary["excitation"])
         if report:
             self.report(out / "report.html")
         return out
@@ -554,14 +554,14 @@ class _StderrProgress:
 
 
 def _run_job(params, motion, order, seed, settings, progress, params_source, plant,
-             law_name, controller):
+             law_name, controller, **stream):
     """run_main_job, with a Python law on the active variant or a registered one."""
     from activecab.studies.main_job import run_main_job
 
     job = run_main_job(params, motion, order, seed=seed, settings=settings,
                        progress=progress, params_source=params_source, plant=plant,
                        law=law_name if controller is None else controller,
-                       law_name=law_name)
+                       law_name=law_name, **stream)
     return job
 
 
@@ -577,7 +577,7 @@ def _checked_law(law, params: ParameterSet, order) -> tuple[str, object | None]:
 def run_variants(params: ParameterSet, motion, variants=VARIANTS, *, law=THESIS_LAW,
                  seed: int = 0, settings: Settings | None = None,
                  progress: Callable[[str, float, float], None] | None = None,
-                 params_source: str | None = None, plant: str = "simplified"):
+                 params_source: str | None = None, plant: str = "simplified", **stream):
     """:func:`activecab.studies.main_job.run_main_job` with an outer-loop law of choice.
 
     With the thesis' law it is ``run_main_job`` itself. With a Python law the ``locked``
@@ -604,6 +604,9 @@ def run_variants(params: ParameterSet, motion, variants=VARIANTS, *, law=THESIS_
     params_source : str, optional
         File the parameters came from, for the provenance.
     plant : {"simplified", "detailed"}
+    **stream
+        ``out``, ``fmt``, ``log_every``, ``suffix`` of ``run_main_job``: stream the runs
+        into the files of a folder instead of keeping them in memory.
 
     Returns
     -------
@@ -612,7 +615,7 @@ def run_variants(params: ParameterSet, motion, variants=VARIANTS, *, law=THESIS_
     order = _variants(variants)
     law_name, controller = _checked_law(law, params, order)
     return _run_job(params, motion, order, seed, settings, progress, params_source, plant,
-                    law_name, controller)
+                    law_name, controller, **stream)
 
 
 def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,

@@ -64,14 +64,14 @@ def test_simulate_refuses_an_occupied_folder_and_replaces_it_with_overwrite(tmp_
     assert "--overwrite" in capsys.readouterr().err
     assert _names(out) == {"earlier.nc"}
     assert main(argv + ["--overwrite"]) == 0
-    assert _names(out) == {"summary.json", "active.nc", "flows.csv"}
+    assert _names(out) == {"summary.json", "active.nc", "flows.parquet"}
     assert json.loads((out / "summary.json").read_text())["excitation"]["duration"] == 2.0
     assert [p.name for p in tmp_path.iterdir()] == ["sim"]
 
 
 def test_simulate_interrupted_while_writing_leaves_the_previous_run(tmp_path, monkeypatch,
                                                                     capsys):
-    import activecab.report.simulation_report as simulation_report
+    import activecab.simulation.stream as stream
 
     out = tmp_path / "sim"
     out.mkdir()
@@ -81,7 +81,7 @@ def test_simulate_interrupted_while_writing_leaves_the_previous_run(tmp_path, mo
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(simulation_report, "write_flows", interrupted)
+    monkeypatch.setattr(stream.RunStream, "finish", interrupted)
     assert main(["simulate", "--duration", "2", "--controller", "active", "--no-report",
                  "--overwrite", "--out", str(out)]) == 130
     assert _names(tmp_path) == {"sim", "sim/summary.json", "sim/active.nc"}

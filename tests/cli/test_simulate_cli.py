@@ -31,7 +31,7 @@ def test_writes_summary_series_flows_and_report(run):
     assert code == 0
     names = {p.name for p in out.iterdir()}
     assert {"summary.json", "report.html", "locked.nc", "passive.nc", "active.nc",
-            "flows.csv"} <= names
+            "flows.parquet"} <= names
     assert not [n for n in names if ".tmp" in n]
     html = (out / "report.html").read_text()
     assert html.count("data:image/png;base64,") >= 7 and "seed 3" in html
@@ -254,5 +254,5 @@ def test_wrote_line_names_every_file(tmp_path, capsys):
     assert main(["simulate", "--duration", "3", "--hardware", "active", "--no-report",
                  "--out", str(out)]) == 0
     line = capsys.readouterr().out.strip().splitlines()[-1]
-    assert line.startswith("wrote ") and "active.nc" in line and "flows.csv" in line
-    assert (out / "flows.csv").is_file()
+    assert line.startswith("wrote ") and "active.nc" in line and "flows.parquet" in line
+    assert (out / "flows.parquet").is_file()

@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 
 from activecab.cli._common import (add_overwrite_option, add_params_options, add_scenario_overrides,
-                                   dumps, params_from, significant)
+                                   dumps, finite_float, params_from, significant)
 from activecab.errors import InputError
 from activecab.names import HARDWARE as CONTROLLERS
 from activecab.names import SCENARIO_NAMES
@@ -46,6 +46,13 @@ def register(sub) -> None:
                         help="the 3-DOF model, the MuJoCo linkage (slower), or both on the "
                              "same excitation (the detailed runs under 'detailed' in "
                              "summary.json and in the report; default simplified)")
+    parser.add_argument("--log-rate", type=finite_float, default=None, metavar="HZ",
+                        help="rate of the stored series in Hz: the log's 250 Hz divided by "
+                             "a whole number (250, 125, 50, 25, ...; default 250); the "
+                             "summary is always computed at 250 Hz")
+    parser.add_argument("--format", choices=("netcdf", "mat"), default="netcdf",
+                        help="file format of the stored series: NetCDF-4 <variant>.nc "
+                             "(default) or MATLAB <variant>.mat")
     parser.add_argument("--out", metavar="DIR", default="out/simulate",
                         help="output folder (default out/simulate)")
     add_overwrite_option(parser)
@@ -88,6 +95,8 @@ def _run(args) -> int:
     _refuse_ineffective(args, scenario)
     args.law = args.law or scenario.law or "thesis"
     resolve_law(args.law, params, option="--law")  # refused before anything is made
+    from activecab.studies.main_job import store_every
+    args.store_every = store_every(params, args.log_rate)  # refused before anything runs
     folder = OutputFolder(args.out, args.overwrite)  # refused here, before computing
     columns = _columns(args.columns)
     params_from(args, check=True)  # every check of params check, before computing
@@ -95,7 +104,8 @@ def _run(args) -> int:
         code = _simulate(args, params, scenario, columns, out, start)
     if not args.json:
         extra = [p.name for p in sorted(folder.final.glob("*.nc"))]
-        extra += [p.name for p in sorted(folder.final.glob("*.csv"))]
+        extra += [p.name for p in sorted(folder.final.glob("*.mat"))]
+        extra += [p.name for p in sorted(folder.final.glob("flows.*"))]
         print(f"wrote {folder.final / 'summary.json'}, {', '.join(extra)}"
               + ("" if args.no_report else f" and {folder.final / 'report.html'}"))
     return code
@@ -117,7 +127,6 @@ def _refuse_ineffective(args, scenario) -> None:
 def _simulate(args, params, scenario, columns, out: Path, start: float) -> int:
     from activecab.api import run_variants
     from activecab.outputs import write_text
-    from activecab.report.simulation_report import write_flows as _write_flows
     from activecab.report.simulation_report import write_simulation_report as _report
     from activecab.simulation.cascade import Settings
     from activecab.studies.main_job import build_excitation
@@ -132,25 +141,22 @@ def _simulate(args, params, scenario, columns, out: Path, start: float) -> int:
           f"parameter set {params.name!r}", file=sys.stderr)
     settings = Settings()
     first = "detailed" if args.plant == "detailed" else "simplified"
+    stream = {"out": out, "fmt": args.format, "log_every": args.store_every}
     job = run_variants(params, motion, order, law=args.law, seed=seed, settings=settings,
-                       progress=_Progress(), params_source=args.params, plant=first)
+                       progress=_Progress(), params_source=args.params, plant=first,
+                       **stream)
     detailed = None
     if args.plant == "both":
         print("and on the detailed (MuJoCo) plant", file=sys.stderr)
         detailed = run_variants(params, motion, order, law=args.law, seed=seed,
                                 settings=settings, progress=_Progress(),
-                                params_source=args.params, plant="detailed")
+                                params_source=args.params, plant="detailed",
+                                suffix="_detailed", **stream)
         job.summary["detailed"] = {c: detailed.summary[c] for c in order}
         job.summary["detailed"]["model"] = detailed.summary["model"]
         from activecab.simulation.units import summary_units
         job.summary["units"] = summary_units(job.summary)  # with the detailed runs' leaves
-        for ctrl, ts in detailed.runs.items():
-            ts.write_netcdf(out / f"{ctrl}_detailed.nc")
     write_text(out / "summary.json", dumps(job.summary) + "\n")
-    for ctrl, ts in job.runs.items():
-        ts.write_netcdf(out / f"{ctrl}.nc")
-    if "active" in job.runs:
-        _write_flows(out, job.runs["active"], job.summary)
     if not args.no_report:
         _report(out / "report.html", job, params, detailed)
     for ctrl in order:
@@ -235,7 +241,7 @@ def _print_table(job, command_wall_s: float, report: bool = True) -> None:
     from activecab.comfort import directive
 
     s = job.summary
-    names = list(job.runs)
+    names = list(getattr(job, "variants", None) or job.runs)
     print(f"\n{'':<{_LABEL}}" + "".join(f"{n:>{_CELL}}" for n in names))
     rows = [("a_w,z seat (m/s^2)", lambda d: d["comfort"]["aw_z"]),
             ("a_w,x seat (m/s^2)", lambda d: d["comfort"]["aw_x"]),

@@ -60,7 +60,9 @@ def _report(path: Path, cmp: Comparison) -> None:
         sections.append((f"Strokes, flows, power: {d['label']}",
                          table_html(hw_head, hw_rows[key])))
     if cmp.default_runs:
-        fig = transmissibility_figure(cmp.default_runs)
+        from activecab.simulation.digest import digest_of
+
+        fig = transmissibility_figure({c: digest_of(ts) for c, ts in cmp.default_runs.items()})
         sections.append((f"Transmissibility: {cmp.drives[0]['label']}", figure_html(
             fig, "Transmissibility lower -> upper frame, heave, roll and pitch (H1 "
                  f"estimate), each variant on the default drive ({cmp.drives[0]['label']})")))

@@ -1,8 +1,11 @@
 """Figures of a simulation (thesis chapter 6), each stamped with its provenance.
 
-A time series longer than :data:`activecab.report.figures.MAX_POINTS` (4000) points is
-drawn as its min/max envelope (:func:`activecab.report.figures.plot_line`): the report of
-a long run costs seconds, not minutes, and looks the same.
+The figures draw a run's digest (:mod:`activecab.simulation.digest`): the first 45 s of
+its series for the time plots, Welch spectra of the whole record, and the strokes and
+flows as binned min/max envelopes of the whole record; a time series longer than
+:data:`activecab.report.figures.MAX_POINTS` (4000) points is drawn as its min/max envelope
+(:func:`activecab.report.figures.plot_line`). The report of an 8-hour run costs what that
+of a minute does.
 """
 
 from __future__ import annotations
@@ -10,10 +13,9 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
-from activecab.comfort.spectra import frame_transmissibility, psd
 from activecab.report.figures import plot_line, plt, stamp
 from activecab.simulation.results import TimeSeries
-from activecab.simulation.summary import LPM, lower_accelerations, lower_motion, upper_motion
+from activecab.simulation.summary import lower_accelerations, lower_motion, upper_motion
 
 __all__ = ["motion_figure", "lowpass_figure", "psd_figure", "transmissibility_figure",
            "stroke_figure", "flow_figure", "force_figure"]
@@ -104,27 +106,22 @@ def lowpass_figure(runs: dict[str, TimeSeries], corner_hz: float = 3.0):
     return fig
 
 
-def psd_figure(runs: dict[str, TimeSeries], segment_s: float = 10.0):
+def psd_figure(digests: dict):
     """PSDs of the heave, roll and pitch accelerations, upper frames and lower frame.
 
     Parameters
     ----------
-    runs : dict of str to TimeSeries
-    segment_s : float
-        Welch segment (s).
+    digests : dict of str to RunDigest
+        The runs' digests (:mod:`activecab.simulation.digest`: Welch spectra of the whole
+        record), by controller name, on the same excitation.
     """
-    first = next(iter(runs.values()))
-    fs = 1.0 / (first.t[1] - first.t[0])
-    low = lower_accelerations(first)
-    up = _upper(runs)
+    first = next(iter(digests.values()))
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.8))
     for j, (name, unit, _) in enumerate(AXES):
         ax = axes[j]
-        f, s = psd(low[:, j], fs, segment_s)
-        ax.semilogy(f, s, color="0.7", lw=1.6, label="lower frame")
-        for ctrl, ts in runs.items():
-            f, s = psd(up[ctrl][2][:, j], fs, segment_s)
-            ax.semilogy(f, s, color=COLORS.get(ctrl), lw=0.9, label=ctrl)
+        ax.semilogy(first.f, first.psd_lower[:, j], color="0.7", lw=1.6, label="lower frame")
+        for ctrl, d in digests.items():
+            ax.semilogy(d.f, d.psd_upper[:, j], color=COLORS.get(ctrl), lw=0.9, label=ctrl)
         for edge in (1.0, 3.0, 5.0):
             ax.axvline(edge, color="0.85", lw=0.8)
         ax.set_xlim(0, 10)
@@ -134,23 +131,21 @@ def psd_figure(runs: dict[str, TimeSeries], segment_s: float = 10.0):
     axes[0].legend(fontsize=7)
     fig.suptitle("Acceleration spectra (bands 0-1, 1-3, 3-5 Hz marked)")
     fig.tight_layout(rect=(0, 0.04, 1, 0.95))
-    _stamp(fig, runs)
+    _stamp(fig, {c: d.window for c, d in digests.items()})
     return fig
 
 
-def transmissibility_figure(runs: dict[str, TimeSeries], segment_s: float = 10.0):
+def transmissibility_figure(digests: dict):
     """Transmissibility from the lower to the upper frame per axis (H1 estimate).
 
     Parameters
     ----------
-    runs : dict of str to TimeSeries
-    segment_s : float
-        Welch segment (s).
+    digests : dict of str to RunDigest
+        The runs' digests (their ``transmissibility``).
     """
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.8), sharey=True)
-    for ctrl, ts in runs.items():
-        fs = 1.0 / (ts.t[1] - ts.t[0])
-        tr = frame_transmissibility(lower_motion(ts)[0], upper_motion(ts)[0], fs, segment_s)
+    for ctrl, d in digests.items():
+        tr = d.transmissibility
         for j, name in enumerate(("heave", "roll", "pitch")):
             ax = axes[j]
             keep = (tr[name].f > 0.1) & (tr[name].f <= 10)
@@ -165,22 +160,24 @@ def transmissibility_figure(runs: dict[str, TimeSeries], segment_s: float = 10.0
     axes[0].legend(fontsize=7)
     fig.suptitle("Transmissibility lower -> upper frame (1-3 Hz shaded)")
     fig.tight_layout(rect=(0, 0.04, 1, 0.95))
-    _stamp(fig, runs)
+    _stamp(fig, {c: d.window for c, d in digests.items()})
     return fig
 
 
-def stroke_figure(ts: TimeSeries, limit_m: float):
+def stroke_figure(digest, limit_m: float):
     """Stroke used per cylinder against the limit (fig. 6.4).
 
     Parameters
     ----------
-    ts : TimeSeries
+    digest : RunDigest
+        The run's digest (its binned min/max envelopes of the strokes).
     limit_m : float
         Half the stroke (m).
     """
+    ts = digest.window
     fig, ax = plt.subplots(figsize=(9, 3.6))
-    for i in range(4):
-        plot_line(ax, ts.t, (ts["x_cyl"][:, i] - limit_m) * 1e3, lw=0.7, label=f"cyl {i + 1}")
+    for i, (t, x) in enumerate(digest.strokes):
+        plot_line(ax, t, (x - limit_m) * 1e3, lw=0.7, label=f"cyl {i + 1}")
     for s in (-1, 1):
         ax.axhline(s * limit_m * 1e3, color="C3", lw=1.0)
     ax.set_ylabel("stroke from mid (mm)")
@@ -193,25 +190,27 @@ def stroke_figure(ts: TimeSeries, limit_m: float):
     return fig
 
 
-def flow_figure(ts: TimeSeries, pump_lpm: tuple[float, float]):
+def flow_figure(digest, pump_lpm: tuple[float, float]):
     """Supply flow per cylinder and in total against the pump (fig. 6.6).
 
     Parameters
     ----------
-    ts : TimeSeries
+    digest : RunDigest
+        The run's digest (binned min/max envelopes of the flows, l/min, and their mean).
     pump_lpm : (float, float)
         The pump's flow range (l/min).
     """
+    ts = digest.window
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
-    q = ts["q_supply"] * LPM
-    for i in range(4):
-        plot_line(axes[0], ts.t, q[:, i], lw=0.6, label=f"cyl {i + 1}")
+    for i, (t, q) in enumerate(digest.flows[:4]):
+        plot_line(axes[0], t, q, lw=0.6, label=f"cyl {i + 1}")
     axes[0].set_ylabel("supply flow (l/min)")
     axes[0].legend(fontsize=7, ncol=4)
-    total = q.sum(axis=1)
-    plot_line(axes[1], ts.t, total, color="k", lw=0.6, label="total")
+    t, total = digest.flows[4]
+    mean = digest.mean_total_lpm
+    plot_line(axes[1], t, total, color="k", lw=0.6, label="total")
     axes[1].axhspan(*pump_lpm, color="C3", alpha=0.15, label="pump")
-    axes[1].axhline(total.mean(), color="C0", lw=1.0, label=f"mean {total.mean():.1f} l/min")
+    axes[1].axhline(mean, color="C0", lw=1.0, label=f"mean {mean:.1f} l/min")
     axes[1].set_ylabel("total (l/min)")
     axes[1].set_xlabel("time (s)")
     axes[1].legend(fontsize=7)

@@ -60,7 +60,9 @@ def write_simulation_report(path: str | Path, job, params: ParameterSet,
     detailed : MainJob, optional
         The same variants on the detailed (MuJoCo) plant.
     """
-    runs = job.runs
+    names = job.variants
+    digests = {c: job.digest(c) for c in names}
+    runs = {c: d.window for c, d in digests.items()}  # the first 45 s of each run
     s = job.summary
     header, rows = comparison_rows(job.comfort)
     warned = [w for c in runs for w in s[c].get("warnings", [])]
@@ -86,19 +88,20 @@ def write_simulation_report(path: str | Path, job, params: ParameterSet,
                 ("Motion", figure_html(sf.motion_figure(runs), "Accelerations, 20 s window")),
                 ("Low-frequency components", figure_html(sf.lowpass_figure(runs),
                                                          "Below 3 Hz (fig. 6.3)")),
-                ("Spectra", figure_html(sf.psd_figure(runs), "Welch PSDs")),
-                ("Transmissibility", figure_html(sf.transmissibility_figure(runs),
+                ("Spectra", figure_html(sf.psd_figure(digests), "Welch PSDs")),
+                ("Transmissibility", figure_html(sf.transmissibility_figure(digests),
                                                  "Lower to upper frame, per axis"))]
     if "active" in runs:
-        a = runs["active"]
+        a = digests["active"]
         sections += [("Strokes (active)", figure_html(
                           sf.stroke_figure(a, 0.5 * params.geometry.stroke), "fig. 6.4")),
                      ("Flows (active)", figure_html(
                           sf.flow_figure(a, tuple(s["active"]["flow"]["pump_lpm"])), "fig. 6.6")),
-                     ("Force tracking (active)", figure_html(sf.force_figure(a), "fig. 6.5"))]
+                     ("Force tracking (active)", figure_html(sf.force_figure(a.window),
+                                                             "fig. 6.5"))]
     if detailed is not None:
-        both = {**{f"{c} (3-DOF)": ts for c, ts in runs.items()},
-                **{f"{c} (MuJoCo)": ts for c, ts in detailed.runs.items()}}
+        both = {**{f"{c} (3-DOF)": d for c, d in digests.items()},
+                **{f"{c} (MuJoCo)": detailed.digest(c) for c in detailed.variants}}
         res = {**{f"{c} (3-DOF)": r for c, r in job.comfort.items()},
                **{f"{c} (MuJoCo)": r for c, r in detailed.comfort.items()}}
         h2, r2 = comparison_rows(res)
@@ -106,8 +109,8 @@ def write_simulation_report(path: str | Path, job, params: ParameterSet,
                       table_html(h2, r2, "3-DOF model against the MuJoCo linkage, same "
                                  "controllers and hydraulics")
                       + figure_html(sf.transmissibility_figure(
-                          {"active": runs["active"], "active (MuJoCo)":
-                           detailed.runs["active"]} if "active" in runs else both),
+                          {"active": digests["active"], "active (MuJoCo)":
+                           detailed.digest("active")} if "active" in runs else both),
                           "Transmissibility on both plants"))]
     exc = s["excitation"]
     info = {"parameter set": f"{params.name} (base {params.base})",

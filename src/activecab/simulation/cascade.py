@@ -447,7 +447,7 @@ def simulate(params: ParameterSet, motion: LowerFrameMotion, controller: str = "
     return cascade.result(), cascade.wall_time_s
 
 
-def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSeries:
+def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSeries | None:
     """Run a cascade with a caller's outer-loop controller at the outer rate.
 
     The controller sees the measurements of outer sample k and its forces act from sample
@@ -459,9 +459,14 @@ def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSe
     cascade : Cascade
         Freshly built, not yet run.
     controller : OuterController
+
+    Returns
+    -------
+    TimeSeries or None
+        The run's series; ``None`` for a cascade with a sink (the sink had them).
     """
     cascade.run(until=-cascade.ts)  # settle with the compiled law
     while not cascade.done:
         forces = controller.update(cascade.time, cascade.measurements())
         cascade.step(forces)
-    return cascade.result()
+    return None if cascade.sink is not None else cascade.result()

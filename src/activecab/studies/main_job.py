@@ -25,7 +25,6 @@ from activecab.simulation.plants import plant_class, plant_names
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.scenario import Scenario
 from activecab.simulation.stream import RunStream
-from activecab.simulation.summary import comfort_of, summarize
 from activecab.simulation.units import summary_units
 
 __all__ = ["MainJob", "PLANTS", "MIN_DURATION_S", "MAX_DURATION_S", "FORMATS",
@@ -159,12 +158,12 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         The law's name in the summary (default: the registry name, or the Python law's
         class).
     out : str or Path, optional
-        Stream the runs: each run's log is consumed as it comes
-        (:class:`~activecab.simulation.stream.RunStream`) and written into this folder
-        as ``<variant><suffix>.nc`` (or ``.mat``) and, for ``active``, ``flows.parquet``;
-        the job then keeps no time series (``runs`` empty; ``digests`` for the report),
-        so memory does not grow with the duration. Without it the runs are kept in
-        memory and summarised whole (:func:`~activecab.simulation.summary.summarize`).
+        Write the runs into this folder as they go, ``<variant><suffix>.nc`` (or
+        ``.mat``) and, for ``active``, ``flows.parquet``, and keep no time series
+        (``runs`` empty; ``digests`` for the report): memory does not grow with the
+        duration. Without it the series are kept in memory (``runs``). Either way each
+        run's log is consumed as it comes (:class:`~activecab.simulation.stream.RunStream`:
+        summary, comfort, digest), so the numbers are the same bit for bit.
     fmt : {"netcdf", "mat"}
         Format of the stored series.
     log_every : int
@@ -192,37 +191,30 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         raise InputError("--format", fmt, f"one of {', '.join(FORMATS)}")
     for ctrl in controllers:
         python = python_law is not None and ctrl == "active"
-        stream = None
-        if out is not None:
-            n_rows = Cascade.rows(params, motion, settings)
-            stream = RunStream(params, ctrl, n_rows, log_every)
-            stream.sinks = variant_files(out, ctrl, stream.n_stored, fmt, suffix, exc)
+        n_rows = Cascade.rows(params, motion, settings)
+        stream = RunStream(params, ctrl, n_rows, 1 if out is None else log_every)
+        kept = _Kept() if out is None else None
+        stream.sinks = ([kept] if out is None else
+                        variant_files(out, ctrl, stream.n_stored, fmt, suffix, exc))
         cascade = Cascade(params, motion, ctrl, seed, settings, plant=plant,
                           law=law if python_law is None else DEFAULT_LAW, sink=stream)
-        if stream is not None:
-            stream.attrs = cascade.provenance()
-            if python:
-                stream.attrs["law"] = law_name
+        stream.attrs = cascade.provenance()
+        if python:
+            stream.attrs["law"] = law_name
         try:
             if python:
                 run_with_controller(cascade, python_law)
             else:
                 cascade.run(progress=None if progress is None else
                             (lambda t, t_end, c=ctrl: progress(c, t, t_end)))
-            if stream is not None:
-                per[ctrl], comfort[ctrl] = stream.finish()
-                digests[ctrl] = stream.digest
+            per[ctrl], comfort[ctrl] = stream.finish()
+            digests[ctrl] = stream.digest
         except BaseException:
-            if stream is not None:
-                stream.abort()
+            stream.abort()
             raise
         sim_wall += cascade.wall_time_s
-        if stream is None:
-            runs[ctrl] = cascade.result()
-            if python:
-                runs[ctrl].attrs["law"] = law_name
-            comfort[ctrl] = comfort_of(runs[ctrl], params)
-            per[ctrl] = summarize(runs[ctrl], params, ctrl, comfort[ctrl])
+        if kept is not None:
+            runs[ctrl] = kept.series(stream.attrs)
         per[ctrl]["wall_time_s"] = cascade.wall_time_s
     simulated = len(controllers) * (motion.t[-1] + (settings or Settings()).settle_s)
     summary = {
@@ -323,3 +315,59 @@ class _Flows:
 
     def abort(self) -> None:
         self.file.abort()
+
+
+def write_files(out, ts: TimeSeries, params: ParameterSet, ctrl: str, suffix: str = "",
+                excitation: dict | None = None, fmt: str = "netcdf",
+                log_every: int = 1) -> None:
+    """Write an in-memory run's files as a streamed run writes them (:func:`variant_files`).
+
+    The run goes through a :class:`~activecab.simulation.stream.RunStream` in one chunk,
+    so the files are those of ``activecab simulate``: the series with the seat
+    accelerations, and the flows.
+
+    Parameters
+    ----------
+    out : str or Path
+    ts : TimeSeries
+    params : ParameterSet
+    ctrl : str
+    suffix : str
+    excitation : dict, optional
+        The summary's ``excitation`` (the flows' provenance).
+    fmt : {"netcdf", "mat"}
+    log_every : int
+    """
+    stream = RunStream(params, ctrl, ts.t.size, log_every, digest=False)
+    stream.sinks = variant_files(out, ctrl, stream.n_stored, fmt, suffix, excitation)
+    stream.attrs = dict(ts.attrs)
+    try:
+        stream.feed(ts)
+        stream.finish()
+    except BaseException:
+        stream.abort()
+        raise
+
+
+class _Kept:
+    """A sink that keeps a run's chunks: the in-memory series of the job."""
+
+    def __init__(self):
+        self.parts: list[TimeSeries] = []
+
+    def write(self, chunk: TimeSeries) -> None:
+        self.parts.append(chunk)
+
+    def close(self) -> None:
+        pass
+
+    def abort(self) -> None:
+        self.parts = []
+
+    def series(self, attrs: dict) -> TimeSeries:
+        from activecab.simulation.digest import _concat
+
+        ts = _concat(self.parts)
+        ts.attrs = dict(attrs)
+        self.parts = []
+        return ts
