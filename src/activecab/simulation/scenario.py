@@ -33,7 +33,7 @@ class Scenario(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
 
     name: str = "forest"
-    duration: float = Field(60.0, ge=0.1, le=7200)
+    duration: float = Field(60.0, ge=0.1, le=28800)
     speed: float | None = Field(None, gt=0, le=10)
     seed: int = Field(0, ge=0)
     excitation: str | None = None
