@@ -6,7 +6,7 @@ What ``activecab simulate --params examples/params_template.toml --scenario
 examples/scenario.toml --out OUT`` does, from Python: the locked, passive and active
 suspension on the same synthetic forest track, the comfort table with units, a look at the
 time series through xarray and pandas, and the output folder (summary.json, the NetCDF time
-series, flows.csv and report.html). ``ACTIVECAB_EXAMPLE_DURATION`` sets the simulated
+series, flows.parquet and report.html). ``ACTIVECAB_EXAMPLE_DURATION`` sets the simulated
 seconds (default 20; the tests run it short).
 """
 
@@ -40,5 +40,5 @@ print(f"peak supply flow of cylinder 1: {df['q_supply_1'].max() * 6e4:.1f} l/min
       f"(series in {df.attrs['units']['q_supply_1']})")
 
 result.save(OUT, report=REPORT)
-print(f"wrote {OUT}/summary.json, locked.nc, passive.nc, active.nc, flows.csv"
+print(f"wrote {OUT}/summary.json, locked.nc, passive.nc, active.nc, flows.parquet"
       + (", report.html" if REPORT else ""))

@@ -1,7 +1,7 @@
 """``activecab sizing``: pump, accumulator, valve and sensors; ``sizing accumulator``.
 
 ``activecab sizing [--from DIR] [--params FILE] [--catalogue FILE] [--json] [--out DIR]``
-sizes everything from the flows in ``DIR/flows.csv`` (format in
+sizes everything from the flows in ``DIR/flows.parquet`` or ``DIR/flows.csv`` (format in
 :mod:`activecab.sizing.flow`) or, without ``--from``, from the thesis' flow demand (5.5.3,
 8.3). ``activecab sizing accumulator --delta-volume-l V [--p-min-bar P1] [--p-max-bar P2]
 [--precharge-ratio R] [--margin M] [--exponent N] [--efficiency E] [--json]`` sizes one
@@ -20,13 +20,13 @@ _LPM, _BAR, _L = 60000.0, 1e-5, 1e3
 def register(sub) -> None:
     parser = sub.add_parser(
         "sizing", help="size pump, accumulator, valve and sensors (5.5.3, 7, 8)",
-        description="Size the hardware from a flow record (--from DIR: DIR/flows.csv "
+        description="Size the hardware from a flow record (--from DIR: DIR/flows.parquet or flows.csv "
         "with columns time_s,q1_m3_s,...,q4_m3_s[,f1_n,...,f4_n]; optional "
         "DIR/summary.json) or, without --from, from the thesis' flow demand. "
         "'sizing accumulator' sizes one accumulator.")
     add_params_options(parser)
     parser.add_argument("--from", dest="from_dir", metavar="DIR", default=None,
-                        help="directory holding flows.csv (default: the thesis' inputs)")
+                        help="directory holding flows.parquet or flows.csv (default: the thesis' inputs)")
     parser.add_argument("--catalogue", metavar="FILE", default=None,
                         help="TOML with [[valve]] and/or [[sensor]] entries (default: the "
                              "shipped example numbers)")
