@@ -13,7 +13,7 @@ import pytest
 import activecab
 from activecab.errors import InputError
 from activecab.mechanics.frame import static_forces
-from activecab.params import default
+from activecab.params import default, from_mapping
 from activecab.simulation.scenario import load_scenario
 from activecab.studies.main_job import build_excitation, run_main_job
 
@@ -234,7 +234,9 @@ def test_module_class_strings_instantiate_with_or_without_params(tmp_path, monke
 
 
 def test_a_python_law_receives_the_measurements_and_drives_active():
-    p = default("cabin")  # open-loop unstable in roll and pitch, but slowly (2.5 rad/s)
+    # open-loop unstable in roll and pitch, but slowly (2.5 rad/s); the stroke guard, which
+    # acts on a Python law's references too, off so that they are the law's alone
+    p = from_mapping({"name": "cabin", "control": {"stroke_guard": False}})
     law = _Recorder(p)
     r = activecab.simulate(p, duration=2.0, seed=1, law=law, variants=("passive", "active"))
     n_outer = int(round(2.0 / p.control.outer_ts)) + 1

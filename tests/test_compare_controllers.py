@@ -124,3 +124,25 @@ def test_the_parser_imports_nothing_heavy():
     assert "activecab.cli.compare_controllers" in loaded
     heavy = ("matplotlib", "control", "numba", "scipy", "mujoco", "dask", "pydantic", "numpy")
     assert not [m for m in loaded for h in heavy if m == h or m.startswith(h + ".")]
+
+
+def test_the_transmissibility_table_is_simulated_and_predicted(out, comparison):
+    import numpy as np
+
+    from activecab.control.laws.skyhook import transmissibility
+    from activecab.params import default
+
+    tr = comparison["transmissibility"]
+    assert set(tr["variants"]) == set(VARIANTS)
+    for variant, axes in tr["variants"].items():
+        assert set(axes) == {"heave", "roll", "pitch"}
+        for r in axes.values():
+            assert len(r["simulated"]) == len(tr["f_hz"])
+            assert all(x >= 0 for x in r["simulated"])
+            assert r["simulated_max_band"] >= max(
+                x for f, x in zip(tr["f_hz"], r["simulated"]) if 3 <= f <= 10) * 0.999
+            # locked and passive have no law: no prediction
+            assert (r["predicted"] is None) == (not variant.startswith("active:"))
+    pred = np.abs(transmissibility(default("cabin"), "heave", np.array(tr["f_hz"])))
+    assert np.allclose(tr["variants"]["active:skyhook"]["heave"]["predicted"], pred)
+    assert "Transmissibility table" in (out / "report.html").read_text()

@@ -72,6 +72,10 @@ class Law:
     design_keys : tuple of str
         Parameter keys (``section.key``) its design reads: what ``activecab tune``
         searches.
+    transmissibility : callable, optional
+        ``transmissibility(params, axis, f_hz) -> complex ndarray``: the law's linear
+        prediction of upper over lower frame motion (heave, roll or pitch), which the
+        controller comparison shows beside the simulated one.
     """
 
     name: str
@@ -80,6 +84,7 @@ class Law:
     reset: Callable
     step: Callable
     design_keys: tuple[str, ...] = ()
+    transmissibility: Callable | None = None
 
 
 @dataclass(frozen=True)

@@ -59,6 +59,26 @@ def _report(path: Path, cmp: Comparison) -> None:
             "verdict is the worse of the two")))
         sections.append((f"Strokes, flows, power: {d['label']}",
                          table_html(hw_head, hw_rows[key])))
+    tr = cmp.transmissibility
+    if tr.get("variants"):
+        lo, hi = tr["band_hz"]
+        head = ["variant", "axis"] + [f"{f:g} Hz" for f in tr["f_hz"]] + [
+            f"max {lo:g}-{hi:g} Hz"]
+        body = []
+        for variant, axes in tr["variants"].items():
+            for axis, r in axes.items():
+                pred = r["predicted"] or [None] * len(r["simulated"])
+                cells = [f"{_fmt(a)} ({_fmt(b)})" if b is not None else _fmt(a)
+                         for a, b in zip(r["simulated"], pred)]
+                band = _fmt(r["simulated_max_band"])
+                if r["predicted_max_band"] is not None:
+                    band += f" ({_fmt(r['predicted_max_band'])})"
+                body.append([variant, axis, *cells, band])
+        sections.append((f"Transmissibility table: {cmp.drives[0]['label']}", table_html(
+            head, body, "|upper / lower| of heave, roll and pitch: simulated (H1 estimate, "
+            "10 s Welch segments) and, in parentheses, the law's linear-model prediction "
+            "(thesis: the sampled loop of control.design; skyhook and hybrid: ideal "
+            "actuators; lqg: the design model with the force loops' lag)")))
     if cmp.default_runs:
         from activecab.simulation.digest import digest_of
 

@@ -16,6 +16,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
+import numpy as np
+
 from activecab.errors import InputError
 from activecab.params.schema import ParameterSet
 from activecab.simulation.scenario import Scenario, load_scenario
@@ -132,6 +134,8 @@ class Comparison:
         The time series of the default drive's variants (for the transmissibility).
     model : str
     wall_time_s : float
+    transmissibility : dict
+        :func:`transmissibility_table` of the default drive.
     """
 
     params: ParameterSet
@@ -143,6 +147,7 @@ class Comparison:
     default_runs: dict = field(default_factory=dict)
     model: str = ""
     wall_time_s: float = 0.0
+    transmissibility: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         """The content of ``comparison.json``: provenance, drives, rows and summaries."""
@@ -150,7 +155,8 @@ class Comparison:
                            "file": self.params_source},
                 "model": self.model, "laws": list(self.laws), "drives": self.drives,
                 "variants": variant_names(self.laws), "rows": self.rows,
-                "runs": self.runs, "wall_time_s": self.wall_time_s}
+                "runs": self.runs, "transmissibility": self.transmissibility,
+                "wall_time_s": self.wall_time_s}
 
     def to_pandas(self):
         """The rows as a ``pandas.DataFrame`` (one per variant, speed and seed)."""
@@ -205,6 +211,63 @@ def comparison_row(summary: dict, variant: str, law: str | None, speed: float,
             "peak_supply_kw": summary["power"]["peak_supply_kw"],
             "valve_saturated_fraction": sat,
             "warnings": len(summary.get("warnings", []))}
+
+
+#: frequencies (Hz) of the transmissibility table; the band its maxima are taken over
+TRANSMISSIBILITY_HZ = (1.0, 2.0, 3.0, 5.0, 8.0, 10.0)
+TRANSMISSIBILITY_BAND_HZ = (3.0, 10.0)
+_AXIS_SERIES = {"heave": ("z_l", "z_e"), "roll": ("phi_l", "phi"), "pitch": ("theta_l", "theta")}
+
+
+def transmissibility_table(params: ParameterSet, runs: dict, segment_s: float = 10.0) -> dict:
+    """Simulated and predicted transmissibility of each variant, per axis.
+
+    Simulated: the H1 estimate (:func:`activecab.comfort.spectra.transmissibility`, Welch
+    segments of ``segment_s``) from the lower frame's heave, roll and pitch to the upper
+    frame's, at :data:`TRANSMISSIBILITY_HZ` (nearest bin) and its maximum over
+    :data:`TRANSMISSIBILITY_BAND_HZ` (the bins nearest its ends included). Predicted: the law's linear model
+    (:attr:`activecab.control.interface.Law.transmissibility`), where the law has one.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    runs : dict of str to TimeSeries
+        Variant name (``locked``, ``passive``, ``active:<law>``) to its series.
+    segment_s : float
+
+    Returns
+    -------
+    dict
+        ``{"f_hz": [...], "band_hz": [lo, hi], "variants": {variant: {axis: {"simulated":
+        [...], "simulated_max_band": x, "predicted": [...] or None, "predicted_max_band":
+        x or None}}}}`` (magnitudes, upper over lower).
+    """
+    from activecab.comfort.spectra import transmissibility
+    from activecab.control.laws import get_law
+
+    lo, hi = TRANSMISSIBILITY_BAND_HZ
+    f_band = np.linspace(lo, hi, 141)
+    out = {"f_hz": list(TRANSMISSIBILITY_HZ), "band_hz": [lo, hi], "variants": {}}
+    for variant, ts in runs.items():
+        fs = 1.0 / float(ts.t[1] - ts.t[0])
+        hw, _, law_name = variant.partition(":")
+        predict = get_law(law_name).transmissibility if law_name else None
+        rows = {}
+        for axis, (lower, upper) in _AXIS_SERIES.items():
+            tr = transmissibility(ts[lower], ts[upper], fs, segment_s)
+            mag = tr.magnitude
+            at = [float(mag[np.argmin(np.abs(tr.f - f))]) for f in TRANSMISSIBILITY_HZ]
+            half = 0.5 * float(tr.f[1] - tr.f[0])  # the bins nearest the band's ends in
+            band = (tr.f >= lo - half) & (tr.f <= hi + half)
+            row = {"simulated": at, "simulated_max_band": float(mag[band].max()),
+                   "predicted": None, "predicted_max_band": None}
+            if predict is not None:
+                row["predicted"] = [float(v) for v in np.abs(predict(
+                    params, axis, np.array(TRANSMISSIBILITY_HZ)))]
+                row["predicted_max_band"] = float(np.abs(predict(params, axis, f_band)).max())
+            rows[axis] = row
+        out["variants"][variant] = rows
+    return out
 
 
 def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
@@ -290,4 +353,5 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
                                   "wall_time_s": time.perf_counter() - t0})
     return Comparison(params=params, params_source=params_source, laws=laws, drives=drives,
                       runs=runs, rows=rows, default_runs=default_runs, model=model,
-                      wall_time_s=time.perf_counter() - start)
+                      wall_time_s=time.perf_counter() - start,
+                      transmissibility=transmissibility_table(params, default_runs))

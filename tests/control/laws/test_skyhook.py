@@ -189,6 +189,10 @@ def test_the_heave_transmissibility_is_the_analytic_one(params, name):
                      f"{sampled:.4f}, continuous {continuous:.4f}")
         assert measured == pytest.approx(sampled, rel=0.005), lines[-1]
         assert measured == pytest.approx(continuous, rel=0.15), lines[-1]
+        # the law's own prediction (zero-order hold as a factor) is the exact sampled one
+        alpha = 1.0 if name == "skyhook" else params.control.hybrid_alpha
+        assert abs(S.transmissibility(params, "heave", f, alpha)) == pytest.approx(
+            sampled, rel=0.02), lines[-1]
     print("\n" + "\n".join(lines))
     if name == "skyhook":  # the skyhook shape: no resonance peak, isolation above sqrt(2) f_c
         assert max(_analytic(params, gains, f)[0] for f in np.linspace(0.1, 3, 60)) < 1.1

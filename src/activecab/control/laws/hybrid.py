@@ -19,7 +19,7 @@ k_c) / (m s^2 + (alpha G + d_c) s + k_c). Same step, reset and allocation as sky
 from __future__ import annotations
 
 from activecab.control.interface import BuiltLaw, Law
-from activecab.control.laws.skyhook import design, reset, step
+from activecab.control.laws.skyhook import design, reset, step, transmissibility
 from activecab.params.schema import ParameterSet
 
 __all__ = ["LAW", "build"]
@@ -37,6 +37,11 @@ def build(params: ParameterSet, options) -> BuiltLaw:
     return design(params, options, params.control.hybrid_alpha)
 
 
+def _transmissibility(params: ParameterSet, axis: str, f_hz):
+    """Skyhook's linear prediction with alpha = ``control.hybrid_alpha``."""
+    return transmissibility(params, axis, f_hz, params.control.hybrid_alpha)
+
+
 LAW = Law(
     name="hybrid",
     description="hybrid skyhook-groundhook damping (weight control.hybrid_alpha) with a "
@@ -44,4 +49,5 @@ LAW = Law(
                 "(Ahmadian 2004; 9.2)",
     build=build, reset=reset, step=step,
     design_keys=("control.skyhook_centring_hz", "control.skyhook_zeta",
-                 "control.skyhook_centring_zeta", "control.hybrid_alpha"))
+                 "control.skyhook_centring_zeta", "control.hybrid_alpha"),
+    transmissibility=_transmissibility)

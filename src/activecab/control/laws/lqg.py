@@ -435,4 +435,5 @@ LAW = Law(
                 "LQG), feedback linearisation, closed-form allocation",
     build=build, reset=reset, step=step,
     design_keys=("control.lqg_accel_rms", "control.lqg_stroke_rms_mm",
-                 "control.lqg_force_rms_kn", "control.lqg_drift_hz"))
+                 "control.lqg_force_rms_kn", "control.lqg_drift_hz"),
+    transmissibility=transmissibility)

@@ -56,7 +56,7 @@ from activecab.params.flat import Mech
 from activecab.params.schema import ParameterSet
 
 __all__ = ["LAW", "Coef", "AXES", "gains", "design", "build", "reset", "step",
-           "skyhook_forces", "relative_rates"]
+           "skyhook_forces", "relative_rates", "transmissibility"]
 
 AXES = ("heave", "roll", "pitch")
 Coef = layout("Coef", [("CS", 3), ("CG", 3), ("K", 3), ("D", 3), ("FL", 1)],
@@ -242,6 +242,38 @@ def step(coef, state, meas, est, pm, forces):
     skyhook_forces(coef, est, pm, forces)
 
 
+def transmissibility(params: ParameterSet, axis: str, f_hz, alpha: float = 1.0):
+    """Linear prediction of upper over lower frame motion (complex) at ``f_hz`` (Hz).
+
+    Ideal force actuators (the force loops' lag neglected), feedback linearisation on, the
+    law's force held for the outer sample (zero-order hold Z = (1 - e^{-s T_s}) / (s T_s),
+    its images neglected); with the axis's bushings k_b + d_b s:
+
+        q_u / q_l = (Z (c_g s + k_c + d_c s) + k_b + d_b s)
+                    / (I s^2 + Z (c_s s + k_c + d_c s) + k_b + d_b s)
+
+    Parameters
+    ----------
+    params : ParameterSet
+    axis : {"heave", "roll", "pitch"}
+    f_hz : float or array_like
+    alpha : float
+        Skyhook weight (1 skyhook; the hybrid law's ``control.hybrid_alpha``).
+    """
+    g = gains(params, alpha)[axis]
+    b = params.bushings
+    k_b, d_b = {"heave": (0.0, 0.0), "roll": (b.k_roll, b.d_roll),
+                "pitch": (b.k_pitch, b.d_pitch)}[axis]
+    ts = params.control.outer_ts
+    s = 2j * np.pi * np.atleast_1d(np.asarray(f_hz, float))
+    z = (1 - np.exp(-s * ts)) / (s * ts)
+    rel = g["k_centring"] + g["d_centring"] * s
+    num = z * (g["c_ground"] * s + rel) + k_b + d_b * s
+    den = axis_inertia(params, axis) * s**2 + z * (g["c_sky"] * s + rel) + k_b + d_b * s
+    out = num / den
+    return out if np.ndim(f_hz) else complex(out[0])
+
+
 LAW = Law(
     name="skyhook",
     description="skyhook damping of the absolute heave velocity and roll and pitch rates "
@@ -249,4 +281,5 @@ LAW = Law(
                 "linearisation, closed-form allocation (Karnopp 1974; 9.2)",
     build=build, reset=reset, step=step,
     design_keys=("control.skyhook_centring_hz", "control.skyhook_zeta",
-                 "control.skyhook_centring_zeta"))
+                 "control.skyhook_centring_zeta"),
+    transmissibility=transmissibility)

@@ -76,6 +76,13 @@ def step(coef, state, meas, est, pm, forces):
                   est[Est.S1:Est.S1 + 4], pm, forces)
 
 
+def _transmissibility(params: ParameterSet, axis: str, f_hz):
+    """The sampled loop's linear prediction (:func:`activecab.control.design.transmissibility`)."""
+    from activecab.control.design import transmissibility
+
+    return transmissibility(params, axis, f_hz)
+
+
 LAW = Law(
     name="thesis",
     description="the thesis' cascade (chapters 4-5): sPID on roll, pitch and relative "
@@ -84,4 +91,5 @@ LAW = Law(
     design_keys=("control.outer_bandwidth", "control.pid_damping",
                  "control.pid_integral_ratio", "control.pid_setpoint_weight",
                  "control.reference_lag_max_deg", "control.heave_hp_hz",
-                 "control.heave_lp_hz"))
+                 "control.heave_lp_hz"),
+    transmissibility=_transmissibility)
