@@ -80,17 +80,12 @@ def test_the_closed_loop_is_stable_with_its_margins(lq):
             assert np.min(np.abs(poles - p)) < 1e-6 * max(1.0, abs(p)), (axis, p)
 
 
-def test_the_compiled_step_is_the_numpy_reference(params, lq):
+def test_the_compiled_step_is_the_numpy_reference(params, lq, estimate_scale):
     law = get_law("lqg")
     built = law.build(params, Settings())
     pm = mechanics_array(params)
     rng = np.random.default_rng(5)
-    scale = np.zeros(Est.SIZE)
-    scale[[Est.Z_ABS, Est.Z_REL]] = 0.03
-    scale[Est.V_ABS] = 0.2
-    scale[[Est.PHI, Est.THETA, Est.PHI_D, Est.THETA_D]] = 0.05
-    scale[[Est.R, Est.P]] = 0.3
-    scale[Est.SD1:Est.SD1 + 4] = 0.15
+    scale = estimate_scale
     meas = np.zeros(1)
     forces = np.zeros(4)
     ms = np.zeros((3, 4))

@@ -85,19 +85,13 @@ def _reference(params, gains, est, fl=True):
 
 
 @pytest.mark.parametrize("name, fl", [("skyhook", True), ("hybrid", True), ("skyhook", False)])
-def test_the_compiled_step_is_the_numpy_reference(params, name, fl):
+def test_the_compiled_step_is_the_numpy_reference(params, name, fl, estimate_scale):
     law = get_law(name)
     built = law.build(params, Settings(feedback_linearisation=fl))
     gains = built.info["gains"]
     pm = mechanics_array(params)
     rng = np.random.default_rng(3)
-    scale = np.zeros(Est.SIZE)
-    scale[[Est.Z_ABS, Est.Z_REL]] = 0.03
-    scale[Est.V_ABS] = 0.2
-    scale[[Est.PHI, Est.THETA, Est.PHI_D, Est.THETA_D]] = 0.05
-    scale[[Est.R, Est.P]] = 0.3
-    scale[Est.SD1:Est.SD1 + 4] = 0.15
-    scale[Est.S1:Est.S1 + 4] = 0.03
+    scale = estimate_scale
     forces = np.zeros(4)
     meas = np.zeros(1)
     for _ in range(200):
