@@ -139,8 +139,12 @@ def test_the_transmissibility_table_is_simulated_and_predicted(out, comparison):
         for r in axes.values():
             assert len(r["simulated"]) == len(tr["f_hz"])
             assert all(x >= 0 for x in r["simulated"])
-            assert r["simulated_max_band"] >= max(
-                x for f, x in zip(tr["f_hz"], r["simulated"]) if 3 <= f <= 10) * 0.999
+            coherent = [x for f, x, c in zip(tr["f_hz"], r["simulated"], r["coherence"])
+                        if 3 <= f <= 10 and c >= tr["coherence_min"]]
+            if coherent:
+                assert r["simulated_max_band"] >= max(coherent) * 0.999
+            assert 0 <= r["coherent_fraction_band"] <= 1
+            assert all(0 <= c <= 1 for c in r["coherence"])
             # locked and passive have no law: no prediction
             assert (r["predicted"] is None) == (not variant.startswith("active:"))
     pred = np.abs(transmissibility(default("cabin"), "heave", np.array(tr["f_hz"])))

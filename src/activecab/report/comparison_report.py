@@ -68,15 +68,19 @@ def _report(path: Path, cmp: Comparison) -> None:
         for variant, axes in tr["variants"].items():
             for axis, r in axes.items():
                 pred = r["predicted"] or [None] * len(r["simulated"])
-                cells = [f"{_fmt(a)} ({_fmt(b)})" if b is not None else _fmt(a)
-                         for a, b in zip(r["simulated"], pred)]
-                band = _fmt(r["simulated_max_band"])
+                cells = [(f"{_fmt(a)}{'' if c >= tr['coherence_min'] else '*'}"
+                          + (f" ({_fmt(b)})" if b is not None else ""))
+                         for a, c, b in zip(r["simulated"], r["coherence"], pred)]
+                band = (_fmt(r["simulated_max_band"])
+                        + f" [{100 * r['coherent_fraction_band']:.0f} % coherent]")
                 if r["predicted_max_band"] is not None:
                     band += f" ({_fmt(r['predicted_max_band'])})"
                 body.append([variant, axis, *cells, band])
         sections.append((f"Transmissibility table: {cmp.drives[0]['label']}", table_html(
             head, body, "|upper / lower| of heave, roll and pitch: simulated (H1 estimate, "
-            "10 s Welch segments) and, in parentheses, the law's linear-model prediction "
+            "10 s Welch segments; * where the coherence is below "
+            f"{tr['coherence_min']:g}, and the band's maximum over its coherent bins only) "
+            "and, in parentheses, the law's linear-model prediction "
             "(thesis: the sampled loop of control.design; skyhook and hybrid: ideal "
             "actuators; lqg: the design model with the force loops' lag)")))
     if cmp.default_runs:

@@ -216,6 +216,9 @@ def comparison_row(summary: dict, variant: str, law: str | None, speed: float,
 #: frequencies (Hz) of the transmissibility table; the band its maxima are taken over
 TRANSMISSIBILITY_HZ = (1.0, 2.0, 3.0, 5.0, 8.0, 10.0)
 TRANSMISSIBILITY_BAND_HZ = (3.0, 10.0)
+#: bins whose ordinary coherence is below this are not counted in the band's maximum: the
+#: output there is mostly not the lower frame's doing (the other axes, the sensors)
+COHERENCE_MIN = 0.5
 _AXIS_SERIES = {"heave": ("z_l", "z_e"), "roll": ("phi_l", "phi"), "pitch": ("theta_l", "theta")}
 
 
@@ -224,8 +227,9 @@ def transmissibility_table(params: ParameterSet, runs: dict, segment_s: float = 
 
     Simulated: the H1 estimate (:func:`activecab.comfort.spectra.transmissibility`, Welch
     segments of ``segment_s``) from the lower frame's heave, roll and pitch to the upper
-    frame's, at :data:`TRANSMISSIBILITY_HZ` (nearest bin) and its maximum over
-    :data:`TRANSMISSIBILITY_BAND_HZ` (the bins nearest its ends included). Predicted: the law's linear model
+    frame's, with its ordinary coherence, at :data:`TRANSMISSIBILITY_HZ` (nearest bin),
+    and its maximum over the bins of :data:`TRANSMISSIBILITY_BAND_HZ` (those nearest its
+    ends included) whose coherence is at least :data:`COHERENCE_MIN`. Predicted: the law's linear model
     (:attr:`activecab.control.interface.Law.transmissibility`), where the law has one.
 
     Parameters
@@ -238,16 +242,18 @@ def transmissibility_table(params: ParameterSet, runs: dict, segment_s: float = 
     Returns
     -------
     dict
-        ``{"f_hz": [...], "band_hz": [lo, hi], "variants": {variant: {axis: {"simulated":
-        [...], "simulated_max_band": x, "predicted": [...] or None, "predicted_max_band":
-        x or None}}}}`` (magnitudes, upper over lower).
+        ``{"f_hz": [...], "band_hz": [lo, hi], "coherence_min": c, "variants": {variant:
+        {axis: {"simulated": [...], "coherence": [...], "simulated_max_band": x or None
+        (no coherent bin), "coherent_fraction_band": x, "predicted": [...] or None,
+        "predicted_max_band": x or None}}}}`` (magnitudes, upper over lower).
     """
     from activecab.comfort.spectra import transmissibility
     from activecab.control.laws import get_law
 
     lo, hi = TRANSMISSIBILITY_BAND_HZ
     f_band = np.linspace(lo, hi, 141)
-    out = {"f_hz": list(TRANSMISSIBILITY_HZ), "band_hz": [lo, hi], "variants": {}}
+    out = {"f_hz": list(TRANSMISSIBILITY_HZ), "band_hz": [lo, hi],
+           "coherence_min": COHERENCE_MIN, "variants": {}}
     for variant, ts in runs.items():
         fs = 1.0 / float(ts.t[1] - ts.t[0])
         hw, _, law_name = variant.partition(":")
@@ -256,10 +262,15 @@ def transmissibility_table(params: ParameterSet, runs: dict, segment_s: float = 
         for axis, (lower, upper) in _AXIS_SERIES.items():
             tr = transmissibility(ts[lower], ts[upper], fs, segment_s)
             mag = tr.magnitude
-            at = [float(mag[np.argmin(np.abs(tr.f - f))]) for f in TRANSMISSIBILITY_HZ]
+            nearest = [int(np.argmin(np.abs(tr.f - f))) for f in TRANSMISSIBILITY_HZ]
             half = 0.5 * float(tr.f[1] - tr.f[0])  # the bins nearest the band's ends in
             band = (tr.f >= lo - half) & (tr.f <= hi + half)
-            row = {"simulated": at, "simulated_max_band": float(mag[band].max()),
+            coherent = band & (tr.coherence >= COHERENCE_MIN)
+            row = {"simulated": [float(mag[i]) for i in nearest],
+                   "coherence": [float(tr.coherence[i]) for i in nearest],
+                   "simulated_max_band": float(mag[coherent].max()) if coherent.any()
+                   else None,
+                   "coherent_fraction_band": float(coherent.sum() / band.sum()),
                    "predicted": None, "predicted_max_band": None}
             if predict is not None:
                 row["predicted"] = [float(v) for v in np.abs(predict(
