@@ -131,6 +131,7 @@ def test_the_transmissibility_table_is_simulated_and_predicted(out, comparison):
 
     from activecab.control.laws.skyhook import transmissibility
     from activecab.params import default
+    from activecab.studies.sine_transmissibility import sine_transmissibility
 
     tr = comparison["transmissibility"]
     assert set(tr["variants"]) == set(VARIANTS)
@@ -139,14 +140,17 @@ def test_the_transmissibility_table_is_simulated_and_predicted(out, comparison):
         for r in axes.values():
             assert len(r["simulated"]) == len(tr["f_hz"])
             assert all(x >= 0 for x in r["simulated"])
-            coherent = [x for f, x, c in zip(tr["f_hz"], r["simulated"], r["coherence"])
-                        if 3 <= f <= 10 and c >= tr["coherence_min"]]
-            if coherent:
-                assert r["simulated_max_band"] >= max(coherent) * 0.999
-            assert 0 <= r["coherent_fraction_band"] <= 1
-            assert all(0 <= c <= 1 for c in r["coherence"])
+            band = [x for f, x in zip(tr["f_hz"], r["simulated"]) if 3 <= f <= 10]
+            assert r["simulated_max_band"] >= max(band) - 1e-12
             # locked and passive have no law: no prediction
             assert (r["predicted"] is None) == (not variant.startswith("active:"))
-    pred = np.abs(transmissibility(default("cabin"), "heave", np.array(tr["f_hz"])))
+    # the locked cab follows the lower frame at 1 Hz (its oil columns ring near 20 Hz)
+    assert tr["variants"]["locked"]["heave"]["simulated"][0] == pytest.approx(1.0, abs=0.02)
+    p = default("cabin")
+    pred = np.abs(transmissibility(p, "heave", np.array(tr["f_hz"])))
     assert np.allclose(tr["variants"]["active:skyhook"]["heave"]["predicted"], pred)
-    assert "Transmissibility table" in (out / "report.html").read_text()
+    # the table's values are the sine tests'
+    direct = abs(sine_transmissibility(p, "roll", [5.0], "active", "skyhook", seed=0)[0])
+    assert tr["variants"]["active:skyhook"]["roll"]["simulated"][3] == pytest.approx(
+        direct, rel=1e-12)
+    assert "Transmissibility by sine tests" in (out / "report.html").read_text()

@@ -72,3 +72,34 @@ def test_frame_transmissibility_per_axis():
         np.testing.assert_allclose(np.abs(tr[ax].h[1:]), gain, rtol=1e-9)
     with pytest.raises(InputError):
         spectra.frame_transmissibility(lower, upper[:, :2], FS)
+
+
+def test_mimo_transmissibility_separates_correlated_inputs():
+    """Three correlated inputs through known filters into three outputs, with output noise:
+    the multi-input H1 gives each direct path, the single-input one does not."""
+    from activecab.comfort.spectra import mimo_transmissibility, transmissibility
+
+    fs, n = 200.0, 200 * 400
+    rng = np.random.default_rng(7)
+    common = rng.standard_normal(n)
+    x = np.column_stack([common + 0.5 * rng.standard_normal(n),      # heave
+                         0.8 * common + 0.6 * rng.standard_normal(n),  # roll, coherent
+                         rng.standard_normal(n)])                      # pitch
+    direct = [signal.butter(2, 5.0, fs=fs), signal.butter(1, 20.0, fs=fs),
+              signal.butter(2, 10.0, fs=fs)]
+    cross = signal.butter(2, 3.0, fs=fs)     # heave drives the upper roll too
+    y = np.column_stack([signal.lfilter(*direct[i], x[:, i]) for i in range(3)])
+    y[:, 1] += 4.0 * signal.lfilter(*cross, x[:, 0])
+    y += 0.05 * rng.standard_normal(y.shape)
+    est = mimo_transmissibility(x, y, fs, segment_s=5.0)
+    for i, name in enumerate(("heave", "roll", "pitch")):
+        tr = est[name]
+        keep = (tr.f > 0.5) & (tr.f < 15.0)
+        _, exact = signal.freqz(*direct[i], worN=tr.f[keep], fs=fs)
+        assert np.allclose(tr.h[keep], exact, atol=0.06), name
+        assert np.all(tr.coherence[(tr.f > 0.5) & (tr.f < 4.0)] > 0.9)  # output >> noise
+    # the single-input estimate of roll credits it with the heave's path
+    single = transmissibility(x[:, 1], y[:, 1], fs, 5.0)
+    keep = (single.f > 0.5) & (single.f < 2.0)
+    _, exact = signal.freqz(*direct[1], worN=single.f[keep], fs=fs)
+    assert np.min(np.abs(single.h[keep]) - np.abs(exact)) > 1.0

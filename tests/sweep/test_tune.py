@@ -98,3 +98,60 @@ def test_tune_says_plainly_when_no_trial_beat_the_start():
     assert improvement_line(-0.01, 1, 2.0).startswith("no trial beat")
     assert improvement_line(0.123, 8, 2.0).startswith("improvement 12.3 %")
     assert improvement_line(0.1, 8, 2.0, feasible=False).endswith("met both constraints)")
+
+
+def test_each_law_has_its_own_search_space():
+    from activecab.control.laws import get_law, law_names
+    from activecab.sweep.tune import law_space
+
+    p = default("cabin")
+    for name in law_names():
+        space = law_space(p, name)
+        keys = {k.partition(".")[2] for k in get_law(name).design_keys}
+        assert set(space) <= keys and space, name
+        for key, (lo, hi, log) in space.items():
+            assert lo < hi and (lo > 0 or not log), (name, key)
+            # the law's default design lies inside its range
+            assert lo <= getattr(p.control, key) <= hi, (name, key)
+    assert "inner_bandwidth_hz" in law_space(p, "lqg")
+    assert "hybrid_alpha" in law_space(p, "hybrid")
+
+
+def test_the_dose_metric_is_both_verdicts_over_their_action_values():
+    from activecab.sweep.tune import metric_keys, metric_value
+
+    assert metric_keys("dose") == ("active.comfort.a8", "active.comfort.vdv_day")
+    assert metric_value("dose", [0.25, 9.1]) == pytest.approx(1.0)   # VDV governs
+    assert metric_value("dose", [0.6, 4.55]) == pytest.approx(1.2)   # A(8) governs
+    assert metric_value("a8", [0.3]) == 0.3
+
+
+@pytest.mark.parametrize("seeds, check, match", [
+    ([], [], "--seeds"), ([0, 0], [], "--seeds"), ([0, 1], [1], "--check-seeds"),
+    ([0], [2, 2], "--check-seeds")])
+def test_seed_sets_are_checked(seeds, check, match):
+    from activecab.sweep.tune import check_seed_sets
+
+    with pytest.raises(InputError, match=match):
+        check_seed_sets(seeds, check)
+
+
+def test_tune_on_several_seeds_checks_unseen_ones(client):
+    """The objective is the mean over the seeds; the check seeds are run for start and best."""
+    short = Scenario(name="short", duration=4.0, speed=1.0, seed=0)
+    result = tune(default("cabin"), short, client, budget=3, seed=0, settle_s=0.5,
+                  law="skyhook", metric="dose", seeds=[0, 1], check_seeds=[2])
+    first = result.trials[0]
+    assert [p["metric"] for p in first["per_seed"]] and len(first["per_seed"]) == 2
+    assert first["metric"] == pytest.approx(sum(p["metric"] for p in first["per_seed"]) / 2)
+    for p in first["per_seed"]:
+        assert p["metric"] == pytest.approx(max(p["a8"] / 0.5, p["vdv_day"] / 9.1))
+    assert set(result.check) == {"start", "best"}
+    assert len(result.check["best"]["per_seed"]) == 1
+    # the check runs are those of the same design on seed 2: a direct run agrees
+    task = Task(0, {f"control.{k}": v for k, v in result.best.items()}, {}, {},
+                {**short.model_dump(), "seed": 2}, ("active",), ("active.comfort.a8",),
+                0.5, "test", "skyhook")
+    row = run_point(task)
+    assert row["outputs"]["active.comfort.a8"] == pytest.approx(
+        result.check["best"]["per_seed"][0]["a8"], rel=1e-12)

@@ -136,3 +136,35 @@ def finite_float(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"a finite number, not {text!r}")
     return value
+
+
+def comma_list(text: str, option: str, kind, allowed: str) -> list:
+    """The comma-separated values of ``option`` converted by ``kind``; refused in one line.
+
+    Parameters
+    ----------
+    text : str
+        The option's value as typed.
+    option : str
+        The option's name, for the message.
+    kind : callable
+        Converts one item (raises ``ValueError`` on a bad one).
+    allowed : str
+        What is allowed, for the message.
+    """
+    from activecab.errors import InputError
+
+    items = [s.strip() for s in text.split(",")]
+    if not items or any(not s for s in items):
+        raise InputError(option, text, allowed)
+    try:
+        return [kind(s) for s in items]
+    except ValueError:
+        raise InputError(option, text, allowed) from None
+
+
+def whole_number(text: str) -> int:
+    """A whole number >= 0 written in digits (``ValueError`` otherwise)."""
+    if not text.lstrip("+").isdigit():
+        raise ValueError(text)
+    return int(text)

@@ -5,9 +5,8 @@ from __future__ import annotations
 import sys
 import time
 
-from activecab.cli._common import (add_overwrite_option, add_params_options, dumps,
-                                   finite_float, params_from)
-from activecab.errors import InputError
+from activecab.cli._common import (add_overwrite_option, add_params_options, comma_list, dumps,
+                                   finite_float, params_from, whole_number)
 
 
 def register(sub) -> None:
@@ -31,28 +30,12 @@ def register(sub) -> None:
     parser.set_defaults(run=_run)
 
 
-def _split(text: str, option: str, kind, allowed: str) -> list:
-    items = [s.strip() for s in text.split(",")]
-    if not items or any(not s for s in items):
-        raise InputError(option, text, allowed)
-    try:
-        return [kind(s) for s in items]
-    except ValueError:
-        raise InputError(option, text, allowed) from None
-
-
-def _whole(text: str) -> int:
-    if not text.lstrip("+").isdigit():
-        raise ValueError(text)
-    return int(text)
-
-
 def _options(args) -> dict:
-    laws = None if args.laws is None else _split(args.laws, "--laws", str,
+    laws = None if args.laws is None else comma_list(args.laws, "--laws", str,
                                                   "law names separated by commas")
-    speeds = _split(args.speeds, "--speeds", float, "m/s, each > 0 and <= 10, separated "
+    speeds = comma_list(args.speeds, "--speeds", float, "m/s, each > 0 and <= 10, separated "
                     "by commas")
-    seeds = _split(args.seeds, "--seeds", _whole, "whole numbers >= 0, separated by commas")
+    seeds = comma_list(args.seeds, "--seeds", whole_number, "whole numbers >= 0, separated by commas")
     return {"laws": laws, "speeds": speeds, "seeds": seeds}
 
 

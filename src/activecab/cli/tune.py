@@ -6,7 +6,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from activecab.cli._common import (add_overwrite_option, add_params_options, add_scenario_overrides,
-                                   dumps, nonneg_int, params_from)
+                                   comma_list, dumps, nonneg_int, params_from, whole_number)
 from activecab.errors import InputError
 from activecab.names import SCENARIO_NAMES
 
@@ -58,9 +58,16 @@ def register(sub) -> None:
     parser.add_argument("--law", default="thesis", metavar="NAME",
                         help="the registered law whose design parameters are tuned "
                              "(default thesis)")
-    parser.add_argument("--metric", choices=("a8", "aw_z"), default="a8",
-                        help="weighted seat acceleration to minimise: A(8), all axes "
-                             "(default), or a_w,z alone")
+    parser.add_argument("--metric", choices=("a8", "aw_z", "dose"), default="a8",
+                        help="what to minimise: A(8), all axes (default); a_w,z alone; or "
+                             "dose, the larger of A(8) / 0.5 and daily VDV / 9.1 (both "
+                             "verdicts of the directive)")
+    parser.add_argument("--seeds", default=None, metavar="N,...",
+                        help="terrain and sensor seeds every trial runs on, the objective "
+                             "their mean (default: the scenario's seed)")
+    parser.add_argument("--check-seeds", default=None, metavar="N,...",
+                        help="seeds the search does not see, on which the start and the "
+                             "best are run at the end (default none)")
     parser.add_argument("--sampler-seed", type=nonneg_int, default=0,
                         help="seed of the optimiser (default 0)")
     parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
@@ -100,11 +107,17 @@ def _scenario(args) -> Scenario:
 def _run(args) -> int:
     from activecab.outputs import OutputFolder, write_text
     from activecab.sweep.run import cluster_client
-    from activecab.sweep.tune import check_tune, tune
+    from activecab.sweep.tune import check_seed_sets, check_tune, tune
 
     params = params_from(args, check=True)
     scenario = _scenario(args)
     check_tune(params, args.budget, args.metric, law=args.law)  # before the cluster starts
+    allowed = "whole numbers >= 0, separated by commas"
+    seeds = ([int(scenario.seed)] if args.seeds is None
+             else comma_list(args.seeds, "--seeds", whole_number, allowed))
+    check_seeds = ([] if args.check_seeds is None
+                   else comma_list(args.check_seeds, "--check-seeds", whole_number, allowed))
+    check_seed_sets(seeds, check_seeds)
     folder = OutputFolder(args.out, args.overwrite)
     if scenario.excitation is not None:  # the measured file is readable and long enough
         from activecab.studies.main_job import build_excitation
@@ -120,7 +133,8 @@ def _run(args) -> int:
               f"on {args.scheduler or f'a local cluster of {len(client.nthreads())} workers'}",
               file=sys.stderr)
         result = tune(params, scenario, client, budget=args.budget, metric=args.metric,
-                      seed=args.sampler_seed, progress=progress, law=args.law)
+                      seed=args.sampler_seed, progress=progress, law=args.law, seeds=seeds,
+                      check_seeds=check_seeds)
     toml_path = out / "tuned.toml"
     report = {"metric": result.metric, "law": args.law, "params": params.name,
               "params_file": args.params,
@@ -128,7 +142,9 @@ def _run(args) -> int:
               "start": result.start, "best": result.best,
               "start_outputs": result.start_outputs, "best_outputs": result.best_outputs,
               "improvement": result.improvement, "limits": result.limits,
-              "wall_time_s": result.wall_time_s, "trials": result.trials,
+              "wall_time_s": result.wall_time_s, "seeds": result.seeds,
+              "check_seeds": result.check_seeds, "check": result.check,
+              "trials": result.trials,
               "tuned_params_file": str(toml_path)}
     with folder as tmp:
         write_text(tmp / "tuned.toml", result.toml())
@@ -141,8 +157,24 @@ def _run(args) -> int:
         print(f"{'':8}{key:<22}{result.start[key]:>12.4g}{result.best[key]:>12.4g}")
     so, bo = result.start_outputs, result.best_outputs
     lim = result.limits
-    print(f"\n{'':<30}{'start':>12}{'tuned':>12}{'limit':>12}")
-    print(f"{result.metric + ' seat (m/s^2)':<30}{so['metric']:>12.4g}{bo['metric']:>12.4g}")
+    print(f"\n{'':<30}{'start':>12}{'tuned':>12}{'limit':>12}  (A(8), VDV: action value)")
+    from activecab.comfort import directive as D
+
+    unit = "(of the action values)" if result.metric == "dose" else "seat (m/s^2)"
+    print(f"{result.metric + ' ' + unit:<30}{so['metric']:>12.4g}{bo['metric']:>12.4g}")
+    for seed_list, label, a, b in ((result.seeds, "seeds", so, bo),
+                                   (result.check_seeds, "unseen seeds",
+                                    result.check.get("start"), result.check.get("best"))):
+        if not seed_list or not a or not b or "per_seed" not in a or "per_seed" not in b:
+            continue
+        where = f"{label} {','.join(map(str, seed_list))}"
+        for key, name, action, limit in (
+                ("a8", "A(8) (m/s^2)", D.ACTION_A8, D.LIMIT_A8),
+                ("vdv_day", "daily VDV (m/s^1.75)", D.ACTION_VDV, D.LIMIT_VDV)):
+            for sd, pa, pb in zip(seed_list, a["per_seed"], b["per_seed"]):
+                print(f"{name + ', seed ' + str(sd):<30}{pa[key]:>12.4g}{pb[key]:>12.4g}"
+                      f"{action:>12.4g}  tuned {D.verdict(pb[key], action, limit)} "
+                      f"({where})")
     print(f"{'max stroke (mm)':<30}{so['stroke_mm']:>12.4g}{bo['stroke_mm']:>12.4g}"
           f"{lim['stroke_max_mm']:>12.4g}")
     print(f"{'peak flow (l/min)':<30}{so['flow_lpm']:>12.4g}{bo['flow_lpm']:>12.4g}"

@@ -28,7 +28,7 @@ from activecab.params.schema import Comfort
 _SEGMENT = Comfort().psd_segment
 
 __all__ = ["BANDS", "band_key", "psd", "band_rms", "band_rms_of_psd", "Transmissibility", "transmissibility",
-           "frame_transmissibility"]
+           "frame_transmissibility", "mimo_transmissibility"]
 
 BANDS: tuple[tuple[float, float], ...] = ((0.0, 1.0), (1.0, 3.0), (3.0, 5.0))
 
@@ -180,3 +180,61 @@ def frame_transmissibility(lower, upper, fs: float, segment_s: float = _SEGMENT,
                          f"two (N, {len(axes)}) arrays, columns {', '.join(axes)}")
     return {ax: transmissibility(lower[:, i], upper[:, i], fs, segment_s)
             for i, ax in enumerate(axes)}
+
+
+def mimo_transmissibility(lower, upper, fs: float, segment_s: float = _SEGMENT,
+                          axes=("heave", "roll", "pitch")) -> dict[str, Transmissibility]:
+    """Per-axis transmissibility with the three lower-frame motions as joint inputs.
+
+    The multi-input H1 estimator (Bendat and Piersol, Random Data, ch. 7): per frequency
+    H = S_yx S_xx^-1 with S_xx the 3 x 3 cross-spectral matrix of the lower frame's heave,
+    roll and pitch and S_yx the cross spectra of one upper-frame axis with them; the
+    direct term of each axis (upper heave over lower heave, ...) is returned, with the
+    multiple coherence S_yx S_xx^-1 S_xy / S_yy of its output. Unlike the single-input
+    :func:`transmissibility`, it does not credit an axis with what the other inputs drive
+    (the terrain makes the lower frame's roll coherent with its heave at the wheels'
+    passing frequencies).
+
+    Parameters
+    ----------
+    lower, upper : ndarray, shape (N, 3)
+        The same quantity of the lower and upper frame, columns in the order of ``axes``.
+    fs : float
+        Sample rate (Hz).
+    segment_s : float
+        Welch segment length (s).
+    axes : sequence of str
+
+    Returns
+    -------
+    dict of str to Transmissibility
+        ``coherence`` is the multiple coherence of each output.
+    """
+    lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    k = len(axes)
+    if lower.shape != upper.shape or lower.ndim != 2 or lower.shape[1] != k:
+        raise InputError("lower, upper", (lower.shape, upper.shape),
+                         f"two (N, {k}) arrays, columns {', '.join(axes)}")
+    nper = _nperseg(lower.shape[0], fs, segment_s)
+    kw = dict(fs=fs, window="hann", nperseg=nper, detrend="constant")
+    f, _ = signal.welch(lower[:, 0], **kw)
+    sxx = np.empty((f.size, k, k), complex)
+    for i in range(k):
+        for j in range(k):
+            sxx[:, i, j] = signal.csd(lower[:, i], lower[:, j], **kw)[1]  # conj(X_i) X_j
+    out = {}
+    for a, name in enumerate(axes):
+        syy = signal.welch(upper[:, a], **kw)[1]
+        sxy = np.stack([signal.csd(lower[:, i], upper[:, a], **kw)[1] for i in range(k)],
+                       axis=1)                                          # conj(X_i) Y
+        h = np.zeros((f.size, k), complex)
+        coh = np.zeros(f.size)
+        for m in range(f.size):
+            try:
+                h[m] = np.linalg.solve(sxx[m], sxy[m])   # S_jy = sum_i S_ji h_i
+            except np.linalg.LinAlgError:
+                continue
+            if syy[m] > 0:
+                coh[m] = float(np.real(np.vdot(sxy[m], h[m]))) / syy[m]
+        out[name] = Transmissibility(f=f, h=h[:, a], coherence=np.clip(coh, 0.0, 1.0))
+    return out

@@ -76,6 +76,9 @@ class Law:
         ``transmissibility(params, axis, f_hz) -> complex ndarray``: the law's linear
         prediction of upper over lower frame motion (heave, roll or pitch), which the
         controller comparison shows beside the simulated one.
+    design_space : dict
+        ``control`` key (without the section) -> (low, high, log scale): the ranges
+        ``activecab tune --law`` searches, within ``design_keys``.
     """
 
     name: str
@@ -85,6 +88,7 @@ class Law:
     step: Callable
     design_keys: tuple[str, ...] = ()
     transmissibility: Callable | None = None
+    design_space: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

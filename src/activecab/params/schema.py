@@ -454,6 +454,15 @@ class Control(_Section):
     lqg_drift_hz: float = quantity(0.3, "Hz", "estimate", "corner of the lower frame's "
                                    "coloured-noise model in the LQ design (its motion "
                                    "below it is what the design treats as slow)", gt=0)
+    # ---- MPC (activecab.control.mpc) ------------------------------------------------
+    mpc_horizon: int = quantity(30, "1", "estimate", "prediction horizon in outer samples "
+                                "(0.6 s at 50 Hz)", ge=1, le=200)
+    mpc_stroke_margin_mm: float = quantity(10.0, "mm", "estimate", "the MPC's stroke "
+                                           "constraint lies this far inside the end stops",
+                                           ge=0)
+    mpc_slack_weight: float = quantity(1e8, "1/m", "estimate", "linear and quadratic weight "
+                                       "of the stroke constraints' slack (m) in the MPC cost, "
+                                       "against the LQ cost's unit scale", gt=0)
     warp_bandwidth_hz: float = quantity(15.0, "Hz", "estimate", "crossover of the warp "
                                         "force loop (activecab.control.warp; not in the "
                                         "thesis), as the force loops' 15 Hz", gt=0)

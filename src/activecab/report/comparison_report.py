@@ -63,26 +63,24 @@ def _report(path: Path, cmp: Comparison) -> None:
     if tr.get("variants"):
         lo, hi = tr["band_hz"]
         head = ["variant", "axis"] + [f"{f:g} Hz" for f in tr["f_hz"]] + [
-            f"max {lo:g}-{hi:g} Hz"]
+            f"max {lo:g}-{hi:g} Hz (at)"]
         body = []
         for variant, axes in tr["variants"].items():
             for axis, r in axes.items():
                 pred = r["predicted"] or [None] * len(r["simulated"])
-                cells = [(f"{_fmt(a)}{'' if c >= tr['coherence_min'] else '*'}"
-                          + (f" ({_fmt(b)})" if b is not None else ""))
-                         for a, c, b in zip(r["simulated"], r["coherence"], pred)]
-                band = (_fmt(r["simulated_max_band"])
-                        + f" [{100 * r['coherent_fraction_band']:.0f} % coherent]")
+                cells = [_fmt(a) + (f" ({_fmt(b)})" if b is not None else "")
+                         for a, b in zip(r["simulated"], pred)]
+                band = f"{_fmt(r['simulated_max_band'])} ({r['simulated_max_band_hz']:g} Hz)"
                 if r["predicted_max_band"] is not None:
-                    band += f" ({_fmt(r['predicted_max_band'])})"
+                    band += f"; predicted {_fmt(r['predicted_max_band'])}"
                 body.append([variant, axis, *cells, band])
-        sections.append((f"Transmissibility table: {cmp.drives[0]['label']}", table_html(
-            head, body, "|upper / lower| of heave, roll and pitch: simulated (H1 estimate, "
-            "10 s Welch segments; * where the coherence is below "
-            f"{tr['coherence_min']:g}, and the band's maximum over its coherent bins only) "
-            "and, in parentheses, the law's linear-model prediction "
-            "(thesis: the sampled loop of control.design; skyhook and hybrid: ideal "
-            "actuators; lqg: the design model with the force loops' lag)")))
+        sections.append(("Transmissibility by sine tests", table_html(
+            head, body, f"|upper / lower| of heave, roll and pitch: simulated ({tr['method']}; "
+            "the whole nonlinear cascade) and, in parentheses, the law's linear-model "
+            "prediction (thesis: the sampled loop of control.design; skyhook and hybrid: "
+            "ideal actuators; lqg: its design model, the force loops as a lag: neither "
+            "model has the cylinders' oil columns, which pass the lower frame's motion "
+            "above the force loops' bandwidth)")))
     if cmp.default_runs:
         from activecab.simulation.digest import digest_of
 

@@ -213,69 +213,66 @@ def comparison_row(summary: dict, variant: str, law: str | None, speed: float,
             "warnings": len(summary.get("warnings", []))}
 
 
-#: frequencies (Hz) of the transmissibility table; the band its maxima are taken over
+#: frequencies (Hz) of the transmissibility table; the band its maxima are taken over, on
+#: a 1 Hz grid
 TRANSMISSIBILITY_HZ = (1.0, 2.0, 3.0, 5.0, 8.0, 10.0)
 TRANSMISSIBILITY_BAND_HZ = (3.0, 10.0)
-#: bins whose ordinary coherence is below this are not counted in the band's maximum: the
-#: output there is mostly not the lower frame's doing (the other axes, the sensors)
-COHERENCE_MIN = 0.5
-_AXIS_SERIES = {"heave": ("z_l", "z_e"), "roll": ("phi_l", "phi"), "pitch": ("theta_l", "theta")}
 
 
-def transmissibility_table(params: ParameterSet, runs: dict, segment_s: float = 10.0) -> dict:
-    """Simulated and predicted transmissibility of each variant, per axis.
+def transmissibility_table(params: ParameterSet, variants: dict, settings=None,
+                           seed: int = 0) -> dict:
+    """Transmissibility of each variant per axis by sine tests, beside the law's prediction.
 
-    Simulated: the H1 estimate (:func:`activecab.comfort.spectra.transmissibility`, Welch
-    segments of ``segment_s``) from the lower frame's heave, roll and pitch to the upper
-    frame's, with its ordinary coherence, at :data:`TRANSMISSIBILITY_HZ` (nearest bin),
-    and its maximum over the bins of :data:`TRANSMISSIBILITY_BAND_HZ` (those nearest its
-    ends included) whose coherence is at least :data:`COHERENCE_MIN`. Predicted: the law's linear model
+    Simulated: :func:`activecab.studies.sine_transmissibility.sine_transmissibility` (one
+    lower-frame sine per axis and frequency, the whole nonlinear cascade) at
+    :data:`TRANSMISSIBILITY_HZ` and on a 1 Hz grid over :data:`TRANSMISSIBILITY_BAND_HZ`,
+    whose maximum is reported. Predicted: the law's linear model
     (:attr:`activecab.control.interface.Law.transmissibility`), where the law has one.
 
     Parameters
     ----------
     params : ParameterSet
-    runs : dict of str to TimeSeries
-        Variant name (``locked``, ``passive``, ``active:<law>``) to its series.
-    segment_s : float
+    variants : dict
+        Variant name (``locked``, ``passive``, ``active:<law>``) to (hardware, law name).
+    settings : Settings, optional
+    seed : int
+        Sensor-noise seed.
 
     Returns
     -------
     dict
-        ``{"f_hz": [...], "band_hz": [lo, hi], "coherence_min": c, "variants": {variant:
-        {axis: {"simulated": [...], "coherence": [...], "simulated_max_band": x or None
-        (no coherent bin), "coherent_fraction_band": x, "predicted": [...] or None,
-        "predicted_max_band": x or None}}}}`` (magnitudes, upper over lower).
+        ``{"f_hz": [...], "band_hz": [lo, hi], "band_grid_hz": [...], "method": ...,
+        "variants": {variant: {axis: {"simulated": [...], "simulated_max_band": x,
+        "simulated_max_band_hz": f, "predicted": [...] or None, "predicted_max_band": x or
+        None}}}}`` (magnitudes, upper over lower).
     """
-    from activecab.comfort.spectra import transmissibility
     from activecab.control.laws import get_law
+    from activecab.studies.sine_transmissibility import AMPLITUDES, sine_transmissibility
 
     lo, hi = TRANSMISSIBILITY_BAND_HZ
-    f_band = np.linspace(lo, hi, 141)
-    out = {"f_hz": list(TRANSMISSIBILITY_HZ), "band_hz": [lo, hi],
-           "coherence_min": COHERENCE_MIN, "variants": {}}
-    for variant, ts in runs.items():
-        fs = 1.0 / float(ts.t[1] - ts.t[0])
-        hw, _, law_name = variant.partition(":")
+    grid = [float(f) for f in np.arange(lo, hi + 0.5)]
+    freqs = sorted(set(TRANSMISSIBILITY_HZ) | set(grid))
+    out = {"f_hz": list(TRANSMISSIBILITY_HZ), "band_hz": [lo, hi], "band_grid_hz": grid,
+           "method": "sine tests: one lower-frame sine per axis and frequency (amplitudes "
+                     f"{AMPLITUDES['heave'] * 1e3:g} mm heave, "
+                     f"{math.degrees(AMPLITUDES['roll']):g} deg roll and pitch)",
+           "variants": {}}
+    for variant, (hardware, law_name) in variants.items():
         predict = get_law(law_name).transmissibility if law_name else None
         rows = {}
-        for axis, (lower, upper) in _AXIS_SERIES.items():
-            tr = transmissibility(ts[lower], ts[upper], fs, segment_s)
-            mag = tr.magnitude
-            nearest = [int(np.argmin(np.abs(tr.f - f))) for f in TRANSMISSIBILITY_HZ]
-            half = 0.5 * float(tr.f[1] - tr.f[0])  # the bins nearest the band's ends in
-            band = (tr.f >= lo - half) & (tr.f <= hi + half)
-            coherent = band & (tr.coherence >= COHERENCE_MIN)
-            row = {"simulated": [float(mag[i]) for i in nearest],
-                   "coherence": [float(tr.coherence[i]) for i in nearest],
-                   "simulated_max_band": float(mag[coherent].max()) if coherent.any()
-                   else None,
-                   "coherent_fraction_band": float(coherent.sum() / band.sum()),
+        for axis in ("heave", "roll", "pitch"):
+            mag = dict(zip(freqs, np.abs(sine_transmissibility(
+                params, axis, freqs, hardware, law_name, settings, seed))))
+            band = [mag[f] for f in grid]
+            k = int(np.argmax(band))
+            row = {"simulated": [float(mag[f]) for f in TRANSMISSIBILITY_HZ],
+                   "simulated_max_band": float(band[k]), "simulated_max_band_hz": grid[k],
                    "predicted": None, "predicted_max_band": None}
             if predict is not None:
                 row["predicted"] = [float(v) for v in np.abs(predict(
                     params, axis, np.array(TRANSMISSIBILITY_HZ)))]
-                row["predicted_max_band"] = float(np.abs(predict(params, axis, f_band)).max())
+                row["predicted_max_band"] = float(np.abs(predict(
+                    params, axis, np.linspace(lo, hi, 141))).max())
             rows[axis] = row
         out["variants"][variant] = rows
     return out
@@ -365,4 +362,6 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
     return Comparison(params=params, params_source=params_source, laws=laws, drives=drives,
                       runs=runs, rows=rows, default_runs=default_runs, model=model,
                       wall_time_s=time.perf_counter() - start,
-                      transmissibility=transmissibility_table(params, default_runs))
+                      transmissibility=transmissibility_table(
+                          params, {v: (v.partition(":")[0], v.partition(":")[2] or None)
+                                   for v in default_runs}, settings, seeds[0]))

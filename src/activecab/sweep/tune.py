@@ -1,20 +1,23 @@
-"""Tuning the outer-loop design on Dask: Optuna trials of the active cascade.
+"""Tuning a law's design on Dask: Optuna trials of the active cascade.
 
-:func:`tune` searches the outer-loop design parameters of
-:class:`~activecab.params.schema.Control` (:data:`SPACE`: the PID pole pattern and
-set-point weight, the reference low-pass, the heave reference band-pass, the outer-loop
-bandwidth, bounded below by the ground-following frequency, :func:`space_for`) for the
-smallest weighted seat acceleration of the active run on one
-scenario, with the constraints of chapters 6 and 8 as penalties:
+:func:`tune` searches a law's design parameters (:func:`law_space`: the law's own
+``design_space``; for the thesis' law :data:`SPACE`, the PID pole pattern and set-point
+weight, the reference low-pass, the heave reference band-pass, the outer-loop bandwidth,
+bounded below by the ground-following frequency, :func:`space_for`) for the smallest
+seat metric of the active run on one scenario and one or more seeds, with the
+constraints of chapters 6 and 8 as penalties:
 
     J = m (1 + w (max(0, s / s_max - 1) + max(0, q / q_max - 1)))
 
 ``m`` the metric (``a8`` the daily exposure A(8) of 2002/44/EC, the largest of the
-three axes' weighted r.m.s. with their factors k, or ``aw_z`` the weighted vertical r.m.s.
-alone), ``s`` the largest cylinder excursion from mid-stroke and
+three axes' weighted r.m.s. with their factors k; ``aw_z`` the weighted vertical r.m.s.
+alone; ``dose`` both measures of the directive over their action values, the larger:
+max(A(8) / 0.5, VDV / 9.1)), ``s`` the largest cylinder excursion from mid-stroke and
 ``s_max`` half the stroke, ``q`` the peak total supply flow and ``q_max`` what the pump
 and accumulator deliver: ``hydraulics.pump_flow_min`` (the pump's guaranteed flow) plus
 ``sizing.thesis_accumulator_flow`` (the accumulator of 8.3). ``w`` = :data:`PENALTY`.
+With several seeds a trial's J is the mean of each seed's; seeds the search does not see
+(``check_seeds``) are run at the end for the start and the best.
 
 The optimiser is Optuna's seeded TPE sampler in ask/tell form. Each round asks as many
 trials as the cluster has worker threads, runs them as Dask tasks
@@ -29,7 +32,9 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, Sequence
+
+import numpy as np
 
 from activecab.errors import InputError
 from activecab.params.io import dumps_toml, from_mapping
@@ -38,7 +43,8 @@ from activecab.simulation.scenario import Scenario
 from activecab.sweep.run import Task, run_point
 
 __all__ = ["SPACE", "space_for", "law_space", "check_tune", "PENALTY", "METRICS", "TuneResult",
-           "objective", "limits", "tune", "tuned_params"]
+           "objective", "limits", "tune", "tuned_params", "metric_keys", "metric_value",
+           "check_seed_sets"]
 
 #: Searched ``control`` keys: (low, high, log scale). The outer bandwidth's lower bound
 #: is set per parameter set by :func:`space_for` (None here).
@@ -52,7 +58,7 @@ SPACE: dict[str, tuple[float | None, float, bool]] = {
     "heave_lp_hz": (1.0, 30.0, True),
 }
 PENALTY = 10.0
-METRICS = ("a8", "aw_z")
+METRICS = ("a8", "aw_z", "dose")
 
 
 def space_for(params: ParameterSet) -> dict[str, tuple[float, float, bool]]:
@@ -82,6 +88,56 @@ def limits(params: ParameterSet) -> tuple[float, float]:
             (params.hydraulics.pump_flow_min + params.sizing.thesis_accumulator_flow) * lpm)
 
 
+def metric_keys(metric: str) -> tuple[str, ...]:
+    """The summary outputs a metric is computed from (``active.comfort.*``).
+
+    Parameters
+    ----------
+    metric : {"a8", "aw_z", "dose"}
+    """
+    if metric == "dose":
+        return ("active.comfort.a8", "active.comfort.vdv_day")
+    return (f"active.comfort.{metric}",)
+
+
+def metric_value(metric: str, values) -> float:
+    """The metric from its outputs (:func:`metric_keys`).
+
+    ``dose`` is the directive's two measures each over its action value, the larger:
+    max(A(8) / 0.5 m/s^2, VDV / 9.1 m/s^1.75), below 1 when both verdicts are below the
+    action value (:mod:`activecab.comfort.directive`).
+
+    Parameters
+    ----------
+    metric : {"a8", "aw_z", "dose"}
+    values : sequence of float
+    """
+    if metric == "dose":
+        from activecab.comfort.directive import ACTION_A8, ACTION_VDV
+
+        return max(values[0] / ACTION_A8, values[1] / ACTION_VDV)
+    return float(values[0])
+
+
+def check_seed_sets(seeds, check_seeds) -> None:
+    """Refuse empty or repeated seeds, and check seeds the search sees too.
+
+    Parameters
+    ----------
+    seeds, check_seeds : sequence of int
+    """
+    if not seeds:
+        raise InputError("--seeds", "", "at least one seed")
+    for option, values in (("--seeds", seeds), ("--check-seeds", check_seeds)):
+        if any(v < 0 for v in values) or len(set(values)) != len(values):
+            raise InputError(option, ",".join(map(str, values)),
+                             "whole numbers >= 0, each once")
+    shared = sorted(set(seeds) & set(check_seeds))
+    if shared:
+        raise InputError("--check-seeds", ",".join(map(str, check_seeds)),
+                         f"seeds the search does not run on ({shared[0]} is in --seeds)")
+
+
 def objective(metric: float, stroke_mm: float, flow_lpm: float, stroke_max_mm: float,
               flow_max_lpm: float) -> float:
     """The penalised objective J of the module docstring.
@@ -109,7 +165,8 @@ class TuneResult:
     start, best : dict
         ``control`` values of the starting design and the best trial.
     start_outputs, best_outputs : dict
-        Their ``metric``, ``stroke_mm``, ``flow_lpm``, ``objective``, ``feasible``.
+        Their ``metric`` (mean over the seeds), ``stroke_mm``, ``flow_lpm`` (the largest),
+        ``objective`` (the mean of J), ``feasible`` and ``per_seed``.
     limits : dict
         ``stroke_max_mm``, ``flow_max_lpm``.
     trials : list of dict
@@ -117,6 +174,10 @@ class TuneResult:
     wall_time_s : float
     params : ParameterSet
         The tuned parameter set (:func:`tuned_params`).
+    seeds, check_seeds : list of int
+        The seeds the search ran on, and those it did not see.
+    check : dict
+        ``start`` and ``best`` on the check seeds (the outputs above, or ``error``).
     """
 
     metric: str
@@ -128,6 +189,9 @@ class TuneResult:
     trials: list = field(default_factory=list)
     wall_time_s: float = 0.0
     params: ParameterSet | None = None
+    seeds: list = field(default_factory=list)
+    check_seeds: list = field(default_factory=list)
+    check: dict = field(default_factory=dict)
 
     @property
     def improvement(self) -> float:
@@ -162,7 +226,8 @@ def tuned_params(params: ParameterSet, values: dict, name: str | None = None) ->
 
 
 def law_space(params: ParameterSet, law: str = "thesis") -> dict:
-    """The search space of a law: :func:`space_for` restricted to its ``design_keys``.
+    """The search space of a law: its own ``design_space``, or (the thesis' law, which has
+    none) :func:`space_for` restricted to its ``design_keys``.
 
     Parameters
     ----------
@@ -172,8 +237,10 @@ def law_space(params: ParameterSet, law: str = "thesis") -> dict:
     """
     from activecab.control.laws import get_law
 
-    keys = {k.partition(".")[2] for k in get_law(law).design_keys if k.startswith("control.")}
-    space = {k: v for k, v in space_for(params).items() if k in keys}
+    chosen = get_law(law)
+    keys = {k.partition(".")[2] for k in chosen.design_keys if k.startswith("control.")}
+    own = {k: v for k, v in chosen.design_space.items() if k in keys}
+    space = own or {k: v for k, v in space_for(params).items() if k in keys}
     if not space:
         raise InputError("--law", law, "a law with design parameters tune searches (its "
                          f"design_keys among control.{', control.'.join(SPACE)})")
@@ -214,7 +281,8 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
          metric: str = "a8", seed: int = 0, settle_s: float | None = None,
          space: dict | None = None,
          progress: Callable[[int, int, dict], None] | None = None,
-         law: str = "thesis") -> TuneResult:
+         law: str = "thesis", seeds: Sequence[int] | None = None,
+         check_seeds: Sequence[int] | None = None) -> TuneResult:
     """Tune the outer-loop design with Optuna trials run on a Dask client.
 
     Parameters
@@ -241,18 +309,55 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
         ``progress(done, budget, trial)`` after each trial.
     law : str
         The registered law whose design keys are searched (:func:`law_space`).
+    seeds : sequence of int, optional
+        The terrain and sensor seeds every trial runs on (default the scenario's): its
+        objective is the mean over them, its stroke and flow the largest.
+    check_seeds : sequence of int, optional
+        Seeds the search does not see: the start and the best are run on them at the end
+        (:attr:`TuneResult.check`).
     """
     import optuna
 
     space = check_tune(params, budget, metric, space, law)
+    seeds = [int(scenario.seed)] if seeds is None else [int(x) for x in seeds]
+    check_seeds = [] if check_seeds is None else [int(x) for x in check_seeds]
+    check_seed_sets(seeds, check_seeds)
     if settle_s is None:
         from activecab.simulation.cascade import Settings
         settle_s = Settings().settle_s
     start = {k: float(getattr(params.control, k)) for k in space}
     s_max, q_max = limits(params)
     base = _base_mapping(params)
-    keys = (f"active.comfort.{metric}", "active.stroke.max_abs_mm",
-            "active.flow.peak_total_lpm")
+    keys = (*metric_keys(metric), "active.stroke.max_abs_mm", "active.flow.peak_total_lpm")
+    n_m = len(keys) - 2
+    keys += tuple(k for k in ("active.comfort.a8", "active.comfort.vdv_day") if k not in keys)
+    scen = scenario.model_dump()
+
+    def tasks_for(number, vals, seed_list):
+        return [Task(number, {f"control.{k}": v for k, v in vals.items()}, {}, base,
+                     {**scen, "seed": sd}, ("active",), keys, settle_s, "activecab tune", law)
+                for sd in seed_list]
+
+    def evaluate(rows):
+        """Objective over the seeds' rows: the mean of J per seed (None if one failed)."""
+        per_seed = []
+        for row in rows:
+            out = row["outputs"]
+            if row["error"] is not None or not all(
+                    out[k] is not None and math.isfinite(out[k]) for k in keys):
+                return None, row["error"] or "non-finite output"
+            m = metric_value(metric, [out[k] for k in keys[:n_m]])
+            s, q = out[keys[n_m]], out[keys[n_m + 1]]
+            per_seed.append({"metric": m, "stroke_mm": s, "flow_lpm": q,
+                             "a8": out.get("active.comfort.a8"),
+                             "vdv_day": out.get("active.comfort.vdv_day")})
+        m = float(np.mean([p["metric"] for p in per_seed]))
+        s = max(p["stroke_mm"] for p in per_seed)
+        q = max(p["flow_lpm"] for p in per_seed)
+        j = float(np.mean([objective(p["metric"], p["stroke_mm"], p["flow_lpm"], s_max, q_max)
+                           for p in per_seed]))
+        return {"metric": m, "stroke_mm": s, "flow_lpm": q, "objective": j,
+                "feasible": bool(s <= s_max and q <= q_max), "per_seed": per_seed}, None
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(direction="minimize", sampler=optuna.samplers.TPESampler(
         seed=seed, n_startup_trials=min(10, max(2, budget // 4)), multivariate=True))
@@ -264,23 +369,19 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
         asked = [study.ask() for _ in range(min(batch, budget - len(trials)))]
         values = [{k: t.suggest_float(k, lo, hi, log=log) for k, (lo, hi, log) in space.items()}
                   for t in asked]
-        tasks = [Task(t.number, {f"control.{k}": v for k, v in vals.items()}, {}, base,
-                      scenario.model_dump(), ("active",), keys, settle_s,
-                      "activecab tune", law) for t, vals in zip(asked, values)]
+        tasks = [task for t, vals in zip(asked, values) for task in tasks_for(t.number, vals,
+                                                                               seeds)]
         rows = client.gather(client.map(run_point, tasks, pure=False))
-        for trial, vals, row in zip(asked, values, rows):
-            rec = {"number": trial.number, "values": vals, "error": row["error"],
-                   "wall_time_s": row["wall_time_s"]}
-            out = row["outputs"]
-            if row["error"] is None and all(out[k] is not None and math.isfinite(out[k])
-                                            for k in keys):
-                m, s, q = (out[k] for k in keys)
-                j = objective(m, s, q, s_max, q_max)
-                rec.update(metric=m, stroke_mm=s, flow_lpm=q, objective=j,
-                           feasible=bool(s <= s_max and q <= q_max))
-                study.tell(trial, j)
+        for i, (trial, vals) in enumerate(zip(asked, values)):
+            mine = rows[i * len(seeds):(i + 1) * len(seeds)]
+            rec = {"number": trial.number, "values": vals, "error": None,
+                   "wall_time_s": float(sum(r["wall_time_s"] for r in mine))}
+            result, error = evaluate(mine)
+            if error is None:
+                rec.update(result)
+                study.tell(trial, result["objective"])
             else:
-                rec["error"] = rec["error"] or "non-finite output"
+                rec["error"] = error
                 study.tell(trial, state=optuna.trial.TrialState.FAIL)
             trials.append(rec)
             if progress is not None:
@@ -294,10 +395,20 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
     best = min(feasible, key=lambda t: (t["objective"], t["number"]))
 
     def outputs(t):
-        return {k: t[k] for k in ("metric", "stroke_mm", "flow_lpm", "objective", "feasible")}
+        return {k: t[k] for k in ("metric", "stroke_mm", "flow_lpm", "objective", "feasible",
+                                  "per_seed")}
 
+    check = {}
+    if check_seeds:  # the start and the best on seeds the search did not see
+        tasks = tasks_for(-1, start, check_seeds) + tasks_for(-2, best["values"], check_seeds)
+        rows = client.gather(client.map(run_point, tasks, pure=False))
+        n = len(check_seeds)
+        for name, mine in (("start", rows[:n]), ("best", rows[n:])):
+            result, error = evaluate(mine)
+            check[name] = result if error is None else {"error": error}
     return TuneResult(metric=metric, start=start, best=dict(best["values"]),
                       start_outputs=outputs(first), best_outputs=outputs(best),
                       limits={"stroke_max_mm": s_max, "flow_max_lpm": q_max}, trials=trials,
                       wall_time_s=time.perf_counter() - t0,
-                      params=tuned_params(params, best["values"]))
+                      params=tuned_params(params, best["values"]), seeds=seeds,
+                      check_seeds=check_seeds, check=check)

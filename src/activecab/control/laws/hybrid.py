@@ -19,7 +19,7 @@ k_c) / (m s^2 + (alpha G + d_c) s + k_c). Same step, reset and allocation as sky
 from __future__ import annotations
 
 from activecab.control.interface import BuiltLaw, Law
-from activecab.control.laws.skyhook import design, reset, step, transmissibility
+from activecab.control.laws.skyhook import DESIGN_SPACE, design, reset, step, transmissibility
 from activecab.params.schema import ParameterSet
 
 __all__ = ["LAW", "build"]
@@ -50,4 +50,5 @@ LAW = Law(
     build=build, reset=reset, step=step,
     design_keys=("control.skyhook_centring_hz", "control.skyhook_zeta",
                  "control.skyhook_centring_zeta", "control.hybrid_alpha"),
-    transmissibility=_transmissibility)
+    transmissibility=_transmissibility,
+    design_space={**DESIGN_SPACE, "hybrid_alpha": (0.3, 1.0, False)})

@@ -14,6 +14,14 @@ axis (:func:`~activecab.control.axis_model.stroke_scale`), F_0 = ``control.lqg_f
 per cylinder times :func:`~activecab.control.axis_model.force_scale`. K from
 python-control's ``dlqr`` (the discrete Riccati equation); U = -K x.
 
+The design reads the force loops' lambda, which follows ``control.inner_bandwidth_hz``;
+it is among the law's design keys, so ``activecab tune --law lqg`` searches it too (15 to
+30 Hz: at 30 Hz the IMC loop with the 70 Hz valve keeps 8 dB of gain and 47 deg of phase
+margin, peak sensitivity 6 dB). It sets the force loops of the whole run: above the force
+loop's bandwidth the cylinders pass the lower frame's motion through their oil columns,
+which no outer law at 50 Hz can undo (heave transmissibility 0.63 at 5 Hz with 15 Hz,
+0.29 with 25 Hz, measured).
+
 The law reads the measured states (q_r, v_u, [q_l,] v_l) from the state estimate
 (:mod:`activecab.control.estimate`: the relative pose from the strokes, the absolute
 heave velocity and the body rates, the lower frame's rate v_u - q_r' through the
@@ -49,6 +57,7 @@ from activecab.control.estimate import Est
 from activecab.control.interface import LAW_STEP, BuiltLaw, Law
 from activecab.control.laws.skyhook import relative_rates
 from activecab.control.outer import linearised_allocation
+from activecab.params.memo import by_params
 from activecab.params.schema import ParameterSet
 
 __all__ = ["LAW", "NMAX", "AxisGain", "LqgDesign", "design", "build", "reset", "step",
@@ -164,8 +173,12 @@ def _margins(g: "AxisGain") -> dict:
             "max_pole_abs": float(np.abs(closed_loop_poles(g)).max())}
 
 
+@by_params(maxsize=32)
 def design(params: ParameterSet, lam: float | None = None) -> LqgDesign:
     """The LQ gains of heave, roll and pitch (module docstring).
+
+    Computed once per distinct parameter set and ``lam`` within a process
+    (:func:`activecab.params.memo.by_params`; treat the result as read-only).
 
     Parameters
     ----------
@@ -435,5 +448,9 @@ LAW = Law(
                 "LQG), feedback linearisation, closed-form allocation",
     build=build, reset=reset, step=step,
     design_keys=("control.lqg_accel_rms", "control.lqg_stroke_rms_mm",
-                 "control.lqg_force_rms_kn", "control.lqg_drift_hz"),
-    transmissibility=transmissibility)
+                 "control.lqg_force_rms_kn", "control.lqg_drift_hz",
+                 "control.inner_bandwidth_hz"),
+    transmissibility=transmissibility,
+    design_space={"lqg_accel_rms": (0.02, 1.0, True), "lqg_stroke_rms_mm": (5.0, 60.0, True),
+                  "lqg_force_rms_kn": (0.5, 20.0, True), "lqg_drift_hz": (0.05, 1.5, True),
+                  "inner_bandwidth_hz": (15.0, 30.0, False)})

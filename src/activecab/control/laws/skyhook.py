@@ -56,7 +56,7 @@ from activecab.params.flat import Mech
 from activecab.params.schema import ParameterSet
 
 __all__ = ["LAW", "Coef", "AXES", "gains", "design", "build", "reset", "step",
-           "skyhook_forces", "relative_rates", "transmissibility"]
+           "skyhook_forces", "relative_rates", "transmissibility", "DESIGN_SPACE"]
 
 AXES = ("heave", "roll", "pitch")
 Coef = layout("Coef", [("CS", 3), ("CG", 3), ("K", 3), ("D", 3), ("FL", 1)],
@@ -274,6 +274,11 @@ def transmissibility(params: ParameterSet, axis: str, f_hz, alpha: float = 1.0):
     return out if np.ndim(f_hz) else complex(out[0])
 
 
+#: tune's ranges: the centring above the 0.42 Hz where its roll stiffness meets the tipping
+#: stiffness, below the 4-8 Hz of Wk's peak
+DESIGN_SPACE = {"skyhook_centring_hz": (0.5, 2.5, True), "skyhook_zeta": (0.1, 2.0, True),
+                "skyhook_centring_zeta": (0.0, 1.0, False)}
+
 LAW = Law(
     name="skyhook",
     description="skyhook damping of the absolute heave velocity and roll and pitch rates "
@@ -282,4 +287,4 @@ LAW = Law(
     build=build, reset=reset, step=step,
     design_keys=("control.skyhook_centring_hz", "control.skyhook_zeta",
                  "control.skyhook_centring_zeta"),
-    transmissibility=transmissibility)
+    transmissibility=transmissibility, design_space=DESIGN_SPACE)
