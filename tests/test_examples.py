@@ -81,6 +81,22 @@ def test_the_parameter_template_uncommented_is_the_defaults(tmp_path):
     assert values == {r.key: r.value for r in describe(default("cabin"))}
 
 
+def test_the_tuned_lqg_file_runs_as_its_header_says(tmp_path):
+    """``activecab simulate --params examples/lqg_tuned.toml --law lqg`` (short)."""
+    import activecab
+    from activecab.params import default
+
+    text = (EXAMPLES / "lqg_tuned.toml").read_text(encoding="utf-8")
+    assert "activecab simulate --params examples/lqg_tuned.toml --law lqg" in text
+    tuned = activecab.load_params(EXAMPLES / "lqg_tuned.toml")
+    assert tuned.control.inner_bandwidth_hz > default("cabin").control.inner_bandwidth_hz
+    out = tmp_path / "out"
+    assert main(["simulate", "--params", str(EXAMPLES / "lqg_tuned.toml"), "--law", "lqg",
+                 "--duration", SHORT, "--no-report", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["law"]["name"] == "lqg" and summary["params"]["name"] == "cabin-lqg-tuned"
+
+
 def test_the_scenario_and_sweep_files_load():
     from activecab.simulation.scenario import load_scenario
     from activecab.sweep.spec import load_spec

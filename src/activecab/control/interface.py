@@ -20,9 +20,10 @@ from typing import Callable, Protocol
 
 import numpy as np
 from numba import types
+from numba.core.types.function_type import WrapperAddressProtocol
 
 __all__ = ["ARRAY", "LAW_STEP", "ESTIMATOR_STEP", "Law", "Estimator", "BuiltLaw",
-           "OuterController"]
+           "OuterController", "FunctionPointer"]
 
 ARRAY = types.float64[::1]
 #: ``step(coef, state, meas, est, pm, forces)``: the law's coefficients and state, the
@@ -32,6 +33,39 @@ LAW_STEP = types.void(ARRAY, ARRAY, ARRAY, ARRAY, ARRAY, ARRAY)
 #: ``step(coef, state, meas, pm, est)``: the estimator's coefficients and state, the
 #: measurement vector, the mechanical parameters and the estimate it writes.
 ESTIMATOR_STEP = types.void(ARRAY, ARRAY, ARRAY, ARRAY, ARRAY)
+
+
+class FunctionPointer(WrapperAddressProtocol):
+    """A compiled function passed to the kernel by its address, looked up once.
+
+    numba unboxes a dispatcher passed as a first-class function by looking its compiled
+    wrapper up at every call (about 0.1 ms); a Python controller advances the kernel at
+    every outer sample, so the run would spend more in the lookups than in the loop.
+    This object does the lookup once (numba's wrapper address protocol).
+
+    Parameters
+    ----------
+    func : numba dispatcher
+        Compiled with ``signature``.
+    signature : numba signature
+        :data:`LAW_STEP` or :data:`ESTIMATOR_STEP`.
+    """
+
+    def __init__(self, func, signature):
+        from numba.experimental.function_type import _get_wrapper_address
+
+        self.func = func
+        self._sig = signature
+        self._addr = _get_wrapper_address(func, signature)
+
+    def __wrapper_address__(self) -> int:
+        return self._addr
+
+    def signature(self):
+        return self._sig
+
+    def __call__(self, *args):
+        return self.func(*args)
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,8 @@ from activecab import __version__
 from activecab.control.estimate import ESTIMATE_UNITS, Est
 from activecab.control.estimators import get_estimator
 from activecab.control.force import new_controller_state
-from activecab.control.interface import Law, OuterController
+from activecab.control.interface import (ESTIMATOR_STEP, LAW_STEP, FunctionPointer, Law,
+                                         OuterController)
 from activecab.control.laws import DEFAULT_LAW, get_law
 from activecab.control.modal import Warp, modal_designs, warp_gains
 from activecab.control.stroke_guard import Guard, guard_coefficients
@@ -281,7 +282,8 @@ class Cascade:
             self.law_info = built.info
         else:  # the law is never called: the kernel needs a function of its type
             law_coef, law_state, self.law_info = np.zeros(1), np.zeros(1), {}
-        self.law_step = law.step
+        self.law_step = FunctionPointer(law.step, LAW_STEP)  # looked up once
+        self.est_step = FunctionPointer(self.estimator.step, ESTIMATOR_STEP)
 
         designs = modal_designs(p)  # the IMC filter of control.force.default_lambda
         self.imc_design = designs[0]

@@ -125,6 +125,21 @@ def _measured(params, csv, duration, columns, option):
 PLANTS = plant_names()
 
 
+def law_report(controller) -> dict:
+    """What a Python controller reports of itself for ``summary.json`` (its ``report()``).
+
+    A controller may define ``report() -> dict`` (plain numbers: the MPC's solves,
+    fallbacks and solve times, :class:`activecab.control.mpc.MpcController`); it is kept
+    under ``summary["law"]["report"]``.
+
+    Parameters
+    ----------
+    controller : object or None
+    """
+    report = getattr(controller, "report", None)
+    return {"report": report()} if callable(report) else {}
+
+
 def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CONTROLLERS,
                  seed: int = 0, settings: Settings | None = None,
                  progress: Callable[[str, float, float], None] | None = None,
@@ -222,7 +237,8 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         "params": {"name": params.name, "base": params.base, "file": params_source},
         "model": model,
         "plant": plant,
-        "law": {"name": law_name, "kind": "registered" if python_law is None else "python"},
+        "law": {"name": law_name, "kind": "registered" if python_law is None else "python",
+                **law_report(python_law)},
         "sensor_seed": seed,
         **per,
         "wall_time_s": time.perf_counter() - wall0,

@@ -214,7 +214,7 @@ class DetailedPlant:
             if mode == Mode.ACTIVE:
                 self._truth(run, x, z, a_l, ctl.truth)
                 controller_tick(k, k // ipo - tick0 if k % ipo == 0 else 0, k - k0, run.opt,
-                                run.ts, pa.pc, pa.pm, sensing, ctl, run.estimator.step,
+                                run.ts, pa.pc, pa.pm, sensing, ctl, run.est_step,
                                 run.law_step)
             log_now = t >= -1e-12 and (k % run.settings.log_every) == 0
             for j in range(self.n_mj):

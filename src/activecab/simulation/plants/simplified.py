@@ -56,7 +56,7 @@ class SimplifiedPlant:
         """
         return run_segment(run.k, k_end, -run.n_settle * run.ts, run.ts, run.opt,
                            run.plant_arrays, run.drive, sensing, run.ctl, self.integ,
-                           run.log, run.n_log, run.estimator.step, run.law_step)
+                           run.log, run.n_log, run.est_step, run.law_step)
 
     def finite(self) -> bool:
         """Whether the state is finite."""

@@ -1,0 +1,529 @@
+"""Linear model predictive control of heave, roll and pitch with terrain preview (issue 14).
+
+The prediction model is the three axes of :mod:`activecab.control.axis_model` side by side
+(each body on its bushings, the force loops' lag, the lower frame's coloured-noise motion
+and the seat's Wk/Wd weighting filters), sampled at the outer loop's T_s: x_{k+1} = A x_k +
+B U_k, U the net force and two torques. The lower frame's states d (heave v_l; roll and
+pitch q_l, v_l) are split off: over the horizon they are either the model's own
+prediction (``preview = None``: d_{j+1} = A_dd d_j) or a given sequence (a preview of the
+terrain ahead, :mod:`activecab.control.preview`), so that with X = (x_1 .. x_N) and
+U = (U_0 .. U_{N-1}), D = (d_1 .. d_N)
+
+    X = Phi x_0 + Gamma U + Psi D                       (condensed, Ā = A without d's rows)
+
+Cost (the LQG law's, :mod:`activecab.control.laws.lqg`): sum_{j<N} x_j' Q x_j + U_j' R U_j
++ x_N' P x_N, P the axes' discrete Riccati solutions, so that without constraints and
+without preview the first move is the LQ law's, U_0 = -K x_0 (tested). As a dense QP in
+z = (U, e):
+
+    min 1/2 z' H z + f' z,   H = 2 (Gamma' Qb Gamma + Rb) (+ w_e for e),
+                             f = 2 Gamma' Qb (Phi x_0 + Psi D) (+ rho for e)
+    s.t.  |s_{i,j}| <= s_lim + e        strokes of the four cylinders at j = 1..N (soft)
+          F_lo - F_0 <= M U_j <= F_hi - F_0   cylinder forces (hard, on the inputs)
+          e >= 0
+
+with s_i = z_r - x_i theta_r + y_i phi_r (the linearised
+:func:`~activecab.mechanics.kinematics.pose_from_strokes`), s_lim half the stroke less
+``control.mpc_stroke_margin_mm``, M the allocation (:func:`activecab.control.allocation.
+closed_form_kernel` linearised at rest: the least-norm map of (U_z, U_phi, U_theta) to the
+four forces) and F_0 the static forces, F_lo = -P_s A_B, F_hi = P_s A_A what a cylinder can
+push at supply pressure. The slack e makes every problem feasible (weight
+``control.mpc_slack_weight`` linear and quadratic). The unconstrained minimiser (one
+Cholesky solve with the factor kept) is the solution whenever it meets the constraints;
+otherwise DAQP solves the QP (dual active set, dense) on the rows the unconstrained move
+violates or comes near, adding any its solution violates until none is (the left-out rows
+are then inactive, so the optimum is the whole QP's); when it fails or runs out of its
+budget, the fallback is the LQ law's U = -K x (counted).
+
+Not yet: the flow constraint (the pump and accumulator) and force-rate bounds; the force
+bound is the static one of the supply pressure, not refreshed from the chamber pressures.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from activecab.control.axis_model import AXES
+from activecab.errors import InputError
+from activecab.params.schema import ParameterSet
+
+__all__ = ["MpcDesign", "design", "solve", "MpcSolution", "block_model", "DISTURBANCE",
+           "MpcController", "estimate_array", "qp_terms", "allocation_matrix"]
+
+#: the lower frame's states of each axis model (names)
+DISTURBANCE = ("q_l", "v_l")
+#: constraint screening: rows whose unconstrained value is beyond this share of their
+#: bound go into the first QP; passes before the whole set is taken
+SCREEN = 0.8
+SCREEN_PASSES = 6
+
+
+def block_model(params: ParameterSet, lam: float | None = None):
+    """The three axes' LQ designs side by side: A, B, Q, R, K, P and the index sets.
+
+    Returns
+    -------
+    dict
+        ``A`` (n, n), ``B`` (n, 3), ``Q``, ``R`` (3, 3), ``K`` (3, n), ``P`` (n, n),
+        ``lq`` (the :class:`~activecab.control.laws.lqg.LqgDesign`), ``offsets`` (each
+        axis's first state), ``d`` (indices of the lower frame's states), ``q_r`` (each
+        axis's relative pose index), ``measured`` (each axis's measured state indices).
+    """
+    from scipy.linalg import block_diag, solve_discrete_are
+
+    from activecab.control.laws.lqg import design as lq_design
+
+    lq = lq_design(params, lam)
+    gains = [lq.axes[a] for a in AXES]
+    A = block_diag(*[g.A for g in gains])
+    Q = block_diag(*[g.Q for g in gains])
+    n = A.shape[0]
+    B = np.zeros((n, 3))
+    R = np.diag([float(g.R[0, 0]) for g in gains])
+    K = np.zeros((3, n))
+    P = np.zeros((n, n))
+    offsets, d, q_r, measured = [], [], [], []
+    o = 0
+    for i, g in enumerate(gains):
+        m = g.model
+        B[o:o + m.n, i] = g.B[:, 0]
+        K[i, o:o + m.n] = g.K
+        P[o:o + m.n, o:o + m.n] = solve_discrete_are(g.A, g.B, g.Q, g.R)
+        offsets.append(o)
+        d += [o + m.index(s) for s in DISTURBANCE if s in m.states]
+        q_r.append(o + m.index("q_r"))
+        measured.append([o + j for j in range(m.n_measured)])
+        o += m.n
+    return {"A": A, "B": B, "Q": Q, "R": R, "K": K, "P": P, "lq": lq, "offsets": offsets,
+            "d": np.array(d), "q_r": q_r, "measured": measured, "ts": gains[0].model.ts}
+
+
+@dataclass
+class MpcDesign:
+    """The condensed QP of one horizon (module docstring); built by :func:`design`.
+
+    Attributes
+    ----------
+    horizon : int
+    model : dict
+        :func:`block_model`.
+    Phi, Gamma, Psi : ndarray
+        Condensed prediction, (nN, n), (nN, 3N), (nN, n_d N).
+    H : ndarray
+        QP Hessian over z = (U, e), (3N + 1, 3N + 1).
+    F_x, F_d : ndarray
+        f = F_x x_0 + F_d D (+ rho on e).
+    A_c : ndarray
+        Constraint rows: strokes (4N, upper and lower through the bounds), forces (4N),
+        the slack's own bound.
+    stroke_x, stroke_d : ndarray
+        The strokes' rows over (x_0, D), for the bounds.
+    s_lim : float
+        Stroke limit of the constraints (m from mid-stroke).
+    f_lo, f_hi : ndarray
+        Bounds of the allocated dynamic forces (N), per cylinder.
+    A_dd : ndarray
+        The lower frame's model, d_{j+1} = A_dd d_j (no preview).
+    slack_weight : float
+        Linear weight of the scaled slack.
+    scale : ndarray
+        z = scale * z_scaled: the QP is solved in z_scaled (each U over its Bryson scale,
+        the slack in mm); H, F_x, F_d and A_c are those of z_scaled.
+    H_chol : tuple
+        Cholesky factor of H's block over U (``scipy.linalg.cho_factor``).
+    G_x, G_d : ndarray
+        The unconstrained minimiser (scaled U) = G_x x_0 + G_d D.
+    Pi : ndarray
+        (A_dd, A_dd^2, .., A_dd^N) stacked: D = Pi d_0 without preview.
+    """
+
+    horizon: int
+    model: dict
+    Phi: np.ndarray
+    Gamma: np.ndarray
+    Psi: np.ndarray
+    H: np.ndarray
+    F_x: np.ndarray
+    F_d: np.ndarray
+    A_c: np.ndarray
+    stroke_x: np.ndarray
+    stroke_d: np.ndarray
+    s_lim: float
+    f_lo: np.ndarray
+    f_hi: np.ndarray
+    A_dd: np.ndarray
+    slack_weight: float
+    scale: np.ndarray
+    H_chol: tuple
+    G_x: np.ndarray
+    G_d: np.ndarray
+    Pi: np.ndarray
+    n_d: int = field(init=False)
+
+    def __post_init__(self):
+        self.n_d = self.A_dd.shape[0]
+
+    def disturbance_prediction(self, d0: np.ndarray) -> np.ndarray:
+        """(d_1 .. d_N) from the lower frame's model alone (no preview), flattened."""
+        return self.Pi @ d0
+
+
+def allocation_matrix(params: ParameterSet) -> np.ndarray:
+    """The least-norm map M of (U_z, U_phi, U_theta) to the four cylinder forces at rest."""
+    from activecab.mechanics.frame import input_matrix
+
+    return np.linalg.pinv(input_matrix(params))
+
+
+def design(params: ParameterSet, horizon: int | None = None, lam: float | None = None
+           ) -> MpcDesign:
+    """The condensed QP of the module docstring for ``horizon`` outer samples.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        ``control.mpc_horizon``, ``control.mpc_stroke_margin_mm``,
+        ``control.mpc_slack_weight`` and the LQG law's weights are read.
+    horizon : int, optional
+        Default ``control.mpc_horizon``.
+    lam : float, optional
+        Force-loop time constant (s).
+    """
+    from activecab.mechanics.frame import static_forces
+
+    ctl = params.control
+    N = int(ctl.mpc_horizon if horizon is None else horizon)
+    if N < 1:
+        raise InputError("control.mpc_horizon", N, "a whole number of samples >= 1")
+    bm = block_model(params, lam)
+    A, B, Q, R, P = bm["A"], bm["B"], bm["Q"], bm["R"], bm["P"]
+    n, d = A.shape[0], bm["d"]
+    n_d = d.size
+    Abar = A.copy()
+    Abar[d, :] = 0.0
+    Ed = np.zeros((n, n_d))
+    Ed[d, np.arange(n_d)] = 1.0
+    Phi = np.zeros((n * N, n))
+    Gamma = np.zeros((n * N, 3 * N))
+    Psi = np.zeros((n * N, n_d * N))
+    Ap = np.eye(n)
+    powers = [np.eye(n)]
+    for j in range(N):
+        Ap = Abar @ Ap
+        powers.append(Ap)
+        Phi[j * n:(j + 1) * n] = Ap
+    for j in range(N):          # x_{j+1} = Abar x_j + B U_j + Ed d_{j+1}
+        for i in range(j + 1):
+            Gamma[j * n:(j + 1) * n, 3 * i:3 * i + 3] = powers[j - i] @ B
+            Psi[j * n:(j + 1) * n, n_d * i:n_d * (i + 1)] = powers[j - i] @ Ed
+    Qb = np.zeros((n * N, n * N))
+    for j in range(N):
+        Qb[j * n:(j + 1) * n, j * n:(j + 1) * n] = P if j == N - 1 else Q
+    Rb = np.kron(np.eye(N), R)
+    # the cost of x_0 is a constant: the QP is over U; x_1..x_N weighted (x_N by P)
+    H_u = 2.0 * (Gamma.T @ Qb @ Gamma + Rb)
+    H_u = 0.5 * (H_u + H_u.T)
+    w_e = float(ctl.mpc_slack_weight)
+    H = np.zeros((3 * N + 1, 3 * N + 1))
+    H[:3 * N, :3 * N] = H_u
+    H[-1, -1] = w_e
+    F_x = 2.0 * Gamma.T @ Qb @ Phi
+    F_d = 2.0 * Gamma.T @ Qb @ Psi
+    # strokes s_i = z_r - x_i theta_r + y_i phi_r of each predicted state
+    x, y = params.geometry.joints()
+    iz, iphi, ith = bm["q_r"]
+    S = np.zeros((4, n))
+    for i in range(4):
+        S[i, iz], S[i, iphi], S[i, ith] = 1.0, y[i], -x[i]
+    Sb = np.kron(np.eye(N), S)                                   # (4N, nN)
+    stroke_u = Sb @ Gamma
+    M = allocation_matrix(params)
+    force_u = np.kron(np.eye(N), M)                              # (4N, 3N)
+    rows = 4 * N
+    A_c = np.zeros((3 * rows, 3 * N + 1))
+    A_c[:rows, :3 * N] = stroke_u           # s - e <= s_lim
+    A_c[:rows, -1] = -1.0
+    A_c[rows:2 * rows, :3 * N] = stroke_u   # s + e >= -s_lim
+    A_c[rows:2 * rows, -1] = 1.0
+    A_c[2 * rows:, :3 * N] = force_u
+    hy = params.hydraulics
+    f0 = static_forces(params)
+    f_lo = -hy.P_s * hy.A_B - f0
+    f_hi = hy.P_s * hy.A_A - f0
+    s_lim = 0.5 * params.geometry.stroke - 1e-3 * ctl.mpc_stroke_margin_mm
+    A_dd = A[np.ix_(d, d)]
+    # scaled variables: each U in units of its Bryson scale (R = 1), the slack in mm, so
+    # that the QP's entries are of order one (DAQP's tolerances are absolute)
+    scale = np.concatenate([np.tile(1.0 / np.sqrt(np.diag(R)), N), [1e-3]])
+    H = H * np.outer(scale, scale)
+    A_c = A_c * scale[None, :]
+    from scipy.linalg import cho_factor, cho_solve
+
+    H_chol = cho_factor(H[:3 * N, :3 * N])
+    G_x = -cho_solve(H_chol, F_x * scale[:3 * N, None])
+    G_d = -cho_solve(H_chol, F_d * scale[:3 * N, None])
+    Pi = np.vstack([np.linalg.matrix_power(A[np.ix_(d, d)], j) for j in range(1, N + 1)])
+    return MpcDesign(horizon=N, model=bm, Phi=Phi, Gamma=Gamma, Psi=Psi, H=H,
+                     F_x=F_x * scale[:3 * N, None], F_d=F_d * scale[:3 * N, None], A_c=A_c,
+                     stroke_x=Sb @ Phi, stroke_d=Sb @ Psi, s_lim=s_lim, f_lo=f_lo, f_hi=f_hi,
+                     A_dd=A_dd, slack_weight=w_e * 1e-3, scale=scale, H_chol=H_chol,
+                     G_x=G_x, G_d=G_d, Pi=Pi)
+
+
+@dataclass
+class MpcSolution:
+    """One solve: the first move, the whole plan and the solver's account."""
+
+    u0: np.ndarray
+    plan: np.ndarray
+    slack: float
+    ok: bool
+    iterations: int
+    solve_time_s: float
+    fallback: bool
+    exitflag: int
+
+
+def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None):
+    """(f, upper, lower) of the QP for the state ``x0`` and lower-frame sequence ``D``.
+
+    Parameters
+    ----------
+    des : MpcDesign
+    x0 : ndarray
+        The state (its lower-frame entries are d_0).
+    D : ndarray, optional
+        (d_1 .. d_N) flattened; default the model's prediction from d_0 (no preview).
+    """
+    if D is None:
+        D = des.disturbance_prediction(x0[des.model["d"]])
+    N = des.horizon
+    f = np.zeros(3 * N + 1)
+    f[:3 * N] = des.F_x @ x0 + des.F_d @ D
+    f[-1] = des.slack_weight
+    s_free = des.stroke_x @ x0 + des.stroke_d @ D
+    rows = 4 * N
+    big = 1e30
+    upper = np.empty(3 * rows + 3 * N + 1)
+    lower = np.empty_like(upper)
+    # simple bounds first (DAQP: the first entries bound the variables)
+    upper[:3 * N], lower[:3 * N] = big, -big
+    upper[3 * N], lower[3 * N] = big, 0.0
+    o = 3 * N + 1
+    upper[o:o + rows], lower[o:o + rows] = des.s_lim - s_free, -big
+    upper[o + rows:o + 2 * rows], lower[o + rows:o + 2 * rows] = big, -des.s_lim - s_free
+    upper[o + 2 * rows:] = np.tile(des.f_hi, N)
+    lower[o + 2 * rows:] = np.tile(des.f_lo, N)
+    return f, upper, lower
+
+
+def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
+          time_limit_s: float = 0.0, max_iterations: int = 1000) -> MpcSolution:
+    """Solve the QP with DAQP; the LQ law's move if it fails.
+
+    Parameters
+    ----------
+    des : MpcDesign
+    x0 : ndarray
+    D : ndarray, optional
+        Preview (flattened d_1 .. d_N); default none.
+    time_limit_s : float
+        DAQP's time limit (0: none).
+    max_iterations : int
+        DAQP's iteration budget (each adds or removes one active constraint); beyond it
+        the solve has failed.
+    """
+    import daqp
+
+    t0 = time.perf_counter()
+    if D is None:
+        D = des.Pi @ x0[des.model["d"]]
+    # the unconstrained minimiser over U (slack 0): the QP's solution whenever it meets
+    # every constraint (the slack's bound is then active with a positive multiplier,
+    # its linear weight), which it does while the strokes and forces are inside
+    n_u = 3 * des.horizon
+    rows = 4 * des.horizon
+    u = des.G_x @ x0 + des.G_d @ D
+    strokes = des.A_c[:rows, :n_u] @ u + des.stroke_x @ x0 + des.stroke_d @ D
+    forces = des.A_c[2 * rows:, :n_u] @ u
+    f_lo, f_hi = np.tile(des.f_lo, des.horizon), np.tile(des.f_hi, des.horizon)
+    if (np.all(np.abs(strokes) <= des.s_lim + 1e-12) and np.all(forces <= f_hi)
+            and np.all(forces >= f_lo)):
+        z = np.append(u, 0.0) * des.scale
+        return MpcSolution(z[:3], z[:-1].reshape(-1, 3), 0.0, True, 0,
+                           time.perf_counter() - t0, False, 1)
+    f, upper, lower = qp_terms(des, x0, D)
+    # constraint screening: the QP with the rows the unconstrained move violates or comes
+    # near, then with those its solution violates too, until none is; its optimum then
+    # meets every row with the left-out ones inactive, so it is the whole QP's
+    n_b = n_u + 1
+    lo_all, up_all = lower[n_b:], upper[n_b:]
+    scale_rows = np.concatenate([np.full(2 * rows, des.s_lim),
+                                 np.maximum(np.abs(lo_all[2 * rows:]),
+                                            np.abs(up_all[2 * rows:]))])
+    near = np.concatenate([np.abs(strokes) > SCREEN * des.s_lim,
+                           np.abs(strokes) > SCREEN * des.s_lim,
+                           (forces > SCREEN * f_hi) | (forces < SCREEN * f_lo)])
+    keep = near.copy()
+    iters = 0
+    flag = 0
+    z = None
+    for n_pass in range(SCREEN_PASSES):
+        if n_pass == SCREEN_PASSES - 1:
+            keep[:] = True               # the last pass: every row
+        idx = np.flatnonzero(keep)
+        z, _, flag, info = daqp.solve(
+            des.H, f, des.A_c[idx], np.concatenate([upper[:n_b], up_all[idx]]),
+            np.concatenate([lower[:n_b], lo_all[idx]]),
+            np.zeros(n_b + idx.size, dtype=np.int32), time_limit=time_limit_s,
+            iter_limit=max_iterations)
+        iters += int(info.get("iterations", 0)) if isinstance(info, dict) else 0
+        if not (flag >= 1 and np.all(np.isfinite(z))):
+            break
+        values = des.A_c @ np.asarray(z, float)
+        tol = 1e-7 * scale_rows
+        bad = (values > up_all + tol) | (values < lo_all - tol)
+        if not np.any(bad & ~keep):
+            break
+        keep |= bad
+    dt = time.perf_counter() - t0
+    ok = flag >= 1 and z is not None and np.all(np.isfinite(z))
+    if ok:
+        z = np.asarray(z, float) * des.scale
+        return MpcSolution(z[:3], z[:-1].reshape(-1, 3), float(z[-1]), True, iters, dt,
+                           False, int(flag))
+    u0 = -des.model["K"] @ x0
+    return MpcSolution(u0, np.tile(u0, (des.horizon, 1)), math.nan, False, iters, dt, True,
+                       int(flag))
+
+
+class MpcController:
+    """The MPC as an outer-loop controller (:class:`~activecab.control.interface.OuterController`).
+
+    At each outer sample k it reads the measured states from the state estimate (as the
+    LQG law, :func:`activecab.control.laws.lqg.measured_states`), runs its own model
+    states (force lags, weighting filters) on the commands it gave, and, since a Python
+    controller's forces act from the next sample on (:func:`activecab.simulation.cascade.
+    run_with_controller`), predicts the state at k + 1 with the command already on its way,
+    x_{k+1|k} = A x_k + B U_{k-1}, and solves the QP from there; the lower frame's sequence
+    over the horizon comes from ``preview`` (:mod:`activecab.control.preview`) or, without
+    one, from the model. The net force and torques go through the shared feedback
+    linearisation and allocation, as the compiled laws' do.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    preview : Preview, optional
+        A source of the lower frame's future motion (``preview.sequence(t, ts, n)``);
+        default none.
+    horizon : int, optional
+        Default ``control.mpc_horizon``.
+    time_limit_s : float
+        DAQP's time budget per solve (0: none); beyond it, the fallback.
+
+    Attributes
+    ----------
+    stats : dict
+        ``solves``, ``fallbacks``, ``solve_time_s`` (list), ``iterations`` (list),
+        ``max_slack_m``.
+    """
+
+    def __init__(self, params: ParameterSet, preview=None, horizon: int | None = None,
+                 time_limit_s: float = 0.0):
+        from activecab.params.flat import mechanics_array
+
+        self.params = params
+        self.design = design(params, horizon)
+        self.preview = preview
+        self.time_limit_s = float(time_limit_s)
+        self.pm = mechanics_array(params)
+        bm = self.design.model
+        n = bm["A"].shape[0]
+        self.x = np.zeros(n)
+        self.measured = np.array([i for axis in bm["measured"] for i in axis])
+        self.u_prev = np.zeros(3)
+        self._ms = np.zeros((3, 4))
+        self._est = None
+        self.stats = {"solves": 0, "fallbacks": 0, "solve_time_s": [], "iterations": [],
+                      "max_slack_m": 0.0}
+
+    def report(self) -> dict:
+        """Solves, fallbacks and solve times (ms: median, p99, max) for ``summary.json``."""
+        st = self.stats
+        t = np.asarray(st["solve_time_s"]) * 1e3
+        it = np.asarray(st["iterations"])
+        return {"solves": st["solves"], "fallbacks": st["fallbacks"],
+                "solve_median_ms": float(np.median(t)) if t.size else None,
+                "solve_p99_ms": float(np.percentile(t, 99)) if t.size else None,
+                "solve_max_ms": float(t.max()) if t.size else None,
+                "iterations_max": int(it.max()) if it.size else None,
+                "max_slack_mm": 1e3 * st["max_slack_m"], "horizon": self.design.horizon,
+                "preview": type(self.preview).__name__ if self.preview is not None
+                else "none"}
+
+    def _measured_values(self, est: np.ndarray) -> np.ndarray:
+        from activecab.control.laws.lqg import measured_states
+
+        measured_states(est, self.pm, self._ms)
+        values = []
+        for i, idx in enumerate(self.design.model["measured"]):
+            row = self._ms[i]
+            values += [row[0], row[1], row[2]] if len(idx) == 3 else list(row)
+        return np.asarray(values)
+
+    def update(self, t: float, measurements: dict) -> np.ndarray:
+        """The four force references (N) for the next outer sample.
+
+        Parameters
+        ----------
+        t : float
+            Time of the outer sample (s).
+        measurements : dict
+            :meth:`activecab.simulation.cascade.Cascade.measurements`.
+        """
+        from activecab.control.estimate import Est
+        from activecab.control.outer import linearised_allocation
+
+        est = estimate_array(measurements["estimate"])
+        bm, des = self.design.model, self.design
+        A, B = bm["A"], bm["B"]
+        self.x[self.measured] = self._measured_values(est)
+        nxt = A @ self.x + B @ self.u_prev          # x_{k+1|k}: U_{k-1} acts until k+1
+        self.x = nxt.copy()                          # the model states move on with it
+        D = None
+        if self.preview is not None:
+            D = self.preview.sequence(t + des.model["ts"], des.model["ts"], des.horizon,
+                                      nxt[bm["d"]], des.A_dd)
+        sol = solve(des, nxt, D, self.time_limit_s)
+        st = self.stats
+        st["solves"] += 1
+        st["fallbacks"] += int(sol.fallback)
+        st["solve_time_s"].append(sol.solve_time_s)
+        st["iterations"].append(sol.iterations)
+        if sol.ok:
+            st["max_slack_m"] = max(st["max_slack_m"], sol.slack)
+        u = sol.u0
+        self.u_prev = u.copy()
+        forces = np.zeros(4)
+        linearised_allocation(True, float(u[0]), float(u[1]), float(u[2]), est[Est.PHI],
+                              est[Est.THETA], est[Est.R], est[Est.P], est[Est.PHI_D],
+                              est[Est.THETA_D], self.pm, forces)
+        return forces
+
+
+def estimate_array(estimate: dict) -> np.ndarray:
+    """The estimate vector (:data:`~activecab.control.estimate.Est`) from its named form."""
+    from activecab.control.estimate import ESTIMATE_UNITS, Est
+
+    e = np.zeros(Est.SIZE)
+    for name in ESTIMATE_UNITS:
+        if name not in ("S1", "SD1", "F1"):
+            e[int(Est[name])] = estimate[name.lower()]
+    e[Est.S1:Est.S1 + 4] = estimate["strokes"]
+    e[Est.SD1:Est.SD1 + 4] = estimate["stroke_rates"]
+    e[Est.F1:Est.F1 + 4] = estimate["forces"]
+    return e

@@ -1,0 +1,151 @@
+"""Preview of the lower frame's motion over an MPC horizon (issue 14).
+
+A preview gives the MPC (:mod:`activecab.control.mpc`) the lower frame's states d over the
+coming horizon: heave rate, roll and roll rate, pitch and pitch rate (the order of
+:func:`activecab.control.mpc.block_model`'s ``d``), at the outer samples t + j T_s,
+j = 0 .. N - 1. Two sources:
+
+- :class:`PerfectPreview`: the drive itself (its :class:`~activecab.excitation.motion.
+  LowerFrameMotion`, interpolated): what a perfect terrain map and forwarder model would
+  give; an upper bound.
+- :class:`SensorPreview`: a look-ahead sensor that sees the terrain ``range_m`` ahead of
+  the cabin mount at the forwarder's ``speed``: the preview reaches ``range_m / speed -
+  latency_s`` ahead (the reading's latency eats into it), each previewed value carries a
+  white error of the sensor's r.m.s. (``noise``: heave rate, angle and rate), and beyond
+  its reach the MPC's own model continues from the last previewed sample. Our
+  simplification: the sensor previews the lower frame's motion directly; the
+  forwarder's chassis between the terrain and the cabin mount (its axles, tyres and
+  bogies) is not modelled again here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from activecab.excitation.motion import LowerFrameMotion
+
+__all__ = ["PerfectPreview", "SensorPreview", "lower_states"]
+
+
+def lower_states(motion: LowerFrameMotion, t: np.ndarray) -> np.ndarray:
+    """The lower frame's states (v_z, phi, phi', theta, theta') at the times ``t``.
+
+    Parameters
+    ----------
+    motion : LowerFrameMotion
+    t : ndarray
+        Times (s); held at the drive's ends beyond it.
+    """
+    tt = np.clip(t, motion.t[0], motion.t[-1])
+    pos, vel = motion.position, motion.velocity
+    cols = [vel[:, 0], pos[:, 1], vel[:, 1], pos[:, 2], vel[:, 2]]
+    return np.column_stack([np.interp(tt, motion.t, c) for c in cols])
+
+
+class _OnGrid:
+    """The lower frame's states on the outer samples' grid, computed once per sample time."""
+
+    def _states(self, t0: float, ts: float, n: int) -> np.ndarray:
+        grid = getattr(self, "_grid", None)
+        if grid is None or grid[0] != ts:
+            t = np.arange(0.0, self.motion.t[-1] + (n + 2) * ts, ts)
+            self._grid = (ts, lower_states(self.motion, t))
+        states = self._grid[1]
+        i0 = int(round(t0 / ts))
+        if abs(i0 * ts - t0) > 1e-6 * ts or i0 < 0:  # off the grid: interpolate
+            return lower_states(self.motion, t0 + ts * np.arange(1, n + 1))
+        idx = np.minimum(np.arange(i0 + 1, i0 + n + 1), states.shape[0] - 1)
+        return states[idx]
+
+
+@dataclass
+class PerfectPreview(_OnGrid):
+    """The drive's own motion over the horizon.
+
+    Attributes
+    ----------
+    motion : LowerFrameMotion
+    """
+
+    motion: LowerFrameMotion
+
+    def sequence(self, t0: float, ts: float, n: int, d0=None, a_dd=None) -> np.ndarray:
+        """(d_1 .. d_n) flattened: the states at t0 + j ts, j = 1 .. n.
+
+        Parameters
+        ----------
+        t0 : float
+            Time of the horizon's first state d_0 (s).
+        ts : float
+            Sample time (s).
+        n : int
+            Horizon.
+        d0, a_dd : ndarray, optional
+            Unused (the model's continuation, which :class:`SensorPreview` needs).
+        """
+        return self._states(t0, ts, n).ravel()
+
+
+@dataclass
+class SensorPreview(_OnGrid):
+    """A look-ahead sensor's preview (module docstring).
+
+    Attributes
+    ----------
+    motion : LowerFrameMotion
+    speed : float
+        m/s.
+    range_m : float
+        How far ahead of the cabin mount the sensor sees (m).
+    latency_s : float
+        Age of its reading (s).
+    noise : tuple of float
+        R.m.s. error of a previewed heave rate (m/s), angle (rad) and angle rate (rad/s).
+    seed : int
+    """
+
+    motion: LowerFrameMotion
+    speed: float
+    range_m: float = 3.0
+    latency_s: float = 0.1
+    noise: tuple = (0.02, 0.002, 0.01)
+    seed: int = 0
+
+    def __post_init__(self):
+        self._rng = np.random.default_rng(self.seed)
+        v, a, r = self.noise
+        self._scale = np.array([v, a, r, a, r])
+
+    @property
+    def reach_s(self) -> float:
+        """How far ahead (s) the preview reaches."""
+        return max(0.0, self.range_m / self.speed - self.latency_s)
+
+    def sequence(self, t0: float, ts: float, n: int, d0: np.ndarray, a_dd: np.ndarray
+                 ) -> np.ndarray:
+        """(d_1 .. d_n) flattened: previewed within the reach, the model's beyond.
+
+        Parameters
+        ----------
+        t0 : float
+            Time of d_0 (s).
+        ts : float
+        n : int
+        d0 : ndarray
+            The estimate's lower-frame states at t0 (where the model starts without a
+            preview).
+        a_dd : ndarray
+            The lower frame's model, d_{j+1} = a_dd d_j.
+        """
+        k = int(min(n, np.floor(self.reach_s / ts + 1e-9)))
+        out = np.empty((n, d0.size))
+        if k:
+            out[:k] = self._states(t0, ts, n)[:k]
+            out[:k] += self._rng.standard_normal((k, d0.size)) * self._scale
+        d = out[k - 1] if k else d0
+        for i in range(k, n):
+            d = a_dd @ d
+            out[i] = d
+        return out.ravel()

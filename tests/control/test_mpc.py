@@ -1,0 +1,177 @@
+"""The MPC (:mod:`activecab.control.mpc`) and its preview (:mod:`activecab.control.preview`).
+
+1. Unconstrained and without preview, its first move is the LQ law's (finite horizon with
+   the Riccati solution as terminal cost): U_0 = -K x_0.
+2. The condensed QP equals the same problem solved by a generic solver (qpsolvers with
+   Clarabel, an interior-point method) on random states with active constraints.
+3. On the linear model under random disturbances, the closed loop keeps the strokes within
+   the constraint (the slack stays at zero while the problem is feasible) and the forces
+   within their bounds.
+4. Preview on a known linear case: a lower-frame step in heave velocity announced ahead
+   needs less stroke than one the MPC meets unannounced.
+5. A solver failure (an iteration budget no solve can meet) takes the documented fallback, the
+   LQ law's move, and is counted.
+6. A simulated run with the MPC is deterministic.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from activecab import excitation
+from activecab.control import mpc
+from activecab.control.preview import PerfectPreview, SensorPreview, lower_states
+from activecab.params import default
+from activecab.simulation.cascade import Cascade, run_with_controller
+
+
+@pytest.fixture(scope="module")
+def params():
+    return default("cabin")
+
+
+@pytest.fixture(scope="module")
+def des(params):
+    return mpc.design(params, horizon=20)
+
+
+def _state(des, rng, scale=1.0):
+    """A random state: relative poses of tens of mm, rates, lower-frame motion."""
+    bm = des.model
+    x = np.zeros(bm["A"].shape[0])
+    for i, o in enumerate(bm["offsets"]):
+        q = 0.03 if i == 0 else 0.03
+        x[o] = scale * q * rng.standard_normal()
+        x[o + 1] = scale * 0.2 * rng.standard_normal()
+    x[bm["d"]] = scale * 0.1 * rng.standard_normal(bm["d"].size)
+    return x
+
+
+def test_unconstrained_it_is_the_lq_law(des):
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        x = _state(des, rng, 0.05)
+        sol = mpc.solve(des, x)
+        assert sol.ok and sol.slack == 0.0
+        assert np.allclose(sol.u0, -des.model["K"] @ x, rtol=1e-7, atol=1e-6)
+
+
+def test_the_condensed_qp_is_the_generic_solvers(des):
+    import qpsolvers
+    from scipy.sparse import csc_matrix
+
+    rng = np.random.default_rng(2)
+    active = 0
+    for _ in range(12):
+        x = _state(des, rng, 3.0)        # strokes near and beyond the limit
+        sol = mpc.solve(des, x)
+        f, upper, lower = mpc.qp_terms(des, x)
+        n = des.H.shape[0]
+        G = np.vstack([des.A_c, -des.A_c])
+        h = np.concatenate([upper[n:], -lower[n:]])
+        keep = np.isfinite(h) & (np.abs(h) < 1e29)
+        ref = qpsolvers.solve_qp(csc_matrix(des.H), f, csc_matrix(G[keep]), h[keep],
+                                 lb=lower[:n], ub=upper[:n], solver="clarabel")
+        assert ref is not None
+        ref = ref * des.scale
+        active += int(sol.iterations > 0)
+        assert np.allclose(sol.u0, ref[:3], rtol=1e-4, atol=1e-3 * np.abs(ref[:3]).max() + 1e-6)
+    assert active > 0  # the comparison met constrained problems
+
+
+def test_the_constraints_hold_on_the_linear_model(params, des):
+    bm = des.model
+    A, B = bm["A"], bm["B"]
+    rng = np.random.default_rng(3)
+    x = np.zeros(A.shape[0])
+    x_j, y_j = params.geometry.joints()
+    M = mpc.allocation_matrix(params)
+    worst = 0.0
+    for _ in range(400):
+        sol = mpc.solve(des, x)
+        assert sol.ok
+        F = M @ sol.u0
+        assert np.all(F <= des.f_hi + 1e-6) and np.all(F >= des.f_lo - 1e-6)
+        x = A @ x + B @ sol.u0
+        # the lower frame's noise: heave rate, roll angle and rate, pitch angle and rate
+        x[bm["d"]] += np.array([0.05, 0.002, 0.05, 0.002, 0.05]) * rng.standard_normal(5)
+        iz, iphi, ith = bm["q_r"]
+        strokes = x[iz] + y_j * x[iphi] - x_j * x[ith]
+        worst = max(worst, float(np.abs(strokes).max()))
+    assert worst <= des.s_lim + 2e-3   # within the limit up to one sample's disturbance
+
+
+def test_preview_of_a_known_step_saves_stroke(params):
+    des = mpc.design(params, horizon=30)
+    bm = des.model
+    A, B = bm["A"], bm["B"]
+    ts = bm["ts"]
+    n_steps = 150
+    v_step = np.zeros(n_steps + des.horizon + 2)
+    v_step[60:] = 0.15                  # the lower frame starts rising at 0.15 m/s
+    d_index = bm["d"][0]                # heave v_l
+
+    def run(preview: bool) -> float:
+        x = np.zeros(A.shape[0])
+        peak = 0.0
+        for k in range(n_steps):
+            D = None
+            if preview:
+                D = np.zeros((des.horizon, des.n_d))
+                D[:, 0] = v_step[k + 1:k + 1 + des.horizon]
+                D = D.ravel()
+            sol = mpc.solve(des, x, D)
+            x = A @ x + B @ sol.u0
+            x[d_index] = v_step[k + 1]
+            peak = max(peak, abs(x[bm["q_r"][0]]))
+        return peak
+
+    without, with_ = run(False), run(True)
+    assert with_ < 0.8 * without, (with_, without)
+
+
+def test_a_failed_solve_takes_the_fallback(des):
+    rng = np.random.default_rng(4)
+    x = _state(des, rng, 4.0)
+    assert mpc.solve(des, x).iterations > 1          # a constrained problem
+    sol = mpc.solve(des, x, max_iterations=1)        # a budget it cannot meet
+    assert sol.fallback and not sol.ok and sol.exitflag < 0
+    assert np.allclose(sol.u0, -des.model["K"] @ x)
+
+
+def test_previews(params):
+    motion = excitation.build(params, duration=5.0, seed=0)
+    perfect = PerfectPreview(motion)
+    seq = perfect.sequence(1.0, 0.02, 10).reshape(10, -1)
+    assert np.allclose(seq, lower_states(motion, 1.0 + 0.02 * np.arange(1, 11)))
+    sensor = SensorPreview(motion, speed=1.0, range_m=0.15, latency_s=0.05, seed=1)
+    assert sensor.reach_s == pytest.approx(0.1)
+    a_dd = np.eye(5) * 0.9
+    d0 = np.ones(5)
+    got = sensor.sequence(1.0, 0.02, 10, d0, a_dd).reshape(10, -1)
+    k = 5                                   # 0.1 s at 20 ms
+    assert np.allclose(got[:k], seq[:k], atol=0.1) and not np.allclose(got[:k], seq[:k])
+    assert np.allclose(got[k], 0.9 * got[k - 1]) and np.allclose(got[-1], 0.9**5 * got[k - 1])
+
+
+def test_a_run_with_the_mpc_is_deterministic(params):
+    motion = excitation.build(params, duration=4.0, seed=0)
+    out = []
+    for _ in range(2):
+        ctl = mpc.MpcController(params, PerfectPreview(motion), horizon=15)
+        ts = run_with_controller(Cascade(params, motion, "active", seed=0), ctl)
+        out.append(ts["force_ref"].copy())
+        assert ctl.stats["solves"] == int(round(4.0 / params.control.outer_ts)) + 1
+    assert np.array_equal(out[0], out[1])
+
+
+def test_the_summary_counts_solves_and_fallbacks(params):
+    import activecab
+
+    ctl = mpc.MpcController(params, horizon=10)
+    r = activecab.simulate(params, duration=2.0, seed=0, variants=["active"], law=ctl)
+    rep = r.summary["law"]["report"]
+    assert rep["solves"] == ctl.stats["solves"] == 101 and rep["fallbacks"] == 0
+    assert rep["solve_p99_ms"] >= rep["solve_median_ms"] > 0
+    assert r.summary["units"]["law.report.solve_p99_ms"] == "ms"
