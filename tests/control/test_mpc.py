@@ -175,3 +175,54 @@ def test_the_summary_counts_solves_and_fallbacks(params):
     assert rep["solves"] == ctl.stats["solves"] == 101 and rep["fallbacks"] == 0
     assert rep["solve_p99_ms"] >= rep["solve_median_ms"] > 0
     assert r.summary["units"]["law.report.solve_p99_ms"] == "ms"
+
+
+def test_within_the_sample_it_runs_as_the_compiled_lq_law(params):
+    """Unconstrained, without preview and within the sample, the MPC in the simulation
+    gives the compiled LQ law's forces, but for the model states it starts from zero at
+    t = 0 (the compiled law's have run through the settling), whose difference decays."""
+    motion = excitation.build(params, duration=6.0, seed=0)
+    compiled = Cascade(params, motion, "active", seed=0, law="lqg").run().result()
+    ctl = mpc.MpcController(params, horizon=20)
+    ours = run_with_controller(Cascade(params, motion, "active", seed=0, law="lqg"), ctl)
+    assert max(ctl.stats["iterations"]) == 0          # every solve unconstrained
+    late = compiled.t > 4.0
+    diff = np.abs(compiled["force_ref"][late] - ours["force_ref"][late]).max()
+    assert diff < 0.01 * np.abs(compiled["force_ref"]).max()
+    early = compiled.t < 0.1
+    assert np.abs(compiled["force_ref"][early] - ours["force_ref"][early]).max() > 10 * diff
+
+
+class _Recorder:
+    """A Python controller that alternates its forces and records what it was given."""
+
+    def __init__(self, params, delay):
+        from activecab.mechanics.frame import static_forces
+
+        self.f0 = static_forces(params)
+        self.delay_samples = delay
+        self.calls = []
+
+    def update(self, t, measurements):
+        f = self.f0 + 100.0 * (len(self.calls) % 2)   # alternates sample by sample
+        self.calls.append((t, f, measurements["positions"].copy()))
+        return f
+
+
+@pytest.mark.parametrize("delay", [0, 1])
+def test_a_python_controllers_forces_act_when_it_says(delay):
+    """Its forces act from the sample of ``t``; within the sample (delay 0) its readings
+    are that sample's, with one sample of delay those of the sample before."""
+    from activecab.params import from_mapping
+
+    p = from_mapping({"name": "cabin", "control": {"stroke_guard": False},
+                      "sensors": {"enabled": False}})
+    motion = excitation.build(p, duration=1.0, seed=0)
+    ctl = _Recorder(p, delay)
+    ts = run_with_controller(Cascade(p, motion, "active", seed=0), ctl)
+    ts_o = p.control.outer_ts
+    for t, f, pos in ctl.calls[2:-2]:
+        k = int(np.argmin(np.abs(ts.t - t)))
+        assert np.allclose(ts["force_ref"][k], f), (t, delay)
+        k_read = int(np.argmin(np.abs(ts.t - (t - delay * ts_o))))
+        assert np.allclose(pos, ts["x_cyl"][k_read], atol=1e-9), (t, delay)

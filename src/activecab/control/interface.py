@@ -152,7 +152,11 @@ class OuterController(Protocol):
     """A Python outer-loop law for :func:`activecab.simulation.cascade.run_with_controller` (do-mpc's ``make_step``).
 
     Called at every outer sample (50 Hz) from t = 0 on; the settling before is run by the
-    compiled default law. Its forces act from the next force-loop sample on.
+    compiled default law. Its forces act from the outer sample ``t`` on; by default the
+    measurements it gets are those of the sample before (one outer sample of computation
+    delay). A controller with the attribute ``delay_samples = 0`` gets those of the
+    sample ``t`` itself (it computes within the sample, as the compiled laws do; the
+    simplified plant only).
     """
 
     def update(self, t: float, measurements: dict) -> np.ndarray:

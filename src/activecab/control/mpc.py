@@ -406,12 +406,16 @@ class MpcController:
 
     At each outer sample k it reads the measured states from the state estimate (as the
     LQG law, :func:`activecab.control.laws.lqg.measured_states`), runs its own model
-    states (force lags, weighting filters) on the commands it gave, and, since a Python
-    controller's forces act from the next sample on (:func:`activecab.simulation.cascade.
-    run_with_controller`), predicts the state at k + 1 with the command already on its way,
-    x_{k+1|k} = A x_k + B U_{k-1}, and solves the QP from there; the lower frame's sequence
+    states (force lags, weighting filters) on the commands it gave and solves the QP from
+    x_k; its forces act within the sample (``delay_samples = 0``: the kernel pauses after
+    the estimator, :meth:`activecab.simulation.cascade.Cascade.measure`; its solve takes
+    well under a millisecond of the 20). With ``delay_samples = 1`` they act from the
+    next sample on, and it predicts the state at k + 1 with the command already on its
+    way, x_{k+1|k} = A x_k + B U_{k-1}, and solves from there; the lower frame's sequence
     over the horizon comes from ``preview`` (:mod:`activecab.control.preview`) or, without
-    one, from the model. The net force and torques go through the shared feedback
+    one, from the model (a preview's changes from now on are added to the estimate's
+    lower-frame states, since the two differ by their slow parts). The net force and
+    torques go through the shared feedback
     linearisation and allocation, as the compiled laws' do.
 
     Parameters
@@ -424,6 +428,8 @@ class MpcController:
         Default ``control.mpc_horizon``.
     time_limit_s : float
         DAQP's time budget per solve (0: none); beyond it, the fallback.
+    delay_samples : {0, 1}
+        Outer samples between the measurement and the forces acting (0: within it).
 
     Attributes
     ----------
@@ -433,13 +439,16 @@ class MpcController:
     """
 
     def __init__(self, params: ParameterSet, preview=None, horizon: int | None = None,
-                 time_limit_s: float = 0.0):
+                 time_limit_s: float = 0.0, delay_samples: int = 0):
         from activecab.params.flat import mechanics_array
 
         self.params = params
         self.design = design(params, horizon)
         self.preview = preview
         self.time_limit_s = float(time_limit_s)
+        if delay_samples not in (0, 1):
+            raise InputError("delay_samples", delay_samples, "0 (within the sample) or 1")
+        self.delay_samples = int(delay_samples)
         self.pm = mechanics_array(params)
         bm = self.design.model
         n = bm["A"].shape[0]
@@ -492,12 +501,22 @@ class MpcController:
         bm, des = self.design.model, self.design
         A, B = bm["A"], bm["B"]
         self.x[self.measured] = self._measured_values(est)
-        nxt = A @ self.x + B @ self.u_prev          # x_{k+1|k}: U_{k-1} acts until k+1
-        self.x = nxt.copy()                          # the model states move on with it
+        if self.delay_samples:
+            nxt = A @ self.x + B @ self.u_prev      # x_{k+1|k}: U_{k-1} acts until k+1
+            t_first = t + des.model["ts"]
+        else:
+            nxt = self.x.copy()                     # U_k acts from k on
+            t_first = t
         D = None
         if self.preview is not None:
-            D = self.preview.sequence(t + des.model["ts"], des.model["ts"], des.horizon,
-                                      nxt[bm["d"]], des.A_dd)
+            # the preview's changes from now on, anchored on the estimate's lower-frame
+            # states (the estimate and the preview differ by their slow parts: the
+            # absolute heave below the drift corner, the lower frame's slope)
+            ts = des.model["ts"]
+            d_est = nxt[bm["d"]]
+            seq = self.preview.sequence(t_first - ts, ts, des.horizon + 1, d_est, des.A_dd)
+            seq = seq.reshape(des.horizon + 1, -1)
+            D = (seq[1:] - seq[0] + d_est).ravel()
         sol = solve(des, nxt, D, self.time_limit_s)
         st = self.stats
         st["solves"] += 1
@@ -508,6 +527,8 @@ class MpcController:
             st["max_slack_m"] = max(st["max_slack_m"], sol.slack)
         u = sol.u0
         self.u_prev = u.copy()
+        # the model states (force lags, filters) move on with the command they get
+        self.x = A @ nxt + B @ u if not self.delay_samples else nxt
         forces = np.zeros(4)
         linearised_allocation(True, float(u[0]), float(u[1]), float(u[2]), est[Est.PHI],
                               est[Est.THETA], est[Est.R], est[Est.P], est[Est.PHI_D],

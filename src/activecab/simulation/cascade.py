@@ -178,6 +178,7 @@ class Cascade:
         self.k = 0  # next force-loop sample, counted from the start of settling
         self._build()
         self.plant = plant_class(plant)(self)
+        self.plant_name = plant
         self.n_rows = self.rows(params, motion, s)
         self.sink = sink
         self._streaming = sink is not None and getattr(self.plant, "streams", False)
@@ -312,7 +313,15 @@ class Cascade:
         return (self.k - self.n_settle) * self.ts
 
     def _advance(self, k_end: int) -> None:
-        noise_o, noise_i, noise_u = self._noise.block(self.k, k_end)
+        if self.opt[Opt.PENDING]:
+            # resuming at the outer sample the kernel paused at: its noise was drawn then;
+            # a dummy row for it keeps the rows aligned with k - k0
+            noise_o, noise_i, noise_u = self._noise.block(self.k + 1, k_end)
+            noise_o = np.vstack([np.zeros((1, noise_o.shape[1])), noise_o])
+            noise_i = np.vstack([np.zeros((1, noise_i.shape[1])), noise_i])
+            noise_u = np.vstack([np.zeros((1, noise_u.shape[1])), noise_u])
+        else:
+            noise_o, noise_i, noise_u = self._noise.block(self.k, k_end)
         sensing = self.sensing._replace(noise_o=noise_o, noise_i=noise_i, noise_u=noise_u)
         if self._streaming:  # room for this segment's rows (one segment of log is kept)
             need = (k_end - self.k) // self.settings.log_every + 2
@@ -321,7 +330,7 @@ class Cascade:
         t0 = time.perf_counter()
         self.n_log = self.plant.advance(self, k_end, sensing)
         self.wall_time_s += time.perf_counter() - t0
-        self.k = k_end
+        self.k = k_end - 1 if self.opt[Opt.PENDING] else k_end  # paused at k_end - 1
         if not self.plant.finite():
             raise FloatingPointError(f"the simulation diverged before t = {self.time:.3f} s")
         if self.sink is not None and (self._streaming or self.done) and self.n_log:
@@ -373,6 +382,9 @@ class Cascade:
     def step(self, forces=None) -> Cascade:
         """Advance one outer sample; ``forces`` (N, four) replace the law's.
 
+        After :meth:`measure` the forces act from this outer sample on (the one
+        measured); otherwise from the next.
+
         Parameters
         ----------
         forces : array_like, shape (4,), optional
@@ -383,10 +395,34 @@ class Cascade:
             if f.shape != (4,) or not np.all(np.isfinite(f)):
                 raise InputError("forces", forces, "four finite cylinder forces (N)")
             self.ctl.f_override[:] = f
-            self.opt[Opt.OVERRIDE] = 1
+            if not self.opt[Opt.PENDING]:
+                self.opt[Opt.OVERRIDE] = 1
+        elif self.opt[Opt.PENDING]:
+            raise InputError("forces", forces, "four cylinder forces after measure()")
         else:
             self.opt[Opt.OVERRIDE] = 0
         self._advance(min(self.k + self.inner_per_outer, self.samples))
+        return self
+
+    def measure(self) -> Cascade:
+        """Run up to the next outer sample's sensors and estimator, and stop there.
+
+        :meth:`measurements` then gives that sample's readings and estimate, and
+        :meth:`step` its forces, which act from that sample on (a controller that computes
+        within the sample; the simplified plant only).
+        """
+        if self.plant_name != "simplified":
+            raise InputError("plant", self.plant_name, "the simplified plant (a controller "
+                             "within the sample needs the kernel's pause)")
+        ipo = self.inner_per_outer
+        tick = -(-self.k // ipo) * ipo              # the next outer sample
+        if tick > self.k:
+            self.opt[Opt.OVERRIDE] = 0
+            self._advance(min(tick, self.samples))
+        if self.done:
+            return self
+        self.opt[Opt.OVERRIDE] = 2
+        self._advance(self.k + 1)
         return self
 
     @property
@@ -455,8 +491,10 @@ def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSe
     """Run a cascade with a caller's outer-loop controller at the outer rate.
 
     The controller sees the measurements of outer sample k and its forces act from sample
-    k + 1 (one sample of computation delay, as on a real controller); the settling phase
-    uses the run's compiled law.
+    k + 1 (one sample of computation delay), or, if it says ``delay_samples = 0`` (a
+    controller that computes well within the sample, as the compiled laws do), from
+    sample k itself (:meth:`Cascade.measure`; the simplified plant only, the detailed
+    one keeps the delay). The settling phase uses the run's compiled law.
 
     Parameters
     ----------
@@ -470,7 +508,12 @@ def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSe
         The run's series; ``None`` for a cascade with a sink (the sink had them).
     """
     cascade.run(until=-cascade.ts)  # settle with the compiled law
+    within = getattr(controller, "delay_samples", 1) == 0 and cascade.plant_name == "simplified"
     while not cascade.done:
+        if within:
+            cascade.measure()
+            if cascade.done:
+                break
         forces = controller.update(cascade.time, cascade.measurements())
         cascade.step(forces)
     return None if cascade.sink is not None else cascade.result()

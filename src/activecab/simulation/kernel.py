@@ -9,8 +9,10 @@ samples. It knows no control law: at each sample it hands the plant's true value
   (:mod:`activecab.sensors`), the estimator (:mod:`activecab.control.estimators`) updates
   the state estimate and the law (:mod:`activecab.control.laws`) sets the four force
   references, held until the next outer sample (zero-order hold); or a caller's Python
-  controller supplies them (``Opt.OVERRIDE``); the stroke guard
-  (:mod:`activecab.control.stroke_guard`) adds its bump-stop forces to either;
+  controller supplies them (``Opt.OVERRIDE``): from the next outer sample on (1), or
+  within the sample (2: the kernel returns after the estimator with ``Opt.PENDING`` set,
+  the caller writes the forces and calls again from the same sample); the stroke guard
+  (:mod:`activecab.control.stroke_guard`) adds its centring forces to either;
 - every force-loop sample (500 Hz): the pressure sensors give the cylinder forces and the
   modal force loops (:func:`activecab.control.modal.force_loop_step`) the valve
   commands, held (and delayed by ``delay`` samples, thesis 9.2 item 3).
@@ -99,8 +101,10 @@ class Opt(IntEnum):
     JAC_EVERY = 3         # force-loop samples between Jacobian refreshes
     DELAY = 4             # force-loop samples of computation delay
     LOG_EVERY = 5         # force-loop samples between log rows
-    OVERRIDE = 6          # 1: the references of ControlArrays.f_override, not the law's
-    SIZE = 7
+    OVERRIDE = 6          # 1: the references of ControlArrays.f_override, not the law's;
+                          # 2: the same, given within the sample (pause after the estimator)
+    PENDING = 7           # set by the kernel when it paused at an outer sample (OVERRIDE 2)
+    SIZE = 8
 
 
 class PlantArrays(NamedTuple):
@@ -187,20 +191,35 @@ _EST_T = types.FunctionType(ESTIMATOR_STEP)
 def _tick(k, row_o, row_i, opt, ts_inner, pc, pm, sensing, ctl, est_step, law_step):
     # the body of controller_tick, inlined into run_segment: a call would count the
     # references of the records' 25 arrays at every force-loop sample (~0.4 us)
+    # returns True when it paused at an outer sample for a Python controller (OVERRIDE 2):
+    # the sensors and the estimator have run, the caller gives the forces and calls again
     ipo = opt[Opt.INNER_PER_OUTER]
     delay = opt[Opt.DELAY]
     truth, meas = ctl.truth, ctl.meas
-    sensors_measure_at(sensing.bank_i, truth, sensing.st_i, sensing.noise_i[row_i], meas, _I0)
-    if k % ipo == 0:
-        sensors_measure_at(sensing.bank_o, truth, sensing.st_o, sensing.noise_o[row_o], meas, _O0)
-        sensors_measure_at(sensing.bank_u, truth, sensing.st_u, sensing.noise_u[row_o], meas, _U0)
-        est_step(ctl.est_coef, ctl.est_state, meas, pm, ctl.est)
-        if opt[Opt.OVERRIDE] == 1:
-            for i in range(4):
-                ctl.f_ref[i] = ctl.f_override[i]
-        else:
-            law_step(ctl.law_coef, ctl.law_state, meas, ctl.est, pm, ctl.f_ref)
+    if opt[Opt.OVERRIDE] == 2 and opt[Opt.PENDING] == 1 and k % ipo == 0:
+        # resumed: this sample's readings and estimate are those of the pause
+        for i in range(4):
+            ctl.f_ref[i] = ctl.f_override[i]
         guard_forces(ctl.guard, ctl.est, ctl.f_ref)
+        opt[Opt.PENDING] = 0
+    else:
+        sensors_measure_at(sensing.bank_i, truth, sensing.st_i, sensing.noise_i[row_i], meas,
+                           _I0)
+        if k % ipo == 0:
+            sensors_measure_at(sensing.bank_o, truth, sensing.st_o, sensing.noise_o[row_o],
+                               meas, _O0)
+            sensors_measure_at(sensing.bank_u, truth, sensing.st_u, sensing.noise_u[row_o],
+                               meas, _U0)
+            est_step(ctl.est_coef, ctl.est_state, meas, pm, ctl.est)
+            if opt[Opt.OVERRIDE] == 2:
+                opt[Opt.PENDING] = 1
+                return True
+            if opt[Opt.OVERRIDE] == 1:
+                for i in range(4):
+                    ctl.f_ref[i] = ctl.f_override[i]
+            else:
+                law_step(ctl.law_coef, ctl.law_state, meas, ctl.est, pm, ctl.f_ref)
+            guard_forces(ctl.guard, ctl.est, ctl.f_ref)
     f_meas = ctl.f_meas
     for i in range(4):
         f_meas[i] = meas[_I0 + 2 * i] * pc[Cyl.A_A] - meas[_I0 + 2 * i + 1] * pc[Cyl.A_B]
@@ -211,6 +230,7 @@ def _tick(k, row_o, row_i, opt, ts_inner, pc, pm, sensing, ctl, est_step, law_st
     read = (k - delay) % (delay + 1)
     for i in range(4):
         ctl.u[i] = ctl.ubuf[read, i]
+    return False
 
 
 @njit(types.void(types.int64, types.int64, types.int64, _I1, _F, ARRAY, ARRAY, _SENSING_T,
@@ -404,8 +424,9 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
             else:  # the pressure bank alone
                 for i in range(8):
                     ctl.truth[_I0 + i] = y[Plant.CYL + i]
-            _tick(k, k // ipo - tick0 if k % ipo == 0 else 0, k - k0, opt, ts_inner, pc, pm,
-                  sensing, ctl, est_step, law_step)
+            if _tick(k, k // ipo - tick0 if k % ipo == 0 else 0, k - k0, opt, ts_inner, pc,
+                     pm, sensing, ctl, est_step, law_step):
+                break  # paused before sample k's force loop: the caller resumes at k
 
         logging = t >= -1e-12 and (k % log_every) == 0
         # within 10 mm of an end stop, or reaching that within this sample, the nearly
