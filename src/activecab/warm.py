@@ -52,6 +52,14 @@ def warm(verbose: bool = True) -> float:
     say("summary")
     valve_closed_response(default("frame"), sine("roll", 0.01, 1.0, 0.1))
     say("valve-closed study")
+    from activecab.control.estimators import ESTIMATORS
+    from activecab.control.laws import get_law, law_names
+
+    for name in law_names():  # their steps compile (or load from the cache) on import
+        get_law(name)
+    for name in ESTIMATORS.names():
+        ESTIMATORS.get(name, "estimator")
+    say("laws and estimators")
     return time.perf_counter() - t0
 
 

@@ -106,7 +106,6 @@ def test_preview_of_a_known_step_saves_stroke(params):
     des = mpc.design(params, horizon=30)
     bm = des.model
     A, B = bm["A"], bm["B"]
-    ts = bm["ts"]
     n_steps = 150
     v_step = np.zeros(n_steps + des.horizon + 2)
     v_step[60:] = 0.15                  # the lower frame starts rising at 0.15 m/s

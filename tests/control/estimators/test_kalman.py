@@ -135,3 +135,58 @@ def test_the_kalman_filter_beats_the_complementary_one(both_on_the_default_drive
 
 def test_it_is_selected_by_name():
     assert get_estimator("kalman") is K.ESTIMATOR
+
+
+def test_the_time_varying_filter_converges_to_the_steady_state_one():
+    """The Riccati recursion from P_0 = 100 P: the gain and covariance reach dlqe's, and
+    on the same measurements the two filters' estimates meet once the gain has."""
+    from activecab.control.estimate import Est
+    from activecab.control.estimators import kalman_tv as TV
+    from activecab.params.flat import mechanics_array
+    from activecab.sensors.channels import Meas
+
+    p = default("cabin")
+    d = K.design(p)
+    c, s = TV.build(p, Settings())
+    c_ss, s_ss = K.build(p, Settings())
+    pm = mechanics_array(p)
+    rng = np.random.default_rng(0)
+    meas = np.zeros(Meas.SIZE)
+    meas[Meas.POS_1:Meas.POS_1 + 4] = 0.5 * p.geometry.stroke
+    meas[Meas.ACC_LOWER] = meas[Meas.ACC_UPPER] = p.environment.g
+    e_tv, e_ss = np.zeros(Est.SIZE), np.zeros(Est.SIZE)
+    TV.reset(c, s, meas, pm, e_tv)
+    K.reset(c_ss, s_ss, meas, pm, e_ss)
+    first = None
+    for n in range(1500):
+        m = meas.copy()
+        m[Meas.POS_1:Meas.POS_1 + 4] += 0.01 * rng.standard_normal(4)
+        m[Meas.ACC_LOWER] += 0.5 * rng.standard_normal()
+        m[Meas.ACC_UPPER] += 0.2 * rng.standard_normal()
+        m[Meas.GYRO_R:Meas.GYRO_P + 1] = 0.02 * rng.standard_normal(2)
+        m[Meas.INCL_PHI:Meas.INCL_THETA + 1] = 0.01 * rng.standard_normal(2)
+        TV.step(c, s, m, pm, e_tv)
+        K.step(c_ss, s_ss, m, pm, e_ss)
+        if n == 0:
+            first = np.abs(s[TV.St.KG:TV.St.KG + 60].reshape(10, 6) - d.K).max()
+        if n == 500:
+            gap_500 = np.abs(s[TV.St.X:TV.St.X + 10] - s_ss[K.St.X:K.St.X + 10]).max()
+    gain = s[TV.St.KG:TV.St.KG + 60].reshape(10, 6)
+    assert first > 0.1 * np.abs(d.K).max()              # it starts elsewhere
+    assert np.allclose(gain, d.K, rtol=1e-6, atol=1e-9 * np.abs(d.K).max())
+    P = s[TV.St.P:TV.St.P + 100].reshape(10, 10)
+    assert np.allclose(P, d.P_post, rtol=1e-6, atol=1e-9 * np.abs(d.P_post).max())
+    # the estimates' difference from the start decays along the filter's slowest mode
+    # (the absolute heave's drift removal)
+    gap = np.abs(s[TV.St.X:TV.St.X + 10] - s_ss[K.St.X:K.St.X + 10]).max()
+    assert gap < 1e-5 and gap < 0.2 * gap_500
+
+
+def test_the_time_varying_filter_runs_the_default_drive():
+    p = default("cabin")
+    motion = excitation.build(p, duration=20.0, seed=0)
+    ts = Cascade(p, motion, "active", seed=0, law="lqg",
+                 settings=Settings(estimator="kalman_tv")).run().result()
+    assert ts.attrs["estimator"] == "kalman_tv"
+    assert np.all(np.isfinite(ts["x_cyl"]))
+    assert np.max(np.abs(ts["x_cyl"] - 0.5 * p.geometry.stroke)) < 0.1

@@ -15,6 +15,7 @@ __all__ = ["ESTIMATORS", "get_estimator", "register_estimator", "estimator_names
 ESTIMATORS = Registry("estimator", {
     "complementary": "activecab.control.estimators.complementary:ESTIMATOR",
     "kalman": "activecab.control.estimators.kalman:ESTIMATOR",
+    "kalman_tv": "activecab.control.estimators.kalman_tv:ESTIMATOR",
 }, option="estimator")
 
 
