@@ -20,13 +20,44 @@ from activecab.hydraulics.linear import linearize, operating_point
 from activecab.params.schema import ParameterSet
 
 __all__ = ["heave_plant", "inner_loop", "upsample", "phase_average_hold", "ss_response",
-           "lifted_plant"]
+           "lifted_plant", "mode_mount"]
 
 
-def heave_plant(params: ParameterSet, friction: bool = True) -> control.StateSpace:
+def mode_mount(params: ParameterSet, mode: str) -> tuple[float, float, float]:
+    """Mass, stiffness and damping one cylinder carries in a mode's pattern (kg, N/m, N s/m).
+
+    Heave: a quarter of the suspended mass, no stiffness (the rods leave heave free).
+    Roll (pitch): the corner mass I / (4 l^2) of :func:`activecab.control.modal.
+    modal_masses` and the bushings' torsional k and d as the same per cylinder, k / (4
+    l^2), l half the joints' track (wheelbase): a torque T moves the pattern's four forces
+    T / (4 l), a relative angle q the strokes l q. The tipping stiffness is left out (the
+    outer loop's feedback linearisation cancels it).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    mode : {"heave", "roll", "pitch"}
+    """
+    from activecab.control.modal import modal_masses
+
+    mass = modal_masses(params)[mode]
+    if mode == "heave":
+        return mass, 0.0, 0.0
+    x, y = params.geometry.joints()
+    half = 0.5 * float(y[1] - y[0]) if mode == "roll" else 0.5 * float(x[2] - x[0])
+    b = params.bushings
+    k, d = (b.k_roll, b.d_roll) if mode == "roll" else (b.k_pitch, b.d_pitch)
+    return mass, k / (4.0 * half**2), d / (4.0 * half**2)
+
+
+def heave_plant(params: ParameterSet, friction: bool = True,
+                mode: str = "heave") -> control.StateSpace:
     """The continuous heave pattern of one cylinder (module docstring): (U, a_l) -> (F, z_r, a_u).
 
-    States (z_r, v_r, P_L, u_v, u_v'), deviations from rest; U and u_v in V, F in N.
+    States (z_r, v_r, P_L, u_v, u_v'), deviations from rest; U and u_v in V, F in N. With
+    ``mode`` roll or pitch, the same cylinder in that pattern: its corner mass and the
+    bushings' share (:func:`mode_mount`), m v_r' = A_A P_L - (d + d_b) v_r - k_b z_r -
+    m a_l, a_l the lower frame's acceleration along the cylinder.
 
     Parameters
     ----------
@@ -34,25 +65,29 @@ def heave_plant(params: ParameterSet, friction: bool = True) -> control.StateSpa
         Hydraulics (5.37-5.38 at the quarter load, mid-stroke) and valve (5.6).
     friction : bool
         Keep the seals' viscous friction ``hydraulics.viscous_friction`` (eq. 5.5).
+    mode : {"heave", "roll", "pitch"}
     """
-    m_q = params.mass / 4.0
-    lin = linearize(params, operating_point(params, mass=m_q))
+    import dataclasses
+
+    m_q, k_b, d_b = mode_mount(params, mode)
+    point = operating_point(params, mass=params.mass / 4.0)
+    lin = linearize(params, dataclasses.replace(point, mass=m_q))
     hy = params.hydraulics
-    d = hy.viscous_friction if friction else 0.0
+    d = (hy.viscous_friction if friction else 0.0) + d_b
     a_aa = hy.A_A
     a21, a22 = lin.A[1, 0], lin.A[1, 1]
     b2 = lin.B[1, 0]
     w = 2.0 * math.pi * hy.valve_freq_hz
     z = hy.valve_zeta
     A = np.array([[0.0, 1.0, 0.0, 0.0, 0.0],
-                  [0.0, -d / m_q, a_aa / m_q, 0.0, 0.0],
+                  [-k_b / m_q, -d / m_q, a_aa / m_q, 0.0, 0.0],
                   [0.0, a21, a22, b2, 0.0],
                   [0.0, 0.0, 0.0, 0.0, 1.0],
                   [0.0, 0.0, 0.0, -w * w, -2.0 * z * w]])
     B = np.array([[0.0, 0.0], [0.0, -1.0], [0.0, 0.0], [0.0, 0.0], [w * w, 0.0]])
     C = np.array([[0.0, 0.0, a_aa, 0.0, 0.0],
                   [1.0, 0.0, 0.0, 0.0, 0.0],
-                  [0.0, -d / m_q, a_aa / m_q, 0.0, 0.0]])
+                  [-k_b / m_q, -d / m_q, a_aa / m_q, 0.0, 0.0]])
     D = np.zeros((3, 2))
     return control.ss(A, B, C, D, inputs=["U", "a_l"], outputs=["F", "z_r", "a_u"],
                       states=["z_r", "v_r", "P_L", "u_v", "u_v_dot"], name="heave_plant")
@@ -89,7 +124,7 @@ def _sensor(pole_hz: float, ts: float, name: str) -> control.TransferFunction:
     return control.tf([1.0 - a, 0.0], [1.0, -a], ts, inputs="u", outputs="y", name=name)
 
 def inner_loop(params: ParameterSet, force_loop: str = "imc",
-               friction: bool = True) -> control.StateSpace:
+               friction: bool = True, mode: str = "heave") -> control.StateSpace:
     """The 500 Hz force loop of the heave pattern, closed: (F_ref, a_l) -> (F, z_r, a_u).
 
     Parameters
@@ -102,6 +137,9 @@ def inner_loop(params: ParameterSet, force_loop: str = "imc",
         assumption F = F_ref on the mass alone (no friction, no oil column).
     friction : bool
         Keep the seals' viscous friction (eq. 5.5).
+    mode : {"heave", "roll", "pitch"}
+        The pattern (:func:`heave_plant`), under that mode's IMC
+        (:func:`activecab.control.modal.modal_designs`); ``"ideal"`` is heave's only.
     """
     ts = params.control.inner_ts
     if force_loop == "ideal":
@@ -115,8 +153,8 @@ def inner_loop(params: ParameterSet, force_loop: str = "imc",
         return _sample(sysc, ts)
     if force_loop != "imc":
         raise ValueError(f"force_loop must be 'imc' or 'ideal', not {force_loop!r}")
-    plant = _sample(heave_plant(params, friction), ts)
-    imc = modal_designs(params)[0]
+    plant = _sample(heave_plant(params, friction, mode), ts)
+    imc = modal_designs(params)[("heave", "roll", "pitch").index(mode)]
     c_eq = control.feedback(imc.gc_d, imc.gp_d, sign=+1)   # U = Gc/(1 - Gc Gp) e
     c_eq = control.ss(c_eq)
     c_eq = control.ss(c_eq.A, c_eq.B, c_eq.C, c_eq.D, ts, inputs="e", outputs="U",

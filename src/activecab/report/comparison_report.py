@@ -78,9 +78,9 @@ def _report(path: Path, cmp: Comparison) -> None:
             head, body, f"|upper / lower| of heave, roll and pitch: simulated ({tr['method']}; "
             "the whole nonlinear cascade) and, in parentheses, the law's linear-model "
             "prediction (thesis: the sampled loop of control.design; skyhook and hybrid: "
-            "ideal actuators; lqg: its design model, the force loops as a lag: neither "
-            "model has the cylinders' oil columns, which pass the lower frame's motion "
-            "above the force loops' bandwidth)")))
+            "ideal actuators, neither with the cylinders' oil columns, which pass the "
+            "lower frame's motion above the force loops' bandwidth; lqg: the law on each "
+            "axis's force-loop plant, oil column, valve and IMC included)")))
     if cmp.default_runs:
         from activecab.simulation.digest import digest_of
 

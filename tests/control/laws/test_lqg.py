@@ -158,7 +158,7 @@ def _time_domain(params, g, f, periods=12, settle=8, sub=40):
 @pytest.mark.parametrize("axis", ["heave", "roll", "pitch"])
 def test_the_transmissibility_prediction_is_the_sampled_loop(params, lq, axis):
     for f in (0.5, 2.0, 5.0):
-        predicted = abs(L.transmissibility(params, axis, f, lq))
+        predicted = abs(L.transmissibility(params, axis, f, lq, plant="model"))
         simulated = _time_domain(params, lq.axes[axis], f)
         # the prediction neglects the images of the 50 Hz hold: small below 5 Hz
         assert predicted == pytest.approx(simulated, rel=0.03, abs=2e-3), (axis, f)
@@ -190,3 +190,20 @@ def test_the_law_beats_the_thesis_law_on_the_default_drive(params, estimator):
         if law == "lqg":
             assert s["stroke"]["within_limit"]
     assert a8["lqg"] < 0.9 * a8["thesis"], a8
+
+
+def test_the_cascade_prediction_is_the_sine_tests_below_5_hz(params, lq):
+    """On the force loop's plant (oil column, valve, IMC) the prediction follows the
+    nonlinear cascade's sine tests (sensors and estimator included) to 20 % up to 5 Hz,
+    where the design model's does not (it has no oil column)."""
+    from activecab.studies.sine_transmissibility import sine_transmissibility
+
+    freqs = [1.0, 2.0, 5.0]
+    simulated = {}
+    for axis in ("heave", "roll", "pitch"):
+        predicted = np.abs(L.transmissibility(params, axis, np.array(freqs), lq))
+        simulated[axis] = np.abs(sine_transmissibility(params, axis, freqs, law="lqg"))
+        assert np.allclose(predicted, simulated[axis], rtol=0.2), (axis, predicted,
+                                                                   simulated[axis])
+    model = abs(L.transmissibility(params, "heave", 5.0, lq, plant="model"))
+    assert model < 0.2 * simulated["heave"][-1]

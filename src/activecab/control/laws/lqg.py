@@ -38,8 +38,9 @@ allocation (:func:`activecab.control.outer.linearised_allocation`).
 loop broken at the actuators' input as the law is built (:func:`loop_gain`: its model
 states run on its own commands);
 :func:`transmissibility` the linear prediction of upper over lower frame motion with
-the continuous plant and the sampled law (images of the 50 Hz hold neglected, as
-:func:`activecab.control.design.transmissibility`); :func:`reference_step` the law in
+the sampled law on the force loop's plant of each axis (oil column, valve, IMC: what
+passes the lower frame's motion above the force loops' bandwidth) or on the design model
+(images of the 50 Hz hold neglected, as :func:`activecab.control.design.transmissibility`); :func:`reference_step` the law in
 NumPy, against which the compiled :func:`step` is tested sample for sample.
 """
 
@@ -367,16 +368,25 @@ def reference_step(d: LqgDesign, x: dict, measured: np.ndarray) -> np.ndarray:
     return out
 
 
-def transmissibility(params: ParameterSet, axis: str, f_hz, lq: LqgDesign | None = None
-                     ) -> np.ndarray:
+def transmissibility(params: ParameterSet, axis: str, f_hz, lq: LqgDesign | None = None,
+                     plant: str = "cascade") -> np.ndarray:
     """Linear prediction of upper over lower frame motion (complex) at ``f_hz`` (Hz).
 
-    The continuous plant (the measured states and the force loop's lag of the axis
-    model) with the lower frame's pose q_l = e^{j w t} imposed (v_l = j w q_l), the law
-    sampled: it reads the measured states, runs its model states through the sampled
-    model's rows and holds U for T_s (zero-order hold (1 - e^{-j w T_s}) / (j w T_s));
-    the images of the hold about multiples of 1/T_s are neglected. Returns (q_r + q_l) /
-    q_l.
+    The law sampled at T_s: it reads the measured states (the estimator's dynamics
+    neglected), runs its model states through the sampled model's rows and holds U for
+    T_s; the lower frame's pose is q_l = e^{j w t} (v_l = j w q_l); the images of the
+    hold about multiples of 1/T_s are neglected. The plant is
+
+    - ``"cascade"`` (default): the axis's pattern of one cylinder under its 500 Hz IMC
+      force loop, valve, oil column, friction and pressure sensor
+      (:func:`activecab.control.heave_plant.inner_loop` with ``mode = axis``), the force
+      reference U / (force scale) held over the ten force-loop samples of an outer one
+      (their phase average); what passes the lower frame's motion above the force loop's
+      bandwidth is in it;
+    - ``"model"``: the design model's (the body and the force loop as a lag,
+      zero-order hold (1 - e^{-j w T_s}) / (j w T_s)), which has none of that.
+
+    Returns (q_r + q_l) / q_l.
 
     Parameters
     ----------
@@ -385,7 +395,12 @@ def transmissibility(params: ParameterSet, axis: str, f_hz, lq: LqgDesign | None
     f_hz : float or array_like
     lq : LqgDesign, optional
         Default :func:`design` of ``params``.
+    plant : {"cascade", "model"}
     """
+    if plant == "cascade":
+        return _cascade_transmissibility(params, axis, f_hz, lq)
+    if plant != "model":
+        raise ValueError(f"plant must be 'cascade' or 'model', not {plant!r}")
     g = (design(params) if lq is None else lq).axes[axis]
     m = g.model
     n, n_m, n_f = m.n, m.n_measured, m.n_force
@@ -437,6 +452,64 @@ def transmissibility(params: ParameterSet, axis: str, f_hz, lq: LqgDesign | None
         rhs[-1] = -K_m @ cm
         sol = np.linalg.solve(M, rhs)
         out[k] = sol[0] + 1.0
+    return out if np.ndim(f_hz) else complex(out[0])
+
+
+def _cascade_transmissibility(params: ParameterSet, axis: str, f_hz,
+                              lq: LqgDesign | None = None) -> np.ndarray:
+    """:func:`transmissibility` on the force loop's plant (its ``"cascade"`` case)."""
+    from activecab.control.axis_model import force_scale, stroke_scale
+    from activecab.control.heave_plant import inner_loop
+
+    g = (design(params) if lq is None else lq).axes[axis]
+    m = g.model
+    n, n_m = m.n, m.n_measured
+    rot = axis != "heave"
+    ctl = params.control
+    n_in = int(round(ctl.outer_ts / ctl.inner_ts))
+    loop = inner_loop(params, mode=axis)          # (F_ref, a_l) -> (F, z_r, a_u), 500 Hz
+    Ai, Bi, Ci, Di = (np.asarray(x, float) for x in (loop.A, loop.B, loop.C, loop.D))
+    t_f = float(loop.dt)
+    inner = list(range(n_m, n))
+    Ac = g.A[np.ix_(inner, inner)]
+    Am = g.A[np.ix_(inner, list(range(n_m)))]
+    Bc = g.B[inner, 0]
+    K_m, K_i = g.K[:n_m], g.K[n_m:]
+    scale, fscale = stroke_scale(params, axis), force_scale(params, axis)
+    f = np.atleast_1d(np.asarray(f_hz, float))
+    out = np.empty(f.size, complex)
+    eye = np.eye(Ai.shape[0])
+    for k, fk in enumerate(f):
+        w = 2 * np.pi * fk
+        s = 1j * w
+        zf, zs = np.exp(s * t_f), np.exp(s * m.ts)
+        resp = np.linalg.solve(zf * eye - Ai, Bi)
+        G = Ci @ resp + Di                          # (3, 2): rows F, z_r, a_u
+        hold = np.mean(zf ** -np.arange(n_in))      # the outer sample's hold, phase-averaged
+        a_l = s * s / scale                          # q_l = 1 along the cylinder
+        # z_r = c0 + cU U (U the axis's net force or torque)
+        c0 = G[1, 1] * a_l
+        cU = G[1, 0] * hold / fscale
+        # measured states (q_r, v_u, [q_l,] v_l) = x0 + xU U
+        x0 = np.zeros(n_m, complex)
+        xU = np.zeros(n_m, complex)
+        x0[0], xU[0] = c0 * scale, cU * scale
+        x0[1], xU[1] = s * c0 * scale + s, s * cU * scale
+        if rot:
+            x0[2] = 1.0
+        x0[n_m - 1] = s
+        # law: (zs I - Ac) X = Am xm + Bc U;  U = -K_m xm - K_i X
+        ni = len(inner)
+        M = np.zeros((ni + 1, ni + 1), complex)
+        rhs = np.zeros(ni + 1, complex)
+        M[:ni, :ni] = zs * np.eye(ni) - Ac
+        M[:ni, -1] = -(Am @ xU) - Bc
+        rhs[:ni] = Am @ x0
+        M[-1, :ni] = K_i
+        M[-1, -1] = 1.0 + K_m @ xU
+        rhs[-1] = -(K_m @ x0)
+        U = np.linalg.solve(M, rhs)[-1]
+        out[k] = (c0 + cU * U) * scale + 1.0
     return out if np.ndim(f_hz) else complex(out[0])
 
 
