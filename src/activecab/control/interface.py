@@ -41,7 +41,8 @@ class FunctionPointer(WrapperAddressProtocol):
     numba unboxes a dispatcher passed as a first-class function by looking its compiled
     wrapper up at every call (about 0.1 ms); a Python controller advances the kernel at
     every outer sample, so the run would spend more in the lookups than in the loop.
-    This object does the lookup once (numba's wrapper address protocol).
+    This object does the lookup, and builds its numba type, once (numba's wrapper
+    address protocol).
 
     Parameters
     ----------
@@ -57,6 +58,8 @@ class FunctionPointer(WrapperAddressProtocol):
         self.func = func
         self._sig = signature
         self._addr = _get_wrapper_address(func, signature)
+        # numba's typeof reads this before anything else: the type is built once too
+        self._numba_type_ = types.FunctionType(signature)
 
     def __wrapper_address__(self) -> int:
         return self._addr

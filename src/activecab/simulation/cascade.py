@@ -401,7 +401,12 @@ class Cascade:
             raise InputError("forces", forces, "four cylinder forces after measure()")
         else:
             self.opt[Opt.OVERRIDE] = 0
-        self._advance(min(self.k + self.inner_per_outer, self.samples))
+        if self.opt[Opt.PENDING]:
+            # within the sample: on through the next outer sample's estimator, where the
+            # kernel pauses again (one kernel call per outer sample)
+            self._advance(min(self.k + self.inner_per_outer + 1, self.samples))
+        else:
+            self._advance(min(self.k + self.inner_per_outer, self.samples))
         return self
 
     def measure(self) -> Cascade:
@@ -409,8 +414,11 @@ class Cascade:
 
         :meth:`measurements` then gives that sample's readings and estimate, and
         :meth:`step` its forces, which act from that sample on (a controller that computes
-        within the sample; the simplified plant only).
+        within the sample; the simplified plant only); :meth:`step` then stops at the
+        next outer sample's estimator in the same way. Paused already, it does nothing.
         """
+        if self.opt[Opt.PENDING]:
+            return self
         if self.plant_name != "simplified":
             raise InputError("plant", self.plant_name, "the simplified plant (a controller "
                              "within the sample needs the kernel's pause)")
@@ -509,11 +517,9 @@ def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSe
     """
     cascade.run(until=-cascade.ts)  # settle with the compiled law
     within = getattr(controller, "delay_samples", 1) == 0 and cascade.plant_name == "simplified"
+    if within:
+        cascade.measure()                # each step() then pauses at the next sample
     while not cascade.done:
-        if within:
-            cascade.measure()
-            if cascade.done:
-                break
         forces = controller.update(cascade.time, cascade.measurements())
         cascade.step(forces)
     return None if cascade.sink is not None else cascade.result()
