@@ -87,12 +87,14 @@ def test_the_constraints_hold_on_the_linear_model(params, des):
     x = np.zeros(A.shape[0])
     x_j, y_j = params.geometry.joints()
     M = mpc.allocation_matrix(params)
+    rows = 4 * des.horizon
+    f_lo, f_hi = des.row_lo[-rows:][:4], des.row_hi[-rows:][:4]
     worst = 0.0
     for _ in range(400):
         sol = mpc.solve(des, x)
         assert sol.ok
         F = M @ sol.u0
-        assert np.all(F <= des.f_hi + 1e-6) and np.all(F >= des.f_lo - 1e-6)
+        assert np.all(F <= f_hi + 1e-6) and np.all(F >= f_lo - 1e-6)
         x = A @ x + B @ sol.u0
         # the lower frame's noise: heave rate, roll angle and rate, pitch angle and rate
         x[bm["d"]] += np.array([0.05, 0.002, 0.05, 0.002, 0.05]) * rng.standard_normal(5)
@@ -100,6 +102,40 @@ def test_the_constraints_hold_on_the_linear_model(params, des):
         strokes = x[iz] + y_j * x[iphi] - x_j * x[ith]
         worst = max(worst, float(np.abs(strokes).max()))
     assert worst <= des.s_lim + 2e-3   # within the limit up to one sample's disturbance
+
+
+def _stroke_rates(bm, x, x_j, y_j):
+    rel = [x[m[1]] - x[m[-1]] for m in bm["measured"]]          # v_u - v_l per axis
+    return rel[0] + y_j * rel[1] - x_j * rel[2]
+
+
+def test_the_flow_constraint_holds_the_stroke_rates_back():
+    """With a supply of 60 l/min the stroke rates' bound (0.19 m/s extending) binds: on
+    the same disturbances the MPC keeps the rates within it better than with the
+    default supply's loose bound (2 m/s): what is left is the disturbance's own jump
+    within a sample, which no move can undo."""
+    from activecab.params import from_mapping
+
+    tight = from_mapping({"name": "cabin", "hydraulics": {"pump_flow_min": 40 / 60000},
+                          "sizing": {"thesis_accumulator_flow": 20 / 60000}})
+    x_j, y_j = tight.geometry.joints()
+    results = {}
+    for name, p in (("tight", tight), ("default", default("cabin"))):
+        des = mpc.design(p, horizon=20)
+        bm = des.model
+        A, B = bm["A"], bm["B"]
+        rng = np.random.default_rng(3)
+        x = np.zeros(A.shape[0])
+        excess = []
+        for _ in range(300):
+            sol = mpc.solve(des, x)
+            x = A @ x + B @ sol.u0
+            x[bm["d"]] += np.array([0.08, 0.002, 0.08, 0.002, 0.08]) * rng.standard_normal(5)
+            rates = _stroke_rates(bm, x, x_j, y_j)
+            excess.append(max(0.0, rates.max() - 0.192, -rates.min() - 0.326))
+        results[name] = np.sqrt(np.mean(np.square(excess)))
+    assert mpc.design(tight, horizon=5).v_lim[0] == pytest.approx(0.192, rel=1e-2)
+    assert results["tight"] < 0.75 * results["default"], results
 
 
 def test_preview_of_a_known_step_saves_stroke(params):

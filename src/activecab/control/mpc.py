@@ -19,24 +19,28 @@ z = (U, e):
     min 1/2 z' H z + f' z,   H = 2 (Gamma' Qb Gamma + Rb) (+ w_e for e),
                              f = 2 Gamma' Qb (Phi x_0 + Psi D) (+ rho for e)
     s.t.  |s_{i,j}| <= s_lim + e        strokes of the four cylinders at j = 1..N (soft)
+          -v_ret - e_v <= s'_{i,j} <= v_ext + e_v   their rates (soft): the flow
           F_lo - F_0 <= M U_j <= F_hi - F_0   cylinder forces (hard, on the inputs)
-          e >= 0
+          e, e_v >= 0
 
 with s_i = z_r - x_i theta_r + y_i phi_r (the linearised
 :func:`~activecab.mechanics.kinematics.pose_from_strokes`), s_lim half the stroke less
 ``control.mpc_stroke_margin_mm``, M the allocation (:func:`activecab.control.allocation.
 closed_form_kernel` linearised at rest: the least-norm map of (U_z, U_phi, U_theta) to the
 four forces) and F_0 the static forces, F_lo = -P_s A_B, F_hi = P_s A_A what a cylinder can
-push at supply pressure. The slack e makes every problem feasible (weight
-``control.mpc_slack_weight`` linear and quadratic). The unconstrained minimiser (one
+push at supply pressure. The flow is the pump's and the accumulator's
+(``hydraulics.pump_flow_min`` + ``sizing.thesis_accumulator_flow``, 620 l/min) shared by
+the four cylinders: v_ext = Q / (4 A_A), v_ret = Q / (4 A_B), a linear stand-in for the
+total supply flow (loose with the default supply: 2 m/s). The slacks make every problem
+feasible (weight ``control.mpc_slack_weight`` linear and quadratic). The unconstrained minimiser (one
 Cholesky solve with the factor kept) is the solution whenever it meets the constraints;
 otherwise DAQP solves the QP (dual active set, dense) on the rows the unconstrained move
 violates or comes near, adding any its solution violates until none is (the left-out rows
 are then inactive, so the optimum is the whole QP's); when it fails or runs out of its
 budget, the fallback is the LQ law's U = -K x (counted).
 
-Not yet: the flow constraint (the pump and accumulator) and force-rate bounds; the force
-bound is the static one of the supply pressure, not refreshed from the chamber pressures.
+Not yet: force-rate bounds; the force bound is the static one of the supply pressure, not
+refreshed from the chamber pressures.
 """
 
 from __future__ import annotations
@@ -118,14 +122,21 @@ class MpcDesign:
     F_x, F_d : ndarray
         f = F_x x_0 + F_d D (+ rho on e).
     A_c : ndarray
-        Constraint rows: strokes (4N, upper and lower through the bounds), forces (4N),
-        the slack's own bound.
-    stroke_x, stroke_d : ndarray
-        The strokes' rows over (x_0, D), for the bounds.
+        Constraint rows over z: strokes at or below the limit, at or above minus it
+        (soft: the strokes' slack), stroke rates at or below the extending flow's limit,
+        at or above the retracting one's (soft: the rates' slack), forces (hard); 4N rows
+        each.
+    row_x, row_d, row_lo, row_hi, row_size : ndarray
+        Each row's part on x_0 and D, its bounds and the size of its bound (for the
+        screening and tolerances): lower - row_x x_0 - row_d D <= A_c z <= upper - ...
+    stroke_x, stroke_d, rate_x, rate_d : ndarray
+        The strokes' and stroke rates' rows over (x_0, D).
     s_lim : float
         Stroke limit of the constraints (m from mid-stroke).
-    f_lo, f_hi : ndarray
-        Bounds of the allocated dynamic forces (N), per cylinder.
+    v_lim : tuple of float
+        Stroke-rate limits (m/s) extending and retracting: the pump and accumulator's flow
+        (``hydraulics.pump_flow_min`` + ``sizing.thesis_accumulator_flow``) shared by the
+        four cylinders, over A_A and A_B (a linear stand-in for the total supply flow).
     A_dd : ndarray
         The lower frame's model, d_{j+1} = A_dd d_j (no preview).
     slack_weight : float
@@ -150,11 +161,17 @@ class MpcDesign:
     F_x: np.ndarray
     F_d: np.ndarray
     A_c: np.ndarray
+    row_x: np.ndarray
+    row_d: np.ndarray
+    row_lo: np.ndarray
+    row_hi: np.ndarray
+    row_size: np.ndarray
     stroke_x: np.ndarray
     stroke_d: np.ndarray
     s_lim: float
-    f_lo: np.ndarray
-    f_hi: np.ndarray
+    v_lim: tuple
+    rate_x: np.ndarray
+    rate_d: np.ndarray
     A_dd: np.ndarray
     slack_weight: float
     scale: np.ndarray
@@ -228,37 +245,56 @@ def design(params: ParameterSet, horizon: int | None = None, lam: float | None =
     H_u = 2.0 * (Gamma.T @ Qb @ Gamma + Rb)
     H_u = 0.5 * (H_u + H_u.T)
     w_e = float(ctl.mpc_slack_weight)
-    H = np.zeros((3 * N + 1, 3 * N + 1))
-    H[:3 * N, :3 * N] = H_u
-    H[-1, -1] = w_e
     F_x = 2.0 * Gamma.T @ Qb @ Phi
     F_d = 2.0 * Gamma.T @ Qb @ Psi
-    # strokes s_i = z_r - x_i theta_r + y_i phi_r of each predicted state
+    # the constrained quantities of each predicted state: strokes s_i = z_r - x_i theta_r
+    # + y_i phi_r and their rates (the same of the relative rates v_u - v_l)
     x, y = params.geometry.joints()
-    iz, iphi, ith = bm["q_r"]
     S = np.zeros((4, n))
+    V = np.zeros((4, n))
     for i in range(4):
-        S[i, iz], S[i, iphi], S[i, ith] = 1.0, y[i], -x[i]
-    Sb = np.kron(np.eye(N), S)                                   # (4N, nN)
-    stroke_u = Sb @ Gamma
+        for measured, factor in zip(bm["measured"], (1.0, y[i], -x[i])):
+            q_r, v_u, v_l = measured[0], measured[1], measured[-1]
+            S[i, q_r] = factor
+            V[i, v_u], V[i, v_l] = factor, -factor      # q_r' = v_u - v_l
+    Sb, Vb = np.kron(np.eye(N), S), np.kron(np.eye(N), V)       # (4N, nN)
     M = allocation_matrix(params)
-    force_u = np.kron(np.eye(N), M)                              # (4N, 3N)
-    rows = 4 * N
-    A_c = np.zeros((3 * rows, 3 * N + 1))
-    A_c[:rows, :3 * N] = stroke_u           # s - e <= s_lim
-    A_c[:rows, -1] = -1.0
-    A_c[rows:2 * rows, :3 * N] = stroke_u   # s + e >= -s_lim
-    A_c[rows:2 * rows, -1] = 1.0
-    A_c[2 * rows:, :3 * N] = force_u
     hy = params.hydraulics
     f0 = static_forces(params)
-    f_lo = -hy.P_s * hy.A_B - f0
-    f_hi = hy.P_s * hy.A_A - f0
     s_lim = 0.5 * params.geometry.stroke - 1e-3 * ctl.mpc_stroke_margin_mm
+    q_max = hy.pump_flow_min + params.sizing.thesis_accumulator_flow
+    v_ext, v_ret = q_max / (4.0 * hy.A_A), q_max / (4.0 * hy.A_B)
+    inf = math.inf
+    rows = 4 * N
+    # row groups: (on U, on x_0, on D, lower, upper, slack column or -1, bound's size)
+    groups = [
+        (Sb @ Gamma, Sb @ Phi, Sb @ Psi, -inf, s_lim, 0, s_lim),        # s - e <= s_lim
+        (Sb @ Gamma, Sb @ Phi, Sb @ Psi, -s_lim, inf, 0, s_lim),        # s + e >= -s_lim
+        (Vb @ Gamma, Vb @ Phi, Vb @ Psi, -inf, v_ext, 1, v_ext),        # flow: extending
+        (Vb @ Gamma, Vb @ Phi, Vb @ Psi, -v_ret, inf, 1, v_ret),        # and retracting
+        (np.kron(np.eye(N), M), np.zeros((rows, n)), np.zeros((rows, n_d * N)),
+         np.tile(-hy.P_s * hy.A_B - f0, N), np.tile(hy.P_s * hy.A_A - f0, N), -1, None),
+    ]
+    n_z = 3 * N + 2                  # U, the strokes' slack (m), the rates' slack (m/s)
+    A_c = np.vstack([np.hstack([g[0], np.zeros((rows, 2))]) for g in groups])
+    row_x = np.vstack([g[1] for g in groups])
+    row_d = np.vstack([g[2] for g in groups])
+    row_lo = np.concatenate([np.broadcast_to(g[3], rows) for g in groups]).astype(float)
+    row_hi = np.concatenate([np.broadcast_to(g[4], rows) for g in groups]).astype(float)
+    row_size = np.concatenate([np.broadcast_to(
+        g[6] if g[6] is not None else np.abs(np.tile(hy.P_s * hy.A_A - f0, N)), rows)
+        for g in groups]).astype(float)
+    for k, g in enumerate(groups):
+        if g[5] >= 0:                # the slack loosens the bound it belongs to
+            sign = -1.0 if math.isfinite(g[4]) else 1.0
+            A_c[k * rows:(k + 1) * rows, 3 * N + g[5]] = sign
+    H = np.zeros((n_z, n_z))
+    H[:3 * N, :3 * N] = H_u
+    H[3 * N, 3 * N] = H[3 * N + 1, 3 * N + 1] = w_e
     A_dd = A[np.ix_(d, d)]
-    # scaled variables: each U in units of its Bryson scale (R = 1), the slack in mm, so
-    # that the QP's entries are of order one (DAQP's tolerances are absolute)
-    scale = np.concatenate([np.tile(1.0 / np.sqrt(np.diag(R)), N), [1e-3]])
+    # scaled variables: each U in units of its Bryson scale (R = 1), the slacks in mm and
+    # mm/s, so that the QP's entries are of order one (DAQP's tolerances are absolute)
+    scale = np.concatenate([np.tile(1.0 / np.sqrt(np.diag(R)), N), [1e-3, 1e-3]])
     H = H * np.outer(scale, scale)
     A_c = A_c * scale[None, :]
     from scipy.linalg import cho_factor, cho_solve
@@ -266,17 +302,19 @@ def design(params: ParameterSet, horizon: int | None = None, lam: float | None =
     H_chol = cho_factor(H[:3 * N, :3 * N])
     G_x = -cho_solve(H_chol, F_x * scale[:3 * N, None])
     G_d = -cho_solve(H_chol, F_d * scale[:3 * N, None])
-    Pi = np.vstack([np.linalg.matrix_power(A[np.ix_(d, d)], j) for j in range(1, N + 1)])
+    Pi = np.vstack([np.linalg.matrix_power(A_dd, j) for j in range(1, N + 1)])
     return MpcDesign(horizon=N, model=bm, Phi=Phi, Gamma=Gamma, Psi=Psi, H=H,
                      F_x=F_x * scale[:3 * N, None], F_d=F_d * scale[:3 * N, None], A_c=A_c,
-                     stroke_x=Sb @ Phi, stroke_d=Sb @ Psi, s_lim=s_lim, f_lo=f_lo, f_hi=f_hi,
+                     row_x=row_x, row_d=row_d, row_lo=row_lo, row_hi=row_hi,
+                     row_size=row_size, stroke_x=Sb @ Phi, stroke_d=Sb @ Psi, s_lim=s_lim,
+                     v_lim=(v_ext, v_ret), rate_x=Vb @ Phi, rate_d=Vb @ Psi,
                      A_dd=A_dd, slack_weight=w_e * 1e-3, scale=scale, H_chol=H_chol,
                      G_x=G_x, G_d=G_d, Pi=Pi)
 
 
 @dataclass
 class MpcSolution:
-    """One solve: the first move, the whole plan and the solver's account."""
+    """One solve: the first move, the whole plan, the slacks (m, m/s) and the solver's account."""
 
     u0: np.ndarray
     plan: np.ndarray
@@ -286,10 +324,14 @@ class MpcSolution:
     solve_time_s: float
     fallback: bool
     exitflag: int
+    rate_slack: float = 0.0
 
 
 def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None):
     """(f, upper, lower) of the QP for the state ``x0`` and lower-frame sequence ``D``.
+
+    The first entries of the bounds are the variables' (DAQP's convention): U free, the
+    two slacks non-negative; then one pair per row of ``A_c``.
 
     Parameters
     ----------
@@ -301,23 +343,15 @@ def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None):
     """
     if D is None:
         D = des.disturbance_prediction(x0[des.model["d"]])
-    N = des.horizon
-    f = np.zeros(3 * N + 1)
-    f[:3 * N] = des.F_x @ x0 + des.F_d @ D
-    f[-1] = des.slack_weight
-    s_free = des.stroke_x @ x0 + des.stroke_d @ D
-    rows = 4 * N
+    n_u = 3 * des.horizon
+    f = np.zeros(n_u + 2)
+    f[:n_u] = des.F_x @ x0 + des.F_d @ D
+    f[n_u:] = des.slack_weight
+    free = des.row_x @ x0 + des.row_d @ D
     big = 1e30
-    upper = np.empty(3 * rows + 3 * N + 1)
-    lower = np.empty_like(upper)
-    # simple bounds first (DAQP: the first entries bound the variables)
-    upper[:3 * N], lower[:3 * N] = big, -big
-    upper[3 * N], lower[3 * N] = big, 0.0
-    o = 3 * N + 1
-    upper[o:o + rows], lower[o:o + rows] = des.s_lim - s_free, -big
-    upper[o + rows:o + 2 * rows], lower[o + rows:o + 2 * rows] = big, -des.s_lim - s_free
-    upper[o + 2 * rows:] = np.tile(des.f_hi, N)
-    lower[o + 2 * rows:] = np.tile(des.f_lo, N)
+    upper = np.concatenate([np.full(n_u + 2, big), np.minimum(des.row_hi - free, big)])
+    lower = np.concatenate([np.full(n_u, -big), [0.0, 0.0],
+                            np.maximum(des.row_lo - free, -big)])
     return f, upper, lower
 
 
@@ -342,33 +376,25 @@ def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
     t0 = time.perf_counter()
     if D is None:
         D = des.Pi @ x0[des.model["d"]]
-    # the unconstrained minimiser over U (slack 0): the QP's solution whenever it meets
-    # every constraint (the slack's bound is then active with a positive multiplier,
-    # its linear weight), which it does while the strokes and forces are inside
     n_u = 3 * des.horizon
-    rows = 4 * des.horizon
+    n_b = n_u + 2
+    # the unconstrained minimiser over U (slacks 0): the QP's solution whenever it meets
+    # every row (the slacks' bounds are then active with positive multipliers, their
+    # linear weights), which it does while the strokes, rates and forces are inside
     u = des.G_x @ x0 + des.G_d @ D
-    strokes = des.A_c[:rows, :n_u] @ u + des.stroke_x @ x0 + des.stroke_d @ D
-    forces = des.A_c[2 * rows:, :n_u] @ u
-    f_lo, f_hi = np.tile(des.f_lo, des.horizon), np.tile(des.f_hi, des.horizon)
-    if (np.all(np.abs(strokes) <= des.s_lim + 1e-12) and np.all(forces <= f_hi)
-            and np.all(forces >= f_lo)):
-        z = np.append(u, 0.0) * des.scale
-        return MpcSolution(z[:3], z[:-1].reshape(-1, 3), 0.0, True, 0,
+    free = des.row_x @ x0 + des.row_d @ D
+    values = des.A_c[:, :n_u] @ u + free
+    if np.all(values <= des.row_hi + 1e-12) and np.all(values >= des.row_lo - 1e-12):
+        z = np.concatenate([u, [0.0, 0.0]]) * des.scale
+        return MpcSolution(z[:3], z[:n_u].reshape(-1, 3), 0.0, True, 0,
                            time.perf_counter() - t0, False, 1)
     f, upper, lower = qp_terms(des, x0, D)
     # constraint screening: the QP with the rows the unconstrained move violates or comes
     # near, then with those its solution violates too, until none is; its optimum then
     # meets every row with the left-out ones inactive, so it is the whole QP's
-    n_b = n_u + 1
     lo_all, up_all = lower[n_b:], upper[n_b:]
-    scale_rows = np.concatenate([np.full(2 * rows, des.s_lim),
-                                 np.maximum(np.abs(lo_all[2 * rows:]),
-                                            np.abs(up_all[2 * rows:]))])
-    near = np.concatenate([np.abs(strokes) > SCREEN * des.s_lim,
-                           np.abs(strokes) > SCREEN * des.s_lim,
-                           (forces > SCREEN * f_hi) | (forces < SCREEN * f_lo)])
-    keep = near.copy()
+    margin = (1.0 - SCREEN) * des.row_size
+    keep = (values > des.row_hi - margin) | (values < des.row_lo + margin)
     iters = 0
     flag = 0
     z = None
@@ -384,9 +410,9 @@ def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
         iters += int(info.get("iterations", 0)) if isinstance(info, dict) else 0
         if not (flag >= 1 and np.all(np.isfinite(z))):
             break
-        values = des.A_c @ np.asarray(z, float)
-        tol = 1e-7 * scale_rows
-        bad = (values > up_all + tol) | (values < lo_all - tol)
+        rows_z = des.A_c @ np.asarray(z, float)
+        tol = 1e-7 * des.row_size
+        bad = (rows_z > up_all + tol) | (rows_z < lo_all - tol)
         if not np.any(bad & ~keep):
             break
         keep |= bad
@@ -394,11 +420,11 @@ def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
     ok = flag >= 1 and z is not None and np.all(np.isfinite(z))
     if ok:
         z = np.asarray(z, float) * des.scale
-        return MpcSolution(z[:3], z[:-1].reshape(-1, 3), float(z[-1]), True, iters, dt,
-                           False, int(flag))
+        return MpcSolution(z[:3], z[:n_u].reshape(-1, 3), float(z[n_u]), True, iters, dt,
+                           False, int(flag), float(z[n_u + 1]))
     u0 = -des.model["K"] @ x0
     return MpcSolution(u0, np.tile(u0, (des.horizon, 1)), math.nan, False, iters, dt, True,
-                       int(flag))
+                       int(flag), math.nan)
 
 
 class MpcController:
@@ -435,7 +461,7 @@ class MpcController:
     ----------
     stats : dict
         ``solves``, ``fallbacks``, ``solve_time_s`` (list), ``iterations`` (list),
-        ``max_slack_m``.
+        ``max_slack_m``, ``max_rate_slack_m_s``.
     """
 
     def __init__(self, params: ParameterSet, preview=None, horizon: int | None = None,
@@ -458,7 +484,7 @@ class MpcController:
         self._ms = np.zeros((3, 4))
         self._est = None
         self.stats = {"solves": 0, "fallbacks": 0, "solve_time_s": [], "iterations": [],
-                      "max_slack_m": 0.0}
+                      "max_slack_m": 0.0, "max_rate_slack_m_s": 0.0}
 
     def report(self) -> dict:
         """Solves, fallbacks and solve times (ms: median, p99, max) for ``summary.json``."""
@@ -470,7 +496,9 @@ class MpcController:
                 "solve_p99_ms": float(np.percentile(t, 99)) if t.size else None,
                 "solve_max_ms": float(t.max()) if t.size else None,
                 "iterations_max": int(it.max()) if it.size else None,
-                "max_slack_mm": 1e3 * st["max_slack_m"], "horizon": self.design.horizon,
+                "max_slack_mm": 1e3 * st["max_slack_m"],
+                "max_rate_slack_mm_s": 1e3 * st["max_rate_slack_m_s"],
+                "horizon": self.design.horizon,
                 "preview": type(self.preview).__name__ if self.preview is not None
                 else "none"}
 
@@ -525,6 +553,7 @@ class MpcController:
         st["iterations"].append(sol.iterations)
         if sol.ok:
             st["max_slack_m"] = max(st["max_slack_m"], sol.slack)
+            st["max_rate_slack_m_s"] = max(st["max_rate_slack_m_s"], sol.rate_slack)
         u = sol.u0
         self.u_prev = u.copy()
         # the model states (force lags, filters) move on with the command they get

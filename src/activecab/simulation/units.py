@@ -11,8 +11,9 @@ from typing import Mapping
 __all__ = ["summary_units"]
 
 _ROT = ("roll", "pitch", "yaw")
-_SUFFIX_UNITS = (("_mm", "mm"), ("_lpm", "l/min"), ("_kw", "kW"), ("_n", "N"),
-                 ("_deg", "deg"), ("_fraction", "1"), ("_s", "s"), ("_ms", "ms"), ("_hz", "Hz"))
+_SUFFIX_UNITS = (("_mm_s", "mm/s"), ("_mm", "mm"), ("_lpm", "l/min"), ("_kw", "kW"),
+                 ("_n", "N"), ("_deg", "deg"), ("_fraction", "1"), ("_s", "s"), ("_ms", "ms"),
+                 ("_hz", "Hz"))
 _TOP_UNITS = {"excitation.speed": "m/s", "excitation.duration": "s", "sensor_seed": "1",
               "excitation.seed": "1", "sim_seconds_per_wall_second": "1"}
 
