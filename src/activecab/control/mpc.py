@@ -14,10 +14,10 @@ U = (U_0 .. U_{N-1}), D = (d_1 .. d_N)
 Cost (the LQG law's, :mod:`activecab.control.laws.lqg`): sum_{j<N} x_j' Q x_j + U_j' R U_j
 + x_N' P x_N, P the axes' discrete Riccati solutions, so that without constraints and
 without preview the first move is the LQ law's, U_0 = -K x_0 (tested). As a dense QP in
-z = (U, e):
+z = (U, e, e_v):
 
-    min 1/2 z' H z + f' z,   H = 2 (Gamma' Qb Gamma + Rb) (+ w_e for e),
-                             f = 2 Gamma' Qb (Phi x_0 + Psi D) (+ rho for e)
+    min 1/2 z' H z + f' z,   H = 2 (Gamma' Qb Gamma + Rb) (+ w for e and e_v),
+                             f = 2 Gamma' Qb (Phi x_0 + Psi D) (+ w for e and e_v)
     s.t.  |s_{i,j}| <= s_lim + e        strokes of the four cylinders at j = 1..N (soft)
           -v_ret - e_v <= s'_{i,j} <= v_ext + e_v   their rates (soft): the flow
           F_lo - F_0 <= M U_j <= F_hi - F_0   cylinder forces (hard, on the inputs)
@@ -32,8 +32,9 @@ push at supply pressure. The flow is the pump's and the accumulator's
 (``hydraulics.pump_flow_min`` + ``sizing.thesis_accumulator_flow``, 620 l/min) shared by
 the four cylinders: v_ext = Q / (4 A_A), v_ret = Q / (4 A_B), a linear stand-in for the
 total supply flow (loose with the default supply: 2 m/s). The slacks make every problem
-feasible (weight ``control.mpc_slack_weight`` linear and quadratic). The unconstrained minimiser (one
-Cholesky solve with the factor kept) is the solution whenever it meets the constraints;
+feasible (w = ``control.mpc_slack_weight``, linear and quadratic). The unconstrained
+minimiser (one Cholesky solve with the factor kept) is the solution whenever it meets the
+constraints;
 otherwise DAQP solves the QP (dual active set, dense) on the rows the unconstrained move
 violates or comes near, adding any its solution violates until none is (the left-out rows
 are then inactive, so the optimum is the whole QP's); when it fails or runs out of its
@@ -53,6 +54,7 @@ import numpy as np
 
 from activecab.control.axis_model import AXES
 from activecab.errors import InputError
+from activecab.params.memo import by_params
 from activecab.params.schema import ParameterSet
 
 __all__ = ["MpcDesign", "design", "solve", "MpcSolution", "block_model", "DISTURBANCE",
@@ -196,9 +198,13 @@ def allocation_matrix(params: ParameterSet) -> np.ndarray:
     return np.linalg.pinv(input_matrix(params))
 
 
+@by_params(maxsize=8)
 def design(params: ParameterSet, horizon: int | None = None, lam: float | None = None
            ) -> MpcDesign:
     """The condensed QP of the module docstring for ``horizon`` outer samples.
+
+    Computed once per distinct parameter set, horizon and ``lam`` within a process
+    (:func:`activecab.params.memo.by_params`; treat the result as read-only).
 
     Parameters
     ----------
