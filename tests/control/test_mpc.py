@@ -261,3 +261,26 @@ def test_a_python_controllers_forces_act_when_it_says(delay):
         assert np.allclose(ts["force_ref"][k], f), (t, delay)
         k_read = int(np.argmin(np.abs(ts.t - (t - delay * ts_o))))
         assert np.allclose(pos, ts["x_cyl"][k_read], atol=1e-9), (t, delay)
+
+
+def test_a_named_preview_is_built_on_the_runs_drive(params, tmp_path):
+    """``law=MpcController(p, "perfect")`` and ``--law activecab.control.mpc:
+    MpcPerfectPreview``: the run hands its drive to ``prepare``."""
+    import json
+
+    import activecab
+    from activecab.cli import main
+    from activecab.errors import InputError
+
+    r = activecab.simulate(params, duration=2.0, seed=0, variants=["active"],
+                           law=mpc.MpcController(params, "perfect", horizon=10))
+    assert r.summary["law"]["report"]["preview"] == "PerfectPreview"
+    out = tmp_path / "out"
+    assert main(["simulate", "--law", "activecab.control.mpc:MpcSensorPreview",
+                 "--hardware", "active", "--duration", "2", "--no-report",
+                 "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["law"]["report"]["preview"] == "SensorPreview"
+    assert summary["law"]["report"]["fallbacks"] == 0
+    with pytest.raises(InputError, match="preview"):
+        mpc.MpcController(params, "psychic")

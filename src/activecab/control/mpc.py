@@ -58,10 +58,13 @@ from activecab.params.memo import by_params
 from activecab.params.schema import ParameterSet
 
 __all__ = ["MpcDesign", "design", "solve", "MpcSolution", "block_model", "DISTURBANCE",
-           "MpcController", "estimate_array", "qp_terms", "allocation_matrix"]
+           "MpcController", "MpcPerfectPreview", "MpcSensorPreview", "PREVIEWS",
+           "estimate_array", "qp_terms", "allocation_matrix"]
 
 #: the lower frame's states of each axis model (names)
 DISTURBANCE = ("q_l", "v_l")
+#: the previews an :class:`MpcController` builds by name on the run's drive
+PREVIEWS = ("none", "perfect", "sensor")
 #: constraint screening: rows whose unconstrained value is beyond this share of their
 #: bound go into the first QP; passes before the whole set is taken
 SCREEN = 0.8
@@ -453,9 +456,11 @@ class MpcController:
     Parameters
     ----------
     params : ParameterSet
-    preview : Preview, optional
-        A source of the lower frame's future motion (``preview.sequence(t, ts, n)``);
-        default none.
+    preview : Preview or {"none", "perfect", "sensor"}, optional
+        A source of the lower frame's future motion (``preview.sequence(t, ts, n, d0,
+        a_dd)``), or its name: ``"perfect"`` and ``"sensor"`` are built on the drive the
+        run gets (:meth:`prepare`, which :func:`activecab.simulate` and the command line
+        call); default none.
     horizon : int, optional
         Default ``control.mpc_horizon``.
     time_limit_s : float
@@ -476,7 +481,9 @@ class MpcController:
 
         self.params = params
         self.design = design(params, horizon)
-        self.preview = preview
+        if isinstance(preview, str) and preview not in PREVIEWS:
+            raise InputError("preview", preview, f"one of {', '.join(PREVIEWS)} or a preview")
+        self.preview = None if preview == "none" else preview
         self.time_limit_s = float(time_limit_s)
         if delay_samples not in (0, 1):
             raise InputError("delay_samples", delay_samples, "0 (within the sample) or 1")
@@ -491,6 +498,21 @@ class MpcController:
         self._est = None
         self.stats = {"solves": 0, "fallbacks": 0, "solve_time_s": [], "iterations": [],
                       "max_slack_m": 0.0, "max_rate_slack_m_s": 0.0}
+
+    def prepare(self, motion) -> None:
+        """Build a named preview (``"perfect"``, ``"sensor"``) on the drive of the run.
+
+        Parameters
+        ----------
+        motion : LowerFrameMotion
+        """
+        from activecab.control.preview import PerfectPreview, SensorPreview
+
+        if self.preview == "perfect":
+            self.preview = PerfectPreview(motion)
+        elif self.preview == "sensor":
+            speed = motion.meta.get("speed_m_s") or 1.0
+            self.preview = SensorPreview(motion, speed=float(speed))
 
     def report(self) -> dict:
         """Solves, fallbacks and solve times (ms: median, p99, max) for ``summary.json``."""
@@ -542,6 +564,9 @@ class MpcController:
             nxt = self.x.copy()                     # U_k acts from k on
             t_first = t
         D = None
+        if isinstance(self.preview, str):
+            raise InputError("preview", self.preview, "a preview built by prepare(motion) "
+                             "before the run")
         if self.preview is not None:
             # the preview's changes from now on, anchored on the estimate's lower-frame
             # states (the estimate and the preview differ by their slow parts: the
@@ -569,6 +594,30 @@ class MpcController:
                               est[Est.THETA], est[Est.R], est[Est.P], est[Est.PHI_D],
                               est[Est.THETA_D], self.pm, forces)
         return forces
+
+
+class MpcPerfectPreview(MpcController):
+    """:class:`MpcController` with the perfect preview of the run's drive (for ``--law``).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    """
+
+    def __init__(self, params: ParameterSet):
+        super().__init__(params, "perfect")
+
+
+class MpcSensorPreview(MpcController):
+    """:class:`MpcController` with the look-ahead sensor's preview (for ``--law``).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    """
+
+    def __init__(self, params: ParameterSet):
+        super().__init__(params, "sensor")
 
 
 def estimate_array(estimate: dict) -> np.ndarray:
