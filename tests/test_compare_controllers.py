@@ -154,3 +154,20 @@ def test_the_transmissibility_table_is_simulated_and_predicted(out, comparison):
     assert tr["variants"]["active:skyhook"]["roll"]["simulated"][3] == pytest.approx(
         direct, rel=1e-12)
     assert "Transmissibility by sine tests" in (out / "report.html").read_text()
+
+
+def test_a_python_controller_joins_the_comparison(tmp_path):
+    """``--laws thesis,activecab.control.mpc:MpcPerfectPreview``: the MPC runs on the same
+    drive, a fresh controller per drive, with its report in the summary; the sine tests
+    are the registered laws' only."""
+    folder = tmp_path / "out"
+    name = "activecab.control.mpc:MpcPerfectPreview"
+    assert main(["compare-controllers", "--laws", f"thesis,{name}", "--duration", "2",
+                 "--seeds", "0,1", "--out", str(folder)]) == 0
+    cmp = json.loads((folder / "comparison.json").read_text())
+    mpc_rows = [r for r in cmp["rows"] if r["variant"] == f"active:{name}"]
+    assert [r["seed"] for r in mpc_rows] == [0, 1]
+    runs = [r for r in cmp["runs"] if r["variant"] == f"active:{name}"]
+    assert all(r["summary"]["comfort"]["a8"] > 0 for r in runs)
+    assert f"active:{name}" not in cmp["transmissibility"]["variants"]
+    assert "active:thesis" in cmp["transmissibility"]["variants"]

@@ -52,7 +52,8 @@ def check_options(params: ParameterSet, laws: Sequence[str] | None,
     ----------
     params : ParameterSet
     laws : sequence of str or None
-        Registered law names (``None``: every registered law).
+        Registered law names or Python controllers as ``module:Class`` (``None``: every
+        registered law).
     speeds : sequence of float
         m/s, each > 0 and <= 10.
     seeds : sequence of int
@@ -83,9 +84,15 @@ def check_options(params: ParameterSet, laws: Sequence[str] | None,
         raise InputError(opt["laws"], typed["laws"] or "", f"one or more of "
                          f"{', '.join(names)}, separated by commas")
     for law in laws:
+        if isinstance(law, str) and ":" in law:     # a Python controller, module:Class
+            from activecab.control.python_laws import resolve_law
+
+            resolve_law(law, params, opt["laws"])
+            continue
         if not isinstance(law, str) or law not in names:
             raise InputError(opt["laws"], typed["laws"] or law, f"registered laws among "
-                             f"{', '.join(names)}, separated by commas; {law!r} is none")
+                             f"{', '.join(names)} or module:Class, separated by commas; "
+                             f"{law!r} is none")
     if len(set(laws)) != len(laws):
         raise InputError(opt["laws"], typed["laws"] or list(laws), "each law once")
     if not speeds:
@@ -224,7 +231,8 @@ def transmissibility_table(params: ParameterSet, variants: dict, settings=None,
     """Transmissibility of each variant per axis by sine tests, beside the law's prediction.
 
     Simulated: :func:`activecab.studies.sine_transmissibility.sine_transmissibility` (one
-    lower-frame sine per axis and frequency, the whole nonlinear cascade) at
+    lower-frame sine per axis and frequency, the whole nonlinear cascade; registered laws
+    only, the comparison leaves Python controllers out of it) at
     :data:`TRANSMISSIBILITY_HZ` and on a 1 Hz grid over :data:`TRANSMISSIBILITY_BAND_HZ`,
     whose maximum is reported. Predicted: the law's linear model
     (:attr:`activecab.control.interface.Law.transmissibility`), where the law has one.
@@ -343,8 +351,14 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
             for variants, law, law_name in jobs:
                 for ctrl in variants:
                     t0 = time.perf_counter()
+                    run_law = law
+                    if ":" in law:   # a Python controller: a fresh one for each drive
+                        from activecab.control.python_laws import resolve_law
+
+                        run_law = resolve_law(law, params, "laws")[1]
                     job = run_main_job(params, motion, (ctrl,), seed=seed, settings=settings,
-                                       params_source=params_source, law=law)
+                                       params_source=params_source, law=run_law,
+                                       law_name=law_name)
                     model = job.summary["model"]
                     variant = ctrl if law_name is None else f"{ctrl}:{law_name}"
                     summary = job.summary[ctrl]
@@ -364,4 +378,5 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
                       wall_time_s=time.perf_counter() - start,
                       transmissibility=transmissibility_table(
                           params, {v: (v.partition(":")[0], v.partition(":")[2] or None)
-                                   for v in default_runs}, settings, seeds[0]))
+                                   for v in default_runs
+                                   if ":" not in v.partition(":")[2]}, settings, seeds[0]))
