@@ -284,3 +284,25 @@ def test_a_named_preview_is_built_on_the_runs_drive(params, tmp_path):
     assert summary["law"]["report"]["fallbacks"] == 0
     with pytest.raises(InputError, match="preview"):
         mpc.MpcController(params, "psychic")
+
+
+def test_run_after_python_forces_goes_back_to_the_law(params):
+    """``step(forces)`` then ``run()``: the compiled law drives the rest (the forces do not
+    stick); ``run()`` while paused after ``measure()`` is refused."""
+    from activecab.errors import InputError
+    from activecab.mechanics.frame import static_forces
+
+    motion = excitation.build(params, duration=2.0, seed=0)
+    ref = Cascade(params, motion, "active", seed=0).run().result()
+    cas = Cascade(params, motion, "active", seed=0)
+    cas.run(until=-cas.ts)
+    cas.step(static_forces(params) + 500.0)
+    ts = cas.run().result()
+    late = ts.t > 1.0
+    assert not np.allclose(ts["force_ref"][late], static_forces(params) + 500.0)
+    assert np.allclose(ts["force_ref"][late], ref["force_ref"][late], rtol=0.2, atol=300.0)
+    cas2 = Cascade(params, motion, "active", seed=0)
+    cas2.run(until=-cas2.ts)
+    cas2.measure()
+    with pytest.raises(InputError, match="measure"):
+        cas2.run()

@@ -353,7 +353,14 @@ class Cascade:
             Called as ``progress(t, t_end)`` after each chunk.
         chunk_s : float
             Simulated seconds per compiled call.
+
+        The run's compiled law sets the forces (forces given to :meth:`step` before do
+        not carry over); after :meth:`measure` the forces for that sample come first.
         """
+        if self.opt[Opt.PENDING]:
+            raise InputError("run", "after measure()", "step(forces) first: the kernel "
+                             "waits for that sample's forces")
+        self.opt[Opt.OVERRIDE] = 0
         k_end = self.samples if until is None else min(
             self.samples, self.n_settle + int(round(until / self.ts)) + 1)
         step = max(self.inner_per_outer, int(round(chunk_s / self.ts)))
