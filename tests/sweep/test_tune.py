@@ -155,3 +155,25 @@ def test_tune_on_several_seeds_checks_unseen_ones(client):
     row = run_point(task)
     assert row["outputs"]["active.comfort.a8"] == pytest.approx(
         result.check["best"]["per_seed"][0]["a8"], rel=1e-12)
+
+
+def test_a_sweep_point_runs_a_python_controller():
+    """``[sweep] law = "activecab.control.mpc:MpcPerfectPreview"``: the point runs the MPC
+    with the preview of its own drive; an unimportable one is refused by the spec."""
+    short = Scenario(name="short", duration=2.0, speed=1.0, seed=0)
+    law = "activecab.control.mpc:MpcPerfectPreview"
+    task = Task(0, {}, {}, {}, short.model_dump(), ("passive", "active"),
+                ("active.comfort.a8", "passive.comfort.a8"), 0.5, "test", law)
+    row = run_point(task)
+    assert row["error"] is None
+    assert 0 < row["outputs"]["active.comfort.a8"] < row["outputs"]["passive.comfort.a8"]
+
+
+def test_a_sweep_file_naming_a_missing_controller_is_refused(tmp_path):
+    from activecab.sweep.spec import load_spec
+
+    f = tmp_path / "s.toml"
+    f.write_text('[sweep]\noutputs = ["active.comfort.a8"]\nlaw = "no_such_module:Law"\n'
+                 '[parameters]\n"cabin.mass" = [1800.0, 2000.0]\n')
+    with pytest.raises(InputError, match="sweep.law"):
+        load_spec(f)

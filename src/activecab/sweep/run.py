@@ -165,6 +165,7 @@ def run_point(task: Task) -> dict:
     """
     import numpy as np
 
+    from activecab.control.laws import DEFAULT_LAW
     from activecab.simulation.cascade import Cascade, Settings
     from activecab.simulation.summary import summarize
     from activecab.studies.checks import named
@@ -178,10 +179,22 @@ def run_point(task: Task) -> dict:
         settings = Settings(settle_s=task.settle_s)
         motion = point_motion(params, scenario)
         summaries = {}
+        python_law = ":" in task.law   # module:Class, a fresh controller per point
         for ctrl in task.controllers:
-            cascade = Cascade(params, motion, ctrl, scenario.seed, settings,
-                              law=task.law).run()
-            ts = cascade.result()
+            if python_law and ctrl == "active":
+                from activecab.control.python_laws import resolve_law
+                from activecab.simulation.cascade import run_with_controller
+
+                controller = resolve_law(task.law, params, f"{task.origin}: sweep.law")[1]
+                cascade = Cascade(params, motion, ctrl, scenario.seed, settings)
+                prepare = getattr(controller, "prepare", None)
+                if callable(prepare):
+                    prepare(motion)
+                ts = run_with_controller(cascade, controller)
+            else:
+                cascade = Cascade(params, motion, ctrl, scenario.seed, settings,
+                                  law=task.law if not python_law else DEFAULT_LAW).run()
+                ts = cascade.result()
             for name in ("z_e", "phi", "theta", "x_cyl"):
                 if not np.all(np.isfinite(ts[name])):
                     raise FloatingPointError(f"the {ctrl} run diverged (non-finite {name})")

@@ -270,9 +270,13 @@ def parse_spec(data: dict, origin: str = "<mapping>", base_dir: str | Path = "."
     for key in spec.sweep.outputs:
         _check_output(origin, key, spec.sweep.controllers)
     from activecab.control.laws import LAWS
-    if spec.sweep.law not in LAWS:
+    if ":" in spec.sweep.law:          # a Python controller: importable, with update()
+        from activecab.control.python_laws import resolve_law
+
+        resolve_law(spec.sweep.law, None, f"{origin}: sweep.law")
+    elif spec.sweep.law not in LAWS:
         raise InputError(f"{origin}: sweep.law", spec.sweep.law,
-                         f"a registered law ({', '.join(LAWS.names())})")
+                         f"a registered law ({', '.join(LAWS.names())}) or module:Class")
     s = spec.sweep
     if s.sampling == "grid":
         for name, axis in spec.parameters.items():
