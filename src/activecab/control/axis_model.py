@@ -91,11 +91,10 @@ def stroke_scale(params: ParameterSet, axis: str) -> float:
     Heave moves all four strokes alike; roll (pitch) of q_r moves the left (front) and
     right (rear) cylinders by q_r times half the track (wheelbase) of the joints.
     """
-    x, y = params.geometry.joints()
     if axis == "heave":
         return 1.0
-    half = 0.5 * float(y[1] - y[0]) if axis == "roll" else 0.5 * float(x[2] - x[0])
-    return 1.0 / half
+    geo = params.geometry
+    return 2.0 / (geo.l_width if axis == "roll" else geo.l_length)
 
 
 def force_scale(params: ParameterSet, axis: str) -> float:
@@ -192,9 +191,7 @@ def axis_model(params: ParameterSet, axis: str, lam: float | None = None) -> Axi
     lam = default_lambda(params) if lam is None else float(lam)
     n_f = int(ctl.imc_order)
     inertia = axis_inertia(params, axis)
-    b = params.bushings
-    k_b, d_b = {"heave": (0.0, 0.0), "roll": (b.k_roll, b.d_roll),
-                "pitch": (b.k_pitch, b.d_pitch)}[axis]
+    k_b, d_b = params.bushings.of_axis(axis)
     a = 2.0 * math.pi * ctl.lqg_drift_hz
     g = params.environment.g
     cab = params.cabin

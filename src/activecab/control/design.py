@@ -600,8 +600,7 @@ def transmissibility(params: ParameterSet, axis: str, f_hz, designs=None,
         H = ev(chain_tf(heave_reference_filter(ctl.heave_hp_hz, ctl.heave_lp_hz, ts)))
         out = zoh * (cy * (1 - H * s**2) + kc) / (inertia * s**2 + zoh * (cy + kc))
     else:
-        b = params.bushings
-        kb, db = (b.k_roll, b.d_roll) if axis == "roll" else (b.k_pitch, b.d_pitch)
+        kb, db = params.bushings.of_axis(axis)
         k_tip = 0.0 if feedback_linearisation else params.environment.g * (
             params.static_moment) + (params.cabin.coeff_rod if params.cabin else 0.0)
         lp = ev(chain_tf(lowpass(reference_lowpass_hz(params), ts)))

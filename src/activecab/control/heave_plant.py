@@ -43,10 +43,9 @@ def mode_mount(params: ParameterSet, mode: str) -> tuple[float, float, float]:
     mass = modal_masses(params)[mode]
     if mode == "heave":
         return mass, 0.0, 0.0
-    x, y = params.geometry.joints()
-    half = 0.5 * float(y[1] - y[0]) if mode == "roll" else 0.5 * float(x[2] - x[0])
-    b = params.bushings
-    k, d = (b.k_roll, b.d_roll) if mode == "roll" else (b.k_pitch, b.d_pitch)
+    geo = params.geometry
+    half = 0.5 * (geo.l_width if mode == "roll" else geo.l_length)
+    k, d = params.bushings.of_axis(mode)
     return mass, k / (4.0 * half**2), d / (4.0 * half**2)
 
 

@@ -140,8 +140,7 @@ def axis_plant(params: ParameterSet, axis: str, kind: str = "design") -> control
     minv = np.linalg.inv(params.inertia)
     i = 0 if axis == "roll" else 1
     gain = minv[i, i]  # I_2 of eq. 4.13 for roll
-    b = params.bushings
-    k, d = (b.k_roll, b.d_roll) if axis == "roll" else (b.k_pitch, b.d_pitch)
+    k, d = params.bushings.of_axis(axis)
     k_tip = params.environment.g * params.static_moment + (
         params.cabin.coeff_rod if params.cabin else 0.0)
     den = {"design": [1.0, 0.0, 0.0],

@@ -247,6 +247,16 @@ class Bushings(_Section):
     d_pitch: float = quantity(57.3, "N m s/rad", "derived", "D_conical, by analogy with "
                               "k_pitch = K_conical", ge=0)
 
+    def of_axis(self, axis: str) -> tuple[float, float]:
+        """Stiffness (N m/rad) and damping (N m s/rad) about ``axis``; heave has none.
+
+        Parameters
+        ----------
+        axis : {"heave", "roll", "pitch"}
+        """
+        return {"heave": (0.0, 0.0), "roll": (self.k_roll, self.d_roll),
+                "pitch": (self.k_pitch, self.d_pitch)}[axis]
+
 
 class Hydraulics(_Section):
     """Cylinders, valves and supply (thesis chapters 5 and 8)."""

@@ -86,9 +86,6 @@ def gains(params: ParameterSet, alpha: float = 1.0,
     w = 2.0 * math.pi * k.skyhook_centring_hz
     tip = params.environment.g * params.static_moment + (
         params.cabin.coeff_rod if params.cabin else 0.0)
-    b = params.bushings
-    passive = {"heave": (0.0, 0.0), "roll": (b.k_roll, b.d_roll),
-               "pitch": (b.k_pitch, b.d_pitch)}
     out = {}
     for axis in AXES:
         inertia = axis_inertia(params, axis)
@@ -99,7 +96,7 @@ def gains(params: ParameterSet, alpha: float = 1.0,
             raise InputError("control.skyhook_centring_hz", k.skyhook_centring_hz,
                              f"a centring frequency whose {axis} stiffness I w^2 exceeds the "
                              f"cabin's tipping stiffness {tipping:.0f} N m/rad")
-        k_b, d_b = passive[axis]
+        k_b, d_b = params.bushings.of_axis(axis)
         k_c = k_total - k_b + (0.0 if feedback_linearisation else tipping)
         d_c = 2.0 * k.skyhook_centring_zeta * w * inertia - d_b
         out[axis] = {"c_sky": alpha * g_sky, "c_ground": (1.0 - alpha) * g_sky,
@@ -261,9 +258,7 @@ def transmissibility(params: ParameterSet, axis: str, f_hz, alpha: float = 1.0):
         Skyhook weight (1 skyhook; the hybrid law's ``control.hybrid_alpha``).
     """
     g = gains(params, alpha)[axis]
-    b = params.bushings
-    k_b, d_b = {"heave": (0.0, 0.0), "roll": (b.k_roll, b.d_roll),
-                "pitch": (b.k_pitch, b.d_pitch)}[axis]
+    k_b, d_b = params.bushings.of_axis(axis)
     ts = params.control.outer_ts
     s = 2j * np.pi * np.atleast_1d(np.asarray(f_hz, float))
     z = (1 - np.exp(-s * ts)) / (s * ts)
