@@ -85,10 +85,12 @@ INPUTS = ("previous", "mean", "current")
 #: floor of each measurement or input variance (units squared): ideal sensors
 VARIANCE_FLOOR = 1e-12
 
-Coef = layout("Coef", [("TS", 1), ("MID", 1), ("A_A", 1), ("A_B", 1), ("INPUT", 1),
-                       ("A", NX * NX), ("B", NX * NU), ("C", NY * NX), ("K", NX * NY)],
-              "Coefficients of the Kalman estimator (matrices row-major).")
-St = layout("St", [("X", NX), ("U", NU), ("XP", NX), ("Y", NY), ("UW", NU)],
+#: the layouts' fields (the time-varying filter's layouts begin with them)
+COEF_FIELDS = [("TS", 1), ("MID", 1), ("A_A", 1), ("A_B", 1), ("INPUT", 1),
+               ("A", NX * NX), ("B", NX * NU), ("C", NY * NX), ("K", NX * NY)]
+ST_FIELDS = [("X", NX), ("U", NU), ("XP", NX), ("Y", NY), ("UW", NU)]
+Coef = layout("Coef", COEF_FIELDS, "Coefficients of the Kalman estimator (matrices row-major).")
+St = layout("St", ST_FIELDS,
             "State of the Kalman estimator: estimate, previous input, work arrays.")
 
 

@@ -33,17 +33,13 @@ NX, NU, NY = K.NX, K.NU, K.NY
 P0_SCALE = 100.0
 
 # the steady-state filter's layouts first (its helpers read them), then the recursion's
-Coef = layout("Coef", [("TS", 1), ("MID", 1), ("A_A", 1), ("A_B", 1), ("INPUT", 1),
-                       ("A", NX * NX), ("B", NX * NU), ("C", NY * NX), ("K", NX * NY),
-                       ("GQG", NX * NX), ("R", NY * NY), ("P0", NX * NX)],
+Coef = layout("Coef", K.COEF_FIELDS + [("GQG", NX * NX), ("R", NY * NY), ("P0", NX * NX)],
               "Coefficients of the time-varying Kalman estimator (matrices row-major).")
-St = layout("St", [("X", NX), ("U", NU), ("XP", NX), ("Y", NY), ("UW", NU),
-                   ("P", NX * NX), ("PM", NX * NX), ("S", NY * NY), ("PCT", NX * NY),
-                   ("KG", NX * NY), ("IKC", NX * NX), ("W", NX * NX)],
+St = layout("St", K.ST_FIELDS + [("P", NX * NX), ("PM", NX * NX), ("S", NY * NY),
+                                 ("PCT", NX * NY), ("KG", NX * NY), ("IKC", NX * NX),
+                                 ("W", NX * NX)],
             "State of the time-varying Kalman estimator: the steady-state one's, the "
             "covariance P, and work arrays.")
-assert all(int(getattr(Coef, f)) == int(getattr(K.Coef, f)) for f in ("MID", "A", "K"))
-assert all(int(getattr(St, f)) == int(getattr(K.St, f)) for f in ("X", "U", "Y", "UW"))
 
 
 def build(params: ParameterSet, options, tuning: K.KalmanTuning | None = None
