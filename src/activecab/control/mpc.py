@@ -459,8 +459,8 @@ class MpcController:
     preview : Preview or {"none", "perfect", "sensor"}, optional
         A source of the lower frame's future motion (``preview.sequence(t, ts, n, d0,
         a_dd)``), or its name: ``"perfect"`` and ``"sensor"`` are built on the drive the
-        run gets (:meth:`prepare`, which :func:`activecab.simulate` and the command line
-        call); default none.
+        run gets (:meth:`prepare`, which :func:`activecab.simulation.cascade.
+        run_with_controller` calls); default none.
     horizon : int, optional
         Default ``control.mpc_horizon``.
     time_limit_s : float

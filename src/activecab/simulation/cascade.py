@@ -509,7 +509,9 @@ def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSe
     k + 1 (one sample of computation delay), or, if it says ``delay_samples = 0`` (a
     controller that computes well within the sample, as the compiled laws do), from
     sample k itself (:meth:`Cascade.measure`; the simplified plant only, the detailed
-    one keeps the delay). The settling phase uses the run's compiled law.
+    one keeps the delay). A controller with ``prepare(motion)`` gets the run's drive
+    first (the MPC builds its preview on it). The settling phase uses the run's
+    compiled law.
 
     Parameters
     ----------
@@ -522,6 +524,9 @@ def run_with_controller(cascade: Cascade, controller: OuterController) -> TimeSe
     TimeSeries or None
         The run's series; ``None`` for a cascade with a sink (the sink had them).
     """
+    prepare = getattr(controller, "prepare", None)
+    if callable(prepare):  # e.g. the MPC's preview of this drive
+        prepare(cascade.motion)
     cascade.run(until=-cascade.ts)  # settle with the compiled law
     within = getattr(controller, "delay_samples", 1) == 0 and cascade.plant_name == "simplified"
     if within:

@@ -218,9 +218,6 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
             stream.attrs["law"] = law_name
         try:
             if python:
-                prepare = getattr(python_law, "prepare", None)
-                if callable(prepare):  # e.g. the MPC's preview of this drive
-                    prepare(motion)
                 run_with_controller(cascade, python_law)
             else:
                 cascade.run(progress=None if progress is None else

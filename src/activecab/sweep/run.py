@@ -187,9 +187,6 @@ def run_point(task: Task) -> dict:
 
                 controller = resolve_law(task.law, params, f"{task.origin}: sweep.law")[1]
                 cascade = Cascade(params, motion, ctrl, scenario.seed, settings)
-                prepare = getattr(controller, "prepare", None)
-                if callable(prepare):
-                    prepare(motion)
                 ts = run_with_controller(cascade, controller)
             else:
                 cascade = Cascade(params, motion, ctrl, scenario.seed, settings,
