@@ -255,7 +255,8 @@ def transmissibility_table(params: ParameterSet, variants: dict, settings=None,
         None}}}}`` (magnitudes, upper over lower).
     """
     from activecab.control.laws import get_law
-    from activecab.studies.sine_transmissibility import AMPLITUDES, sine_transmissibility
+    from activecab.studies.sine_transmissibility import (ACCELERATIONS, AMPLITUDES,
+                                                         sine_transmissibility)
 
     lo, hi = TRANSMISSIBILITY_BAND_HZ
     grid = [float(f) for f in np.arange(lo, hi + 0.5)]
@@ -263,7 +264,9 @@ def transmissibility_table(params: ParameterSet, variants: dict, settings=None,
     out = {"f_hz": list(TRANSMISSIBILITY_HZ), "band_hz": [lo, hi], "band_grid_hz": grid,
            "method": "sine tests: one lower-frame sine per axis and frequency (amplitudes "
                      f"{AMPLITUDES['heave'] * 1e3:g} mm heave, "
-                     f"{math.degrees(AMPLITUDES['roll']):g} deg roll and pitch)",
+                     f"{math.degrees(AMPLITUDES['roll']):g} deg roll and pitch, at most "
+                     f"{ACCELERATIONS['heave']:g} m/s^2 and {ACCELERATIONS['roll']:g} "
+                     "rad/s^2)",
            "variants": {}}
     for variant, (hardware, law_name) in variants.items():
         predict = get_law(law_name).transmissibility if law_name else None

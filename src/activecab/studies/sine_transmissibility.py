@@ -10,6 +10,15 @@ the fundamental of the upper frame's same axis over the next ``periods`` is fitt
 least squares (sine, cosine and a constant); the ratio of the two fundamentals is the
 complex transmissibility of the nonlinear cascade at that amplitude, sensors, estimator,
 law, force loops and valves included.
+
+The level (:func:`test_amplitude`): :data:`AMPLITUDES` at low frequency, and above the
+frequency where it reaches :data:`ACCELERATIONS` a constant acceleration amplitude, as a
+shaker test of a seat or cab is run (ISO 10326-1 drives its tests with a prescribed
+acceleration, not displacement). A constant 0.5 deg of pitch at 10 Hz asks the lower
+frame for 34 rad/s^2, some 3,000 times what the forest drive has in that one-third
+octave (0.01 rad/s^2): the valves saturate and the run measures their limit cycle, not
+a transmissibility. With 1 rad/s^2 and 1 m/s^2 the test stays 10-100 times above the
+drive's content at every frequency and within what the hardware answers linearly.
 """
 
 from __future__ import annotations
@@ -22,12 +31,28 @@ import numpy as np
 from activecab.errors import InputError
 from activecab.params.schema import ParameterSet
 
-__all__ = ["AMPLITUDES", "SERIES", "fundamental", "sine_transmissibility"]
+__all__ = ["AMPLITUDES", "ACCELERATIONS", "SERIES", "test_amplitude", "fundamental",
+           "sine_transmissibility"]
 
-#: default amplitudes: small enough to stay linear, large against the sensors' noise
+#: default amplitudes at low frequency (m, rad): large against the sensors' noise
 AMPLITUDES = {"heave": 0.005, "roll": math.radians(0.5), "pitch": math.radians(0.5)}
+#: acceleration amplitudes (m/s^2, rad/s^2) the default level does not exceed
+ACCELERATIONS = {"heave": 1.0, "roll": 1.0, "pitch": 1.0}
 #: the lower and upper frame's series of each axis (simulation.results)
 SERIES = {"heave": ("z_l", "z_e"), "roll": ("phi_l", "phi"), "pitch": ("theta_l", "theta")}
+
+
+def test_amplitude(axis: str, f_hz: float) -> float:
+    """The default sine amplitude (m or rad) of ``axis`` at ``f_hz``: min(A, a / (2 pi f)^2).
+
+    A from :data:`AMPLITUDES`, a from :data:`ACCELERATIONS` (module docstring).
+
+    Parameters
+    ----------
+    axis : {"heave", "roll", "pitch"}
+    f_hz : float
+    """
+    return min(AMPLITUDES[axis], ACCELERATIONS[axis] / (2.0 * math.pi * f_hz) ** 2)
 
 
 def fundamental(t: np.ndarray, x: np.ndarray, f_hz: float) -> complex:
@@ -64,7 +89,7 @@ def sine_transmissibility(params: ParameterSet, axis: str, freqs: Sequence[float
     seed : int
         Sensor-noise seed.
     amplitude : float, optional
-        m or rad; default :data:`AMPLITUDES`.
+        m or rad at every frequency; default :func:`test_amplitude`.
     periods, settle_periods : int
         Periods fitted, and periods (at least ``min_settle_s``) let settle before.
     min_settle_s : float
@@ -81,10 +106,10 @@ def sine_transmissibility(params: ParameterSet, axis: str, freqs: Sequence[float
 
     if axis not in SERIES:
         raise InputError("axis", axis, f"one of {', '.join(SERIES)}")
-    amp = AMPLITUDES[axis] if amplitude is None else float(amplitude)
     lower, upper = SERIES[axis]
     out = np.empty(len(freqs), complex)
     for i, f in enumerate(freqs):
+        amp = test_amplitude(axis, f) if amplitude is None else float(amplitude)
         settle = max(min_settle_s, settle_periods / f)
         motion = sine(axis, amp, f, settle + periods / f)
         run = Cascade(params, motion, hardware, seed, settings, law=law).run()
