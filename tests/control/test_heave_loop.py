@@ -170,3 +170,33 @@ def test_batched_frequency_response_equals_python_control():
     w = np.logspace(-1, math.log10(0.99 * math.pi / P.dt), 50)
     z = np.exp(1j * w * P.dt)
     assert np.allclose(hl.ss_response(P, z), np.squeeze(P(z)), rtol=1e-10, atol=0)
+
+
+def _with_bandwidth(hz):
+    return from_mapping({"name": "cabin", "control": {"inner_bandwidth_hz": hz}})
+
+
+@pytest.mark.parametrize("mode", ["roll", "pitch"])
+def test_force_loop_gain_margin_is_where_the_closed_loop_goes_unstable(mode):
+    """Scaling the force loop's gain by its gain margin puts a closed-loop pole on the
+    unit circle: 2 % less is stable, 2 % more is not (the margin is that of the loop)."""
+    import control
+
+    p = _with_bandwidth(30.0)
+    L = hl.force_loop_gain(p, mode)
+    m = hl.margins(L, n=4000)
+    k = 10.0 ** (m["gain_margin_db"] / 20.0)
+    radius = [np.abs(control.feedback(L * (k * f), 1).poles()).max() for f in (0.98, 1.02)]
+    assert radius[0] < 1.0 < radius[1]
+
+
+def test_faster_force_loops_have_less_margin():
+    """The peak sensitivity grows with the force loops' bandwidth (the 70 Hz valve and
+    the 500 Hz sampling leave less phase): the thesis' 15 Hz loop within 6 dB, a 50 Hz
+    one beyond the tuner's bound."""
+    from activecab.sweep.tune import FORCE_LOOP_PEAK_DB
+
+    peaks = [max(m["peak_sensitivity_db"] for m in hl.force_loop_margins(
+        _with_bandwidth(hz)).values()) for hz in (15.0, 30.0, 50.0)]
+    assert peaks[0] < peaks[1] < peaks[2]
+    assert peaks[0] < 6.0 and peaks[2] > FORCE_LOOP_PEAK_DB

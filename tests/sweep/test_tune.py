@@ -97,7 +97,7 @@ def test_tune_says_plainly_when_no_trial_beat_the_start():
     assert line.startswith("no trial beat the starting design (4 trials") and "%" not in line
     assert improvement_line(-0.01, 1, 2.0).startswith("no trial beat")
     assert improvement_line(0.123, 8, 2.0).startswith("improvement 12.3 %")
-    assert improvement_line(0.1, 8, 2.0, feasible=False).endswith("met both constraints)")
+    assert improvement_line(0.1, 8, 2.0, feasible=False).endswith("met every constraint)")
 
 
 def test_each_law_has_its_own_search_space():
@@ -177,3 +177,27 @@ def test_a_sweep_file_naming_a_missing_controller_is_refused(tmp_path):
                  '[parameters]\n"cabin.mass" = [1800.0, 2000.0]\n')
     with pytest.raises(InputError, match="sweep.law"):
         load_spec(f)
+
+
+def test_design_check_bounds_the_force_loops_and_the_transmissibility(monkeypatch):
+    """The force loops' peak sensitivity is within the bound for the defaults and beyond
+    it for 50 Hz force loops (a penalty); with a bound on the transmissibility the sine
+    tests run on the trial's design, and a bound below what they measure is a penalty of
+    exactly max T / T_max - 1."""
+    import activecab.sweep.tune as T
+
+    base = {"name": "cabin"}
+    ok = T.design_check(base, {}, "lqg")
+    assert ok["error"] is None and ok["transmissibility"] is None
+    assert ok["force_loop_peak_db"] < T.FORCE_LOOP_PEAK_DB and ok["excess"] == 0.0
+    fast = T.design_check(base, {"inner_bandwidth_hz": 50.0}, "lqg")
+    assert fast["force_loop_peak_db"] > T.FORCE_LOOP_PEAK_DB and fast["excess"] > 0.0
+    monkeypatch.setattr(T, "TRANSMISSIBILITY_BANDS", {"roll": (6.0,), "pitch": (6.0,)})
+    checked = T.design_check(base, {}, "lqg", transmissibility_max=0.01)
+    top = max(checked["transmissibility"].values())
+    assert set(checked["transmissibility"]) == {"roll", "pitch"} and top > 0.01
+    assert checked["excess"] == pytest.approx(top / 0.01 - 1.0)
+    assert objective(0.5, 50.0, 100.0, 100.0, 620.0, checked["excess"]) == pytest.approx(
+        0.5 * (1 + 10 * checked["excess"]))
+    bad = T.design_check(base, {"inner_bandwidth_hz": -1.0}, "lqg")
+    assert bad["error"] is not None and bad["excess"] is None

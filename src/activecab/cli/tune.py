@@ -27,7 +27,7 @@ def improvement_line(improvement: float, n_trials: int, wall_time_s: float,
     wall_time_s : float
         Wall time of the search (s).
     feasible : bool
-        Whether the best point met both constraints.
+        Whether the best point met every constraint.
 
     Returns
     -------
@@ -40,7 +40,7 @@ def improvement_line(improvement: float, n_trials: int, wall_time_s: float,
     else:
         text = (f"improvement {100 * improvement:.3g} % of the objective over the starting "
                 f"design ({trials} in {wall_time_s:.1f} s)")
-    return text + ("" if feasible else " (no trial met both constraints)")
+    return text + ("" if feasible else " (no trial met every constraint)")
 
 
 def register(sub) -> None:
@@ -68,6 +68,11 @@ def register(sub) -> None:
     parser.add_argument("--check-seeds", default=None, metavar="N,...",
                         help="seeds the search does not see, on which the start and the "
                              "best are run at the end (default none)")
+    parser.add_argument("--transmissibility", type=float, default=None, metavar="MAX",
+                        help="bound the design's transmissibility in sine tests of the "
+                             "cascade (heave 1-10 Hz, roll and pitch 3-10 Hz) to MAX, e.g. 1 "
+                             "(default: no bound; the force loops' robustness is always "
+                             "bounded)")
     parser.add_argument("--sampler-seed", type=nonneg_int, default=0,
                         help="seed of the optimiser (default 0)")
     parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
@@ -134,7 +139,7 @@ def _run(args) -> int:
               file=sys.stderr)
         result = tune(params, scenario, client, budget=args.budget, metric=args.metric,
                       seed=args.sampler_seed, progress=progress, law=args.law, seeds=seeds,
-                      check_seeds=check_seeds)
+                      check_seeds=check_seeds, transmissibility_max=args.transmissibility)
     toml_path = out / "tuned.toml"
     report = {"metric": result.metric, "law": args.law, "params": params.name,
               "params_file": args.params,
@@ -179,6 +184,12 @@ def _run(args) -> int:
           f"{lim['stroke_max_mm']:>12.4g}")
     print(f"{'peak flow (l/min)':<30}{so['flow_lpm']:>12.4g}{bo['flow_lpm']:>12.4g}"
           f"{lim['flow_max_lpm']:>12.4g}")
+    print(f"{'force-loop peak |S| (dB)':<30}{so['force_loop_peak_db']:>12.3g}"
+          f"{bo['force_loop_peak_db']:>12.3g}{lim['force_loop_peak_db']:>12.3g}")
+    if so["transmissibility"] and bo["transmissibility"]:
+        for axis in so["transmissibility"]:
+            print(f"{'transmissibility max, ' + axis:<30}{so['transmissibility'][axis]:>12.3g}"
+                  f"{bo['transmissibility'][axis]:>12.3g}{lim['transmissibility']:>12.3g}")
     print(f"{'objective':<30}{so['objective']:>12.4g}{bo['objective']:>12.4g}")
     print("\n" + improvement_line(result.improvement, len(result.trials),
                                   result.wall_time_s, bo["feasible"]))

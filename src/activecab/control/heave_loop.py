@@ -65,7 +65,7 @@ from activecab.params.schema import ParameterSet
 
 __all__ = ["HeaveLoop", "heave_plant", "inner_loop", "outer_blocks", "heave_loop",
            "upsample", "phase_average_hold", "simulate_sine", "margins", "ss_response",
-           "lifted_plant", "robust_pole_radius"]
+           "lifted_plant", "robust_pole_radius", "force_loop_gain", "force_loop_margins"]
 
 
 def outer_blocks(params: ParameterSet, design: AxisDesign | None = None,
@@ -169,6 +169,52 @@ def margins(L: control.LTI, n: int = 20000) -> dict[str, float]:
     out["peak_sensitivity_hz"] = float(w[k] / (2 * math.pi))
     out["stable"] = bool(np.all(np.abs(control.feedback(L, 1).poles()) < 1.0))
     return out
+
+
+def force_loop_gain(params: ParameterSet, mode: str = "heave") -> control.StateSpace:
+    """The 500 Hz force loop of one mode's pattern, broken at the valve command.
+
+    L = Gc / (1 - Gc Gp) (the IMC as one controller, :func:`inner_loop`'s) times the
+    sampled cylinder from command to force (valve, oil column, the pattern's mass and
+    bushings, friction: :func:`heave_plant` with ``mode``), the pressure sensors' low-pass
+    and ``sensors.compute_delay_steps`` samples of delay: the loop whose margins bound
+    how fast the force loops can be (``control.inner_bandwidth_hz``).
+
+    Parameters
+    ----------
+    params : ParameterSet
+    mode : {"heave", "roll", "pitch"}
+    """
+    from activecab.control.heave_plant import _sample
+    from activecab.control.modal import modal_designs
+
+    ts = params.control.inner_ts
+    plant = _sample(heave_plant(params, True, mode), ts)
+    P = control.ss(plant.A, plant.B[:, [0]], plant.C[[0], :], plant.D[[0], [0]], ts)
+    imc = modal_designs(params)[("heave", "roll", "pitch").index(mode)]
+    C = control.feedback(imc.gc_d, imc.gp_d, sign=+1)
+    sens = params.sensors
+    L = control.series(P, _sensor(sens.pressure_bandwidth_hz if sens.enabled else math.inf,
+                                  ts, "pressure_sensor"), C)
+    delay = int(sens.compute_delay_steps)
+    if delay:
+        L = control.series(L, control.tf([1.0], [1.0] + [0.0] * delay, ts))
+    return control.ss(L)
+
+
+def force_loop_margins(params: ParameterSet) -> dict[str, dict[str, float]]:
+    """:func:`margins` of :func:`force_loop_gain` for heave, roll and pitch.
+
+    The peak sensitivity ``peak_sensitivity_db`` is the robustness measure the tuner
+    bounds (:data:`activecab.sweep.tune.FORCE_LOOP_PEAK_DB`): 1 / max |S| is the
+    distance of the loop's Nyquist curve from -1.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    """
+    return {mode: margins(force_loop_gain(params, mode), n=4000)
+            for mode in ("heave", "roll", "pitch")}
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,8 @@ bounded below by the ground-following frequency, :func:`space_for`) for the smal
 seat metric of the active run on one scenario and one or more seeds, with the
 constraints of chapters 6 and 8 as penalties:
 
-    J = m (1 + w (max(0, s / s_max - 1) + max(0, q / q_max - 1)))
+    J = m (1 + w (max(0, s / s_max - 1) + max(0, q / q_max - 1)
+                  + max(0, M_s / M_max - 1) + max(0, T / T_max - 1)))
 
 ``m`` the metric (``a8`` the daily exposure A(8) of 2002/44/EC, the largest of the
 three axes' weighted r.m.s. with their factors k; ``aw_z`` the weighted vertical r.m.s.
@@ -16,6 +17,15 @@ max(A(8) / 0.5, VDV / 9.1)), ``s`` the largest cylinder excursion from mid-strok
 ``s_max`` half the stroke, ``q`` the peak total supply flow and ``q_max`` what the pump
 and accumulator deliver: ``hydraulics.pump_flow_min`` (the pump's guaranteed flow) plus
 ``sizing.thesis_accumulator_flow`` (the accumulator of 8.3). ``w`` = :data:`PENALTY`.
+M_s is the largest peak sensitivity of the three modes' force loops
+(:func:`activecab.control.heave_loop.force_loop_margins`; M_max from
+:data:`FORCE_LOOP_PEAK_DB`), which bounds how fast a trial may make them: a faster force
+loop isolates better above 5 Hz, up to where the 70 Hz valve leaves it no margin. T is,
+when asked (``transmissibility_max`` = T_max), the largest transmissibility of the
+nonlinear cascade in sine tests (:func:`activecab.studies.sine_transmissibility.
+sine_transmissibility`) over :data:`TRANSMISSIBILITY_BANDS`, the controllers issue's
+target bands (heave up to 10 Hz, roll and pitch 3-10 Hz), run once per trial on the first
+seed's sensor noise.
 With several seeds a trial's J is the mean of each seed's; seeds the search does not see
 (``check_seeds``) are run at the end for the start and the best.
 
@@ -44,7 +54,7 @@ from activecab.sweep.run import Task, run_point
 
 __all__ = ["SPACE", "space_for", "law_space", "check_tune", "PENALTY", "METRICS", "TuneResult",
            "objective", "limits", "tune", "tuned_params", "metric_keys", "metric_value",
-           "check_seed_sets"]
+           "check_seed_sets", "design_check", "FORCE_LOOP_PEAK_DB", "TRANSMISSIBILITY_BANDS"]
 
 #: Searched ``control`` keys: (low, high, log scale). The outer bandwidth's lower bound
 #: is set per parameter set by :func:`space_for` (None here).
@@ -58,6 +68,14 @@ SPACE: dict[str, tuple[float | None, float, bool]] = {
     "heave_lp_hz": (1.0, 30.0, True),
 }
 PENALTY = 10.0
+#: Bound on each force loop's peak sensitivity max |1 / (1 + L)| (dB): M_s <= 2.5, a
+#: Nyquist curve at least 0.4 from -1 (gain margin about 5.5 dB, phase margin 35 deg or
+#: more for these loops)
+FORCE_LOOP_PEAK_DB = 8.0
+#: Sine-test frequencies (Hz) of the transmissibility constraint, per axis
+TRANSMISSIBILITY_BANDS = {"heave": tuple(float(f) for f in range(1, 11)),
+                          "roll": tuple(float(f) for f in range(3, 11)),
+                          "pitch": tuple(float(f) for f in range(3, 11))}
 METRICS = ("a8", "aw_z", "dose")
 
 
@@ -139,7 +157,7 @@ def check_seed_sets(seeds, check_seeds) -> None:
 
 
 def objective(metric: float, stroke_mm: float, flow_lpm: float, stroke_max_mm: float,
-              flow_max_lpm: float) -> float:
+              flow_max_lpm: float, design_excess: float = 0.0) -> float:
     """The penalised objective J of the module docstring.
 
     Parameters
@@ -150,9 +168,59 @@ def objective(metric: float, stroke_mm: float, flow_lpm: float, stroke_max_mm: f
         Largest excursion from mid-stroke (mm), peak total supply flow (l/min).
     stroke_max_mm, flow_max_lpm : float
         Their limits (:func:`limits`).
+    design_excess : float
+        The design's own excess over its bounds (:func:`design_check`'s ``excess``).
     """
     excess = max(0.0, stroke_mm / stroke_max_mm - 1.0) + max(0.0, flow_lpm / flow_max_lpm - 1.0)
-    return metric * (1.0 + PENALTY * excess)
+    return metric * (1.0 + PENALTY * (excess + design_excess))
+
+
+def design_check(base: dict, values: dict, law: str = "thesis",
+                 transmissibility_max: float | None = None, seed: int = 0) -> dict:
+    """A trial's design against its bounds: force-loop robustness, transmissibility.
+
+    A Dask task of :func:`tune` (plain data in and out).
+
+    Parameters
+    ----------
+    base : dict
+        The starting parameter set's mapping.
+    values : dict
+        The trial's ``control`` values.
+    law : str
+        The registered law the sine tests run.
+    transmissibility_max : float, optional
+        T_max; None: no sine tests.
+    seed : int
+        Sensor-noise seed of the sine tests.
+
+    Returns
+    -------
+    dict
+        ``force_loop_peak_db`` (the largest of the modes), ``transmissibility`` (axis to
+        the largest over its band, or None), ``excess`` (the penalty's design terms),
+        ``error`` (None, or why the design could not be checked).
+    """
+    from activecab.control.heave_loop import force_loop_margins
+
+    try:
+        params = from_mapping({**base, "control": {**base.get("control", {}), **values}},
+                              origin="activecab tune")
+        peak = max(m["peak_sensitivity_db"] for m in force_loop_margins(params).values())
+        excess = max(0.0, 10.0 ** ((peak - FORCE_LOOP_PEAK_DB) / 20.0) - 1.0)
+        trans = None
+        if transmissibility_max is not None:
+            from activecab.studies.sine_transmissibility import sine_transmissibility
+
+            trans = {axis: float(np.max(np.abs(sine_transmissibility(
+                params, axis, freqs, law=law, seed=seed))))
+                for axis, freqs in TRANSMISSIBILITY_BANDS.items()}
+            excess += max(0.0, max(trans.values()) / transmissibility_max - 1.0)
+    except (InputError, ValueError, FloatingPointError, np.linalg.LinAlgError) as err:
+        return {"force_loop_peak_db": None, "transmissibility": None, "excess": None,
+                "error": str(err)}
+    return {"force_loop_peak_db": float(peak), "transmissibility": trans,
+            "excess": float(excess), "error": None}
 
 
 @dataclass
@@ -166,9 +234,11 @@ class TuneResult:
         ``control`` values of the starting design and the best trial.
     start_outputs, best_outputs : dict
         Their ``metric`` (mean over the seeds), ``stroke_mm``, ``flow_lpm`` (the largest),
-        ``objective`` (the mean of J), ``feasible`` and ``per_seed``.
+        ``objective`` (the mean of J), ``feasible``, ``force_loop_peak_db``,
+        ``transmissibility`` (:func:`design_check`) and ``per_seed``.
     limits : dict
-        ``stroke_max_mm``, ``flow_max_lpm``.
+        ``stroke_max_mm``, ``flow_max_lpm``, ``force_loop_peak_db`` and
+        ``transmissibility`` (None when not asked).
     trials : list of dict
         Every trial: ``number``, ``values``, outputs or ``error``.
     wall_time_s : float
@@ -282,7 +352,8 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
          space: dict | None = None,
          progress: Callable[[int, int, dict], None] | None = None,
          law: str = "thesis", seeds: Sequence[int] | None = None,
-         check_seeds: Sequence[int] | None = None) -> TuneResult:
+         check_seeds: Sequence[int] | None = None,
+         transmissibility_max: float | None = None) -> TuneResult:
     """Tune the outer-loop design with Optuna trials run on a Dask client.
 
     Parameters
@@ -315,8 +386,16 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
     check_seeds : sequence of int, optional
         Seeds the search does not see: the start and the best are run on them at the end
         (:attr:`TuneResult.check`).
+    transmissibility_max : float, optional
+        T_max of the sine-test transmissibility constraint (module docstring); default
+        none (the force loops' robustness bound always applies).
     """
     import optuna
+
+    if transmissibility_max is not None and not (
+            isinstance(transmissibility_max, (int, float)) and transmissibility_max > 0):
+        raise InputError("--transmissibility", transmissibility_max,
+                         "a transmissibility bound > 0 (1: no amplification)")
 
     space = check_tune(params, budget, metric, space, law)
     seeds = [int(scenario.seed)] if seeds is None else [int(x) for x in seeds]
@@ -338,8 +417,15 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
                      {**scen, "seed": sd}, ("active",), keys, settle_s, "activecab tune", law)
                 for sd in seed_list]
 
-    def evaluate(rows):
+    def checks_for(values_list):
+        return [client.submit(design_check, base, {k: v for k, v in vals.items()}, law,
+                              transmissibility_max, seeds[0], pure=False)
+                for vals in values_list]
+
+    def evaluate(rows, check):
         """Objective over the seeds' rows: the mean of J per seed (None if one failed)."""
+        if check["error"] is not None:
+            return None, check["error"]
         per_seed = []
         for row in rows:
             out = row["outputs"]
@@ -354,10 +440,13 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
         m = float(np.mean([p["metric"] for p in per_seed]))
         s = max(p["stroke_mm"] for p in per_seed)
         q = max(p["flow_lpm"] for p in per_seed)
-        j = float(np.mean([objective(p["metric"], p["stroke_mm"], p["flow_lpm"], s_max, q_max)
-                           for p in per_seed]))
+        j = float(np.mean([objective(p["metric"], p["stroke_mm"], p["flow_lpm"], s_max, q_max,
+                                     check["excess"]) for p in per_seed]))
         return {"metric": m, "stroke_mm": s, "flow_lpm": q, "objective": j,
-                "feasible": bool(s <= s_max and q <= q_max), "per_seed": per_seed}, None
+                "feasible": bool(s <= s_max and q <= q_max and check["excess"] == 0.0),
+                "force_loop_peak_db": check["force_loop_peak_db"],
+                "transmissibility": check["transmissibility"],
+                "design_excess": check["excess"], "per_seed": per_seed}, None
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(direction="minimize", sampler=optuna.samplers.TPESampler(
         seed=seed, n_startup_trials=min(10, max(2, budget // 4)), multivariate=True))
@@ -371,12 +460,14 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
                   for t in asked]
         tasks = [task for t, vals in zip(asked, values) for task in tasks_for(t.number, vals,
                                                                                seeds)]
-        rows = client.gather(client.map(run_point, tasks, pure=False))
+        futures = client.map(run_point, tasks, pure=False)
+        checks = client.gather(checks_for(values))
+        rows = client.gather(futures)
         for i, (trial, vals) in enumerate(zip(asked, values)):
             mine = rows[i * len(seeds):(i + 1) * len(seeds)]
             rec = {"number": trial.number, "values": vals, "error": None,
                    "wall_time_s": float(sum(r["wall_time_s"] for r in mine))}
-            result, error = evaluate(mine)
+            result, error = evaluate(mine, checks[i])
             if error is None:
                 rec.update(result)
                 study.tell(trial, result["objective"])
@@ -396,19 +487,24 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
 
     def outputs(t):
         return {k: t[k] for k in ("metric", "stroke_mm", "flow_lpm", "objective", "feasible",
-                                  "per_seed")}
+                                  "force_loop_peak_db", "transmissibility", "per_seed")}
 
     check = {}
     if check_seeds:  # the start and the best on seeds the search did not see
         tasks = tasks_for(-1, start, check_seeds) + tasks_for(-2, best["values"], check_seeds)
         rows = client.gather(client.map(run_point, tasks, pure=False))
         n = len(check_seeds)
-        for name, mine in (("start", rows[:n]), ("best", rows[n:])):
-            result, error = evaluate(mine)
+        for name, mine, t in (("start", rows[:n], first), ("best", rows[n:], best)):
+            design = {"error": None, "excess": t["design_excess"],
+                      "force_loop_peak_db": t["force_loop_peak_db"],
+                      "transmissibility": t["transmissibility"]}
+            result, error = evaluate(mine, design)
             check[name] = result if error is None else {"error": error}
     return TuneResult(metric=metric, start=start, best=dict(best["values"]),
                       start_outputs=outputs(first), best_outputs=outputs(best),
-                      limits={"stroke_max_mm": s_max, "flow_max_lpm": q_max}, trials=trials,
+                      limits={"stroke_max_mm": s_max, "flow_max_lpm": q_max,
+                              "force_loop_peak_db": FORCE_LOOP_PEAK_DB,
+                              "transmissibility": transmissibility_max}, trials=trials,
                       wall_time_s=time.perf_counter() - t0,
                       params=tuned_params(params, best["values"]), seeds=seeds,
                       check_seeds=check_seeds, check=check)

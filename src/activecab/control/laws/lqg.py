@@ -526,4 +526,6 @@ LAW = Law(
     transmissibility=transmissibility,
     design_space={"lqg_accel_rms": (0.02, 1.0, True), "lqg_stroke_rms_mm": (5.0, 60.0, True),
                   "lqg_force_rms_kn": (0.5, 20.0, True), "lqg_drift_hz": (0.05, 1.5, True),
-                  "inner_bandwidth_hz": (15.0, 30.0, False)})
+                  # up to where the force loops' margins run out (the tuner bounds
+                  # their peak sensitivity): faster loops isolate better above 5 Hz
+                  "inner_bandwidth_hz": (15.0, 50.0, False)})
