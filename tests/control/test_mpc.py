@@ -130,7 +130,9 @@ def test_the_flow_constraint_holds_the_stroke_rates_back():
         for _ in range(300):
             sol = mpc.solve(des, x)
             x = A @ x + B @ sol.u0
-            x[bm["d"]] += np.array([0.08, 0.002, 0.08, 0.002, 0.08]) * rng.standard_normal(5)
+            # disturbances the forces can mostly answer (at twice these the forces sit
+            # on their bounds and the comparison is one of saturated moves)
+            x[bm["d"]] += np.array([0.04, 0.002, 0.04, 0.002, 0.04]) * rng.standard_normal(5)
             rates = _stroke_rates(bm, x, x_j, y_j)
             excess.append(max(0.0, rates.max() - 0.192, -rates.min() - 0.326))
         results[name] = np.sqrt(np.mean(np.square(excess)))

@@ -20,15 +20,20 @@ z = (U, e, e_v):
                              f = 2 Gamma' Qb (Phi x_0 + Psi D) (+ w for e and e_v)
     s.t.  |s_{i,j}| <= s_lim + e        strokes of the four cylinders at j = 1..N (soft)
           -v_ret - e_v <= s'_{i,j} <= v_ext + e_v   their rates (soft): the flow
-          F_lo - F_0 <= M U_j <= F_hi - F_0   cylinder forces (hard, on the inputs)
+          F_lo,j - F_0 <= M U_j <= F_hi,j - F_0   cylinder forces (hard, on the inputs)
+          -F'_down T_s <= M (U_j - U_{j-1}) <= F'_up T_s,  j >= 1   force rates (hard)
           e, e_v >= 0
 
 with s_i = z_r - x_i theta_r + y_i phi_r (the linearised
 :func:`~activecab.mechanics.kinematics.pose_from_strokes`), s_lim half the stroke less
 ``control.mpc_stroke_margin_mm``, M the allocation (:func:`activecab.control.allocation.
 closed_form_kernel` linearised at rest: the least-norm map of (U_z, U_phi, U_theta) to the
-four forces) and F_0 the static forces, F_lo = -P_s A_B, F_hi = P_s A_A what a cylinder can
-push at supply pressure. The flow is the pump's and the accumulator's
+four forces) and F_0 the static forces. F_lo,j and F_hi,j are where the forces can be j + 1
+samples on from the present ones, F'_up and F'_down their fastest rates with the valves
+fully open at the measured chamber pressures, positions and stroke rates, within what a
+cylinder holds with its chambers at P_s and P_t (:mod:`activecab.control.force_reach`,
+refreshed at every sample, :meth:`MpcDesign.bounds`; with the default hardware some
+10^7 N/s, so that they rarely bind). The flow is the pump's and the accumulator's
 (``hydraulics.pump_flow_min`` + ``sizing.thesis_accumulator_flow``, 620 l/min) shared by
 the four cylinders: v_ext = Q / (4 A_A), v_ret = Q / (4 A_B), a linear stand-in for the
 total supply flow (loose with the default supply: 2 m/s). The slacks make every problem
@@ -39,9 +44,6 @@ otherwise DAQP solves the QP (dual active set, dense) on the rows the unconstrai
 violates or comes near, adding any its solution violates until none is (the left-out rows
 are then inactive, so the optimum is the whole QP's); when it fails or runs out of its
 budget, the fallback is the LQ law's U = -K x (counted).
-
-Not yet: force-rate bounds; the force bound is the static one of the supply pressure, not
-refreshed from the chamber pressures.
 """
 
 from __future__ import annotations
@@ -53,6 +55,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from activecab.control.axis_model import AXES
+from activecab.control.force_reach import force_rates, rest_force_rates, static_limits
 from activecab.errors import InputError
 from activecab.params.memo import by_params
 from activecab.params.schema import ParameterSet
@@ -133,7 +136,13 @@ class MpcDesign:
         each.
     row_x, row_d, row_lo, row_hi, row_size : ndarray
         Each row's part on x_0 and D, its bounds and the size of its bound (for the
-        screening and tolerances): lower - row_x x_0 - row_d D <= A_c z <= upper - ...
+        screening and tolerances): lower - row_x x_0 - row_d D <= A_c z <= upper - ...;
+        the forces' and force rates' bounds are those at rest, :meth:`bounds` refreshes
+        them.
+    f0 : ndarray
+        The static forces (N), four.
+    force_limits : tuple of float
+        :func:`activecab.control.force_reach.static_limits`.
     stroke_x, stroke_d, rate_x, rate_d : ndarray
         The strokes' and stroke rates' rows over (x_0, D).
     s_lim : float
@@ -171,6 +180,8 @@ class MpcDesign:
     row_lo: np.ndarray
     row_hi: np.ndarray
     row_size: np.ndarray
+    f0: np.ndarray
+    force_limits: tuple
     stroke_x: np.ndarray
     stroke_d: np.ndarray
     s_lim: float
@@ -188,6 +199,30 @@ class MpcDesign:
 
     def __post_init__(self):
         self.n_d = self.A_dd.shape[0]
+
+    def bounds(self, force, up, down) -> tuple[np.ndarray, np.ndarray]:
+        """(row_lo, row_hi) with the forces' bounds refreshed from the present ones.
+
+        The force rows of step j get :func:`activecab.control.force_reach.reach`'s
+        bounds, the force-rate rows the rates ``up`` and ``down`` over one sample.
+
+        Parameters
+        ----------
+        force : array_like, shape (4,)
+            The cylinders' forces now (N).
+        up, down : array_like, shape (4,)
+            :func:`activecab.control.force_reach.force_rates` (N/s).
+        """
+        from activecab.control.force_reach import reach
+
+        N, rows, ts = self.horizon, 4 * self.horizon, self.model["ts"]
+        lo, hi = self.row_lo.copy(), self.row_hi.copy()
+        f_lo, f_hi = reach(force, up, down, ts, N, *self.force_limits)
+        lo[4 * rows:5 * rows] = (f_lo - self.f0).ravel()
+        hi[4 * rows:5 * rows] = (f_hi - self.f0).ravel()
+        lo[5 * rows:] = np.tile(-np.asarray(down, float) * ts, N - 1)
+        hi[5 * rows:] = np.tile(np.asarray(up, float) * ts, N - 1)
+        return lo, hi
 
     def disturbance_prediction(self, d0: np.ndarray) -> np.ndarray:
         """(d_1 .. d_N) from the lower frame's model alone (no preview), flattened."""
@@ -270,6 +305,9 @@ def design(params: ParameterSet, horizon: int | None = None, lam: float | None =
     M = allocation_matrix(params)
     hy = params.hydraulics
     f0 = static_forces(params)
+    f_lo, f_hi = static_limits(params)
+    rate_up, rate_down = rest_force_rates(params)
+    ts = bm["ts"]
     s_lim = 0.5 * params.geometry.stroke - 1e-3 * ctl.mpc_stroke_margin_mm
     q_max = hy.pump_flow_min + params.sizing.thesis_accumulator_flow
     v_ext, v_ret = q_max / (4.0 * hy.A_A), q_max / (4.0 * hy.A_B)
@@ -282,17 +320,22 @@ def design(params: ParameterSet, horizon: int | None = None, lam: float | None =
         (Vb @ Gamma, Vb @ Phi, Vb @ Psi, -inf, v_ext, 1, v_ext),        # flow: extending
         (Vb @ Gamma, Vb @ Phi, Vb @ Psi, -v_ret, inf, 1, v_ret),        # and retracting
         (np.kron(np.eye(N), M), np.zeros((rows, n)), np.zeros((rows, n_d * N)),
-         np.tile(-hy.P_s * hy.A_B - f0, N), np.tile(hy.P_s * hy.A_A - f0, N), -1, None),
+         np.tile(f_lo - f0, N), np.tile(f_hi - f0, N), -1, np.tile(f_hi - f0, N)),
+        # force rates: M (U_j - U_{j-1}), j = 1 .. N-1 (the first move's is in the
+        # refreshed force bounds, force_reach.reach)
+        (np.kron(np.eye(N, k=0) - np.eye(N, k=-1), M)[4:], np.zeros((rows - 4, n)),
+         np.zeros((rows - 4, n_d * N)), np.tile(-rate_down * ts, N - 1),
+         np.tile(rate_up * ts, N - 1), -1, np.tile(rate_up * ts, N - 1)),
     ]
     n_z = 3 * N + 2                  # U, the strokes' slack (m), the rates' slack (m/s)
-    A_c = np.vstack([np.hstack([g[0], np.zeros((rows, 2))]) for g in groups])
+    A_c = np.vstack([np.hstack([g[0], np.zeros((g[0].shape[0], 2))]) for g in groups])
     row_x = np.vstack([g[1] for g in groups])
     row_d = np.vstack([g[2] for g in groups])
-    row_lo = np.concatenate([np.broadcast_to(g[3], rows) for g in groups]).astype(float)
-    row_hi = np.concatenate([np.broadcast_to(g[4], rows) for g in groups]).astype(float)
-    row_size = np.concatenate([np.broadcast_to(
-        g[6] if g[6] is not None else np.abs(np.tile(hy.P_s * hy.A_A - f0, N)), rows)
-        for g in groups]).astype(float)
+    sizes = [g[0].shape[0] for g in groups]
+    row_lo = np.concatenate([np.broadcast_to(g[3], m) for g, m in zip(groups, sizes)])
+    row_hi = np.concatenate([np.broadcast_to(g[4], m) for g, m in zip(groups, sizes)])
+    row_size = np.concatenate([np.abs(np.broadcast_to(g[6], m))
+                               for g, m in zip(groups, sizes)]).astype(float)
     for k, g in enumerate(groups):
         if g[5] >= 0:                # the slack loosens the bound it belongs to
             sign = -1.0 if math.isfinite(g[4]) else 1.0
@@ -314,7 +357,8 @@ def design(params: ParameterSet, horizon: int | None = None, lam: float | None =
     Pi = np.vstack([np.linalg.matrix_power(A_dd, j) for j in range(1, N + 1)])
     return MpcDesign(horizon=N, model=bm, Phi=Phi, Gamma=Gamma, Psi=Psi, H=H,
                      F_x=F_x * scale[:3 * N, None], F_d=F_d * scale[:3 * N, None], A_c=A_c,
-                     row_x=row_x, row_d=row_d, row_lo=row_lo, row_hi=row_hi,
+                     row_x=row_x, row_d=row_d, row_lo=row_lo.astype(float),
+                     row_hi=row_hi.astype(float), f0=f0, force_limits=(f_lo, f_hi),
                      row_size=row_size, stroke_x=Sb @ Phi, stroke_d=Sb @ Psi, s_lim=s_lim,
                      v_lim=(v_ext, v_ret), rate_x=Vb @ Phi, rate_d=Vb @ Psi,
                      A_dd=A_dd, slack_weight=w_e * 1e-3, scale=scale, H_chol=H_chol,
@@ -336,7 +380,7 @@ class MpcSolution:
     rate_slack: float = 0.0
 
 
-def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None):
+def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None, bounds=None):
     """(f, upper, lower) of the QP for the state ``x0`` and lower-frame sequence ``D``.
 
     The first entries of the bounds are the variables' (DAQP's convention): U free, the
@@ -349,23 +393,27 @@ def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None):
         The state (its lower-frame entries are d_0).
     D : ndarray, optional
         (d_1 .. d_N) flattened; default the model's prediction from d_0 (no preview).
+    bounds : tuple of ndarray, optional
+        (row_lo, row_hi), :meth:`MpcDesign.bounds`; default the design's (at rest).
     """
     if D is None:
         D = des.disturbance_prediction(x0[des.model["d"]])
+    row_lo, row_hi = (des.row_lo, des.row_hi) if bounds is None else bounds
     n_u = 3 * des.horizon
     f = np.zeros(n_u + 2)
     f[:n_u] = des.F_x @ x0 + des.F_d @ D
     f[n_u:] = des.slack_weight
     free = des.row_x @ x0 + des.row_d @ D
     big = 1e30
-    upper = np.concatenate([np.full(n_u + 2, big), np.minimum(des.row_hi - free, big)])
+    upper = np.concatenate([np.full(n_u + 2, big), np.minimum(row_hi - free, big)])
     lower = np.concatenate([np.full(n_u, -big), [0.0, 0.0],
-                            np.maximum(des.row_lo - free, -big)])
+                            np.maximum(row_lo - free, -big)])
     return f, upper, lower
 
 
 def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
-          time_limit_s: float = 0.0, max_iterations: int = 1000) -> MpcSolution:
+          time_limit_s: float = 0.0, max_iterations: int = 1000,
+          bounds=None) -> MpcSolution:
     """Solve the QP with DAQP; the LQ law's move if it fails.
 
     Parameters
@@ -379,6 +427,8 @@ def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
     max_iterations : int
         DAQP's iteration budget (each adds or removes one active constraint); beyond it
         the solve has failed.
+    bounds : tuple of ndarray, optional
+        (row_lo, row_hi), :meth:`MpcDesign.bounds`; default the design's (at rest).
     """
     import daqp
 
@@ -391,19 +441,20 @@ def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
     # every row (the slacks' bounds are then active with positive multipliers, their
     # linear weights), which it does while the strokes, rates and forces are inside
     u = des.G_x @ x0 + des.G_d @ D
+    row_lo, row_hi = (des.row_lo, des.row_hi) if bounds is None else bounds
     free = des.row_x @ x0 + des.row_d @ D
     values = des.A_c[:, :n_u] @ u + free
-    if np.all(values <= des.row_hi + 1e-12) and np.all(values >= des.row_lo - 1e-12):
+    if np.all(values <= row_hi + 1e-12) and np.all(values >= row_lo - 1e-12):
         z = np.concatenate([u, [0.0, 0.0]]) * des.scale
         return MpcSolution(z[:3], z[:n_u].reshape(-1, 3), 0.0, True, 0,
                            time.perf_counter() - t0, False, 1)
-    f, upper, lower = qp_terms(des, x0, D)
+    f, upper, lower = qp_terms(des, x0, D, (row_lo, row_hi))
     # constraint screening: the QP with the rows the unconstrained move violates or comes
     # near, then with those its solution violates too, until none is; its optimum then
     # meets every row with the left-out ones inactive, so it is the whole QP's
     lo_all, up_all = lower[n_b:], upper[n_b:]
     margin = (1.0 - SCREEN) * des.row_size
-    keep = (values > des.row_hi - margin) | (values < des.row_lo + margin)
+    keep = (values > row_hi - margin) | (values < row_lo + margin)
     iters = 0
     flag = 0
     z = None
@@ -576,7 +627,14 @@ class MpcController:
             seq = self.preview.sequence(t_first - ts, ts, des.horizon + 1, d_est, des.A_dd)
             seq = seq.reshape(des.horizon + 1, -1)
             D = (seq[1:] - seq[0] + d_est).ravel()
-        sol = solve(des, nxt, D, self.time_limit_s)
+        # the forces' bounds from the pressures now (control.force_reach)
+        pr = np.asarray(measurements["pressures"], float)
+        pa, pb = pr[0::2], pr[1::2]
+        hy = self.params.hydraulics
+        up, down = force_rates(self.params, pa, pb, measurements["positions"],
+                               measurements["estimate"]["stroke_rates"])
+        bounds = des.bounds(pa * hy.A_A - pb * hy.A_B, up, down)
+        sol = solve(des, nxt, D, self.time_limit_s, bounds=bounds)
         st = self.stats
         st["solves"] += 1
         st["fallbacks"] += int(sol.fallback)
