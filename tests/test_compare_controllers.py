@@ -7,7 +7,7 @@ import json
 import pytest
 
 from activecab.cli import main
-from activecab.studies.compare_controllers import VERDICTS, worse_verdict
+from activecab.comfort.directive import VERDICTS, worse
 
 ARGS = ["--laws", "thesis,skyhook", "--speeds", "1.0", "--seeds", "0", "--duration", "3"]
 VARIANTS = ["locked", "passive", "active:thesis", "active:skyhook"]
@@ -47,7 +47,7 @@ def test_verdicts_consistent_with_the_summaries(comparison):
         assert (row["a8_m_s2"], row["a8_verdict"], row["a8_axis"]) == (
             c["a8"], c["a8_verdict"], c["a8_axis"])
         assert (row["vdv_day_m_s175"], row["vdv_verdict"]) == (c["vdv_day"], c["vdv_verdict"])
-        assert row["verdict"] == worse_verdict(c["a8_verdict"], c["vdv_verdict"])
+        assert row["verdict"] == worse(c["a8_verdict"], c["vdv_verdict"]) == c["verdict"]
         assert VERDICTS.index(row["verdict"]) == max(VERDICTS.index(c["a8_verdict"]),
                                                      VERDICTS.index(c["vdv_verdict"]))
         assert row["max_stroke_mm"] == max(run["summary"]["stroke"]["max_abs_mm"])
@@ -60,7 +60,7 @@ def _same(a: dict, b: dict) -> None:
         x, y = a.get(key) or {}, b.get(key) or {}
         assert sorted(x) == sorted(y), key
         for name, value in x.items():
-            if isinstance(value, (str, bool)):
+            if isinstance(value, (str, bool, list)):
                 assert value == y[name], (key, name)
             else:
                 assert value == pytest.approx(y[name], rel=1e-12, abs=1e-300), (key, name)
@@ -171,3 +171,20 @@ def test_a_python_controller_joins_the_comparison(tmp_path):
     assert all(r["summary"]["comfort"]["a8"] > 0 for r in runs)
     assert f"active:{name}" not in cmp["transmissibility"]["variants"]
     assert "active:thesis" in cmp["transmissibility"]["variants"]
+
+
+def test_terminal_table_shows_both_verdicts_the_worse_and_the_note(comparison, capsys):
+    from activecab.cli.compare_controllers import _print_rows
+    from activecab.comfort import directive
+    _print_rows(comparison["rows"])
+    lines = capsys.readouterr().out.splitlines()
+    assert "A(8) m/s^2" in lines[1] and "VDV m/s^1.75" in lines[1] and "directive" in lines[1]
+    for row, line in zip(comparison["rows"], lines[2:]):
+        a8, vdv, worst = (directive.short(row[k]) for k in ("a8_verdict", "vdv_verdict",
+                                                             "verdict"))
+        after_a8 = line.split(f"({row['a8_axis']}) ", 1)[1]
+        assert after_a8.startswith(a8)
+        after_vdv = after_a8.split(f"({row['vdv_axis']}) ", 1)[1]
+        assert after_vdv.startswith(vdv) and after_vdv[13:].startswith(worst)
+    assert lines[-2].startswith("ISO 2631-1 6.3")
+    assert lines[-1] == directive.VALUES_NOTE

@@ -198,17 +198,6 @@ def test_table_shows_both_verdicts_and_the_worse(capsys):
     assert "6.3" not in out.splitlines()[-1]
 
 
-def test_additional_methods_only_when_called_for():
-    from activecab.cli.simulate import additional_methods
-    calm = {"aw_x": 1.0, "crest_x": 3.0, "mtvv_x": 1.2, "vdv_x": 1.0,
-            "aw_y": 0.0, "crest_y": 20.0, "mtvv_y": 5.0}
-    assert additional_methods(calm, 16.0) == []
-    shocks = dict(calm, crest_x=9.5, vdv_x=4.0, aw_z=1.0, mtvv_z=1.6, mtvv_x=1.7)
-    assert additional_methods(shocks, 16.0) == ["crest factor 9.5 (x)", "MTVV/a_w 1.7 (x)",
-                                               "VDV/(a_w T^1/4) 2 (x)"]
-    assert additional_methods(shocks, None) == ["crest factor 9.5 (x)", "MTVV/a_w 1.7 (x)"]
-
-
 def test_summary_has_the_combined_verdict(run):
     _, out = run
     summary = json.loads((out / "summary.json").read_text())

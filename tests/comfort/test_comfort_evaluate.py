@@ -115,7 +115,8 @@ def test_report_rows_and_comparison_table():
     assert any(n.startswith("A(8)") for n in names)
     a8_row = next(row for row in rows if row.quantity.startswith("A(8)"))
     assert a8_row.value == r.a8 and a8_row.unit == "m/s^2"
-    assert "1.15" in a8_row.reference and a8_row.verdict == r.a8_verdict
+    assert "1.15" in a8_row.reference
+    assert a8_row.verdict == f"axis {r.a8_axis}, {r.a8_verdict}"
     header, table = comparison_rows({"locked": r, "active": r})
     assert header == ["quantity", "unit", "locked", "active", "reference"]
     assert len(table) == len(rows)
@@ -140,3 +141,29 @@ def test_report_rows_give_the_combined_verdict_and_each_runs_mtvv_ratio():
 def directive_worse(*verdicts):
     from activecab.comfort.directive import worse
     return worse(*verdicts)
+
+
+def test_comparison_cells_are_each_runs_own_and_agree_on_the_method():
+    """Each run's axis and verdicts in its own cell (the row label names none), and the
+    crest-factor and MTVV cells never read "ok" while the r.m.s. method is called off."""
+    from dataclasses import replace
+    q, qd, qdd = _sine(0, 0.02, 2.0)
+    r = evaluate(T, q, qd, qdd, PARAMS)
+    calm = replace(r, a8_axis="y", mtvv=dict(r.mtvv, x=1.0 * r.aw_x, y=1.0 * r.aw_y,
+                                                     z=1.2 * r.aw_z),
+                   crest=dict(r.crest, x=3.0, y=3.0, z=3.0), vdv_z=1.0 * r.aw_z,
+                   vdv_x=0.0, vdv_y=0.0)
+    shocks = replace(calm, a8_axis="z", mtvv=dict(calm.mtvv, z=2.0 * r.aw_z))
+    assert calm.basic_method_ok and not shocks.basic_method_ok
+    _, table = comparison_rows({"calm": calm, "shocks": shocks})
+    row = {t[0]: t for t in table}
+    a8 = next(t for t in table if t[0].startswith("A(8)"))
+    assert "axis" not in a8[0] and "axis y" in a8[2] and "axis z" in a8[3]
+    method = next(t for t in table if t[0].startswith("r.m.s. method"))
+    assert method[2] == "suffices"
+    assert method[3].startswith("not enough (MTVV/a_w 2 (z))") and "daily VDV" in method[3]
+    assert "ok" not in " ".join(row["crest factor z"] + row["MTVV z"])
+    assert row["MTVV z"][3].endswith("MTVV/a_w 2.00 > 1.5)")
+    assert row["MTVV z"][2].endswith("MTVV/a_w 1.20 <= 1.5)")
+    # the reference is the bound alone, no run's ratio
+    assert row["MTVV z"][-1] == "MTVV/a_w <= 1.5 for the r.m.s. method (ISO 2631-1 6.3.3)"

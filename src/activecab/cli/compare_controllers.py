@@ -71,12 +71,28 @@ def _run(args) -> int:
     if args.json:
         print(dumps(cmp.rows))
         return 0
-    print(f"\n{'variant':<16}{'speed':>6}{'seed':>5}{'A(8)':>8}  {'VDV day':>8}  "
-          f"{'verdict':<20}{'stroke mm':>10}{'flow l/min':>11}")
-    for r in cmp.rows:
-        print(f"{r['variant']:<16}{r['speed_m_s']:>6g}{r['seed']:>5}{r['a8_m_s2']:>8.3f}  "
-              f"{r['vdv_day_m_s175']:>8.3f}  {r['verdict']:<20}{r['max_stroke_mm']:>10.1f}"
-              f"{r['mean_total_lpm']:>11.2f}")
+    _print_rows(cmp.rows)
     print(f"\nwrote {folder.final / 'comparison.json'}, comparison.parquet and report.html "
           f"({time.perf_counter() - start:.0f} s)")
     return 0
+
+
+def _print_rows(rows: list[dict]) -> None:
+    """The comparison's table: A(8) and daily VDV, each with its verdict, the combined
+    verdict, and the ISO 2631-1 6.3 note."""
+    from activecab.comfort import directive
+
+    short = directive.short
+    print(f"\n{'variant':<16}{'speed':>6}{'seed':>5}  {'A(8) m/s^2':>11} {'verdict':<13}"
+          f"{'VDV m/s^1.75':>13} {'verdict':<13}{'directive':<13}{'stroke mm':>10}"
+          f"{'flow l/min':>11}")
+    for r in rows:
+        print(f"{r['variant']:<16}{r['speed_m_s']:>6g}{r['seed']:>5}  "
+              f"{r['a8_m_s2']:>7.3g} ({r['a8_axis']}) {short(r['a8_verdict']):<13}"
+              f"{r['vdv_day_m_s175']:>9.3g} ({r['vdv_axis']}) {short(r['vdv_verdict']):<13}"
+              f"{short(r['verdict']):<13}{r['max_stroke_mm']:>10.1f}"
+              f"{r['mean_total_lpm']:>11.3g}")
+    print(directive.table_note({f"{r['variant']} ({r['speed_m_s']:g} m/s, seed "
+                                f"{r['seed']})": r["additional_methods"].split("; ")
+                                if r["additional_methods"] else [] for r in rows}))
+    print(directive.VALUES_NOTE)

@@ -189,52 +189,6 @@ def _columns(text: str | None) -> dict[str, str] | None:
 
 
 _LABEL, _CELL = 30, 16
-CREST_LIMIT, MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT = 9.0, 1.5, 1.75  # ISO 2631-1 6.3.1
-
-
-def _short(verdict: str) -> str:
-    """``"above action value"`` as ``"above action"`` (the table's cells are narrow)."""
-    return verdict.removesuffix(" value")
-
-
-def additional_methods(comfort: dict, duration_s: float | None) -> list[str]:
-    """What in one run calls for the additional methods of ISO 2631-1 6.3, in words.
-
-    On the translational seat axes (x, y, z) with a non-zero a_w: a crest factor above 9,
-    MTVV/a_w above 1.5, VDV/(a_w T^(1/4)) above 1.75 (T the measured duration).
-
-    Parameters
-    ----------
-    comfort : dict
-        A variant's ``comfort`` summary (``crest_*``, ``mtvv_*``, ``aw_*``, ``vdv_*``).
-    duration_s : float or None
-        The measured duration T (s); without it the VDV ratio is not checked.
-
-    Returns
-    -------
-    list of str
-        The largest value of each criterion exceeded, with its axis, e.g.
-        ``["MTVV/a_w 1.6 (z)"]``; empty when the basic r.m.s. method suffices.
-    """
-    ratios = {"crest factor": {}, "MTVV/a_w": {}, "VDV/(a_w T^1/4)": {}}
-    for axis in ("x", "y", "z"):
-        aw = comfort.get(f"aw_{axis}") or 0.0
-        if aw <= 0:
-            continue
-        if comfort.get(f"crest_{axis}") is not None:
-            ratios["crest factor"][axis] = comfort[f"crest_{axis}"]
-        if comfort.get(f"mtvv_{axis}") is not None:
-            ratios["MTVV/a_w"][axis] = comfort[f"mtvv_{axis}"] / aw
-        if comfort.get(f"vdv_{axis}") is not None and duration_s:
-            ratios["VDV/(a_w T^1/4)"][axis] = comfort[f"vdv_{axis}"] / (aw * duration_s ** 0.25)
-    found = []
-    for (name, values), limit in zip(ratios.items(),
-                                     (CREST_LIMIT, MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT)):
-        if values:
-            axis = max(values, key=values.get)
-            if values[axis] > limit:
-                found.append(f"{name} {values[axis]:.3g} ({axis})")
-    return found
 
 
 def _print_table(job, command_wall_s: float, report: bool = True) -> None:
@@ -254,27 +208,18 @@ def _print_table(job, command_wall_s: float, report: bool = True) -> None:
     for label, get in rows:
         print(f"{label:<{_LABEL}}" + "".join(f"{get(s[n]):>{_CELL}.4g}" for n in names))
     print("directive 2002/44/EC:")
-    texts = [("A(8) (m/s^2), axis", lambda c: f"{c['a8']:.4g} ({c['a8_axis']})"),
-             ("  A(8) verdict", lambda c: _short(c["a8_verdict"])),
-             ("daily VDV (m/s^1.75), axis", lambda c: f"{c['vdv_day']:.4g} ({c['vdv_axis']})"),
-             ("  daily VDV verdict", lambda c: _short(c["vdv_verdict"])),
-             ("directive (worse of the two)", lambda c: _short(c.get("verdict") or directive.worse(
-                 c["a8_verdict"], c["vdv_verdict"])))]
+    record_s = (s.get("excitation") or {}).get("duration")  # older summaries' duration
+    verdicts = {n: directive.assess(s[n]["comfort"], s[n]["comfort"].get("duration_s",
+                                                                          record_s))
+                for n in names}
+    texts = [("A(8) (m/s^2), axis", lambda v: f"{v.a8:.4g} ({v.a8_axis})"),
+             ("  A(8) verdict", lambda v: directive.short(v.a8_verdict)),
+             ("daily VDV (m/s^1.75), axis", lambda v: f"{v.vdv_day:.4g} ({v.vdv_axis})"),
+             ("  daily VDV verdict", lambda v: directive.short(v.vdv_verdict)),
+             ("directive (worse of the two)", lambda v: directive.short(v.verdict))]
     for label, get in texts:
-        print(f"{label:<{_LABEL}}" + "".join(f"{get(s[n]['comfort']):>{_CELL}}" for n in names))
-    comfort = getattr(job, "comfort", None) or {}
-    calls = {}
-    for n in names:
-        duration = (comfort[n].duration_s if n in comfort
-                    else (s.get("excitation") or {}).get("duration"))
-        found = additional_methods(s[n]["comfort"], duration)
-        if found:
-            calls[n] = found
-    if calls:
-        print(f"ISO 2631-1 6.3 calls for the additional methods (crest factor > {CREST_LIMIT:g}, "
-              f"MTVV/a_w > {MTVV_RATIO_LIMIT:g} or VDV/(a_w T^1/4) > {VDV_RATIO_LIMIT:g}): "
-              + "; ".join(f"{n} {', '.join(f)}" for n, f in calls.items())
-              + "; the r.m.s. A(8) may underestimate the shocks, read the daily VDV verdict")
+        print(f"{label:<{_LABEL}}" + "".join(f"{get(verdicts[n]):>{_CELL}}" for n in names))
+    print(directive.table_note({n: v.additional for n, v in verdicts.items()}))
     loop_wall = sum(s[n]["wall_time_s"] for n in names)
     simulated = s["sim_seconds_per_wall_second"] * loop_wall if loop_wall > 0 else None
     print(f"\ncompiled loop: {significant(s['sim_seconds_per_wall_second'])} simulated s "
@@ -282,6 +227,4 @@ def _print_table(job, command_wall_s: float, report: bool = True) -> None:
           f"{len(names)} run{'s' if len(names) != 1 else ''} with settling); whole command: "
           f"{significant(command_wall_s)} s wall (imports, excitation, controller design, "
           f"loading the compiled kernels, summary, files{', report' if report else ''})")
-    print(f"directive 2002/44/EC: action value {directive.ACTION_A8:g} m/s^2 A(8) or "
-          f"{directive.ACTION_VDV:g} m/s^1.75 daily VDV, limit value {directive.LIMIT_A8:g} "
-          f"m/s^2 or {directive.LIMIT_VDV:g} m/s^1.75; the worse of the two verdicts applies")
+    print(directive.VALUES_NOTE)

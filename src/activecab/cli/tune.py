@@ -168,13 +168,15 @@ def _run(args) -> int:
         if not seed_list or not a or not b or "per_seed" not in a or "per_seed" not in b:
             continue
         where = f"{label} {','.join(map(str, seed_list))}"
-        for key, name, action, limit in (
-                ("a8", "A(8) (m/s^2)", D.ACTION_A8, D.LIMIT_A8),
-                ("vdv_day", "daily VDV (m/s^1.75)", D.ACTION_VDV, D.LIMIT_VDV)):
-            for sd, pa, pb in zip(seed_list, a["per_seed"], b["per_seed"]):
-                print(f"{name + ', seed ' + str(sd):<30}{pa[key]:>12.4g}{pb[key]:>12.4g}"
-                      f"{action:>12.4g}  tuned {D.verdict(pb[key], action, limit)} "
-                      f"({where})")
+        for sd, pa, pb in zip(seed_list, a["per_seed"], b["per_seed"]):
+            va, vb = D.assess(pa), D.assess(pb)
+            print(f"{'A(8) (m/s^2), seed ' + str(sd):<30}{va.a8:>12.4g}{vb.a8:>12.4g}"
+                  f"{D.ACTION_A8:>12.4g}  tuned {D.short(vb.a8_verdict)} ({where})")
+            print(f"{'daily VDV (m/s^1.75), seed ' + str(sd):<30}{va.vdv_day:>12.4g}"
+                  f"{vb.vdv_day:>12.4g}{D.ACTION_VDV:>12.4g}  tuned "
+                  f"{D.short(vb.vdv_verdict)} ({where})")
+            print(f"{'  directive (worse of the two)':<30}{D.short(va.verdict):>12}"
+                  f"{D.short(vb.verdict):>12}")
     print(f"{'max stroke (mm)':<30}{so['stroke_mm']:>12.4g}{bo['stroke_mm']:>12.4g}"
           f"{lim['stroke_max_mm']:>12.4g}")
     print(f"{'peak flow (l/min)':<30}{so['flow_lpm']:>12.4g}{bo['flow_lpm']:>12.4g}"

@@ -148,7 +148,6 @@ class ComfortAccumulator:
             for band, value in zip(self.bands, spectra.band_rms_of_psd(f, p[:, j],
                                                                        self.bands)):
                 bands_out[spectra.band_key(axis, band)] = value
-        ok = all(crest[a] <= 9.0 for a in BAND_AXES if aw[a] > 0)
         return ComfortResult(
             duration_s=duration, fs=self.fs, seat_point=self.point, method=self.method,
             aw_x=aw["x"], aw_y=aw["y"], aw_z=aw["z"], aw_roll=aw["roll"],
@@ -156,5 +155,4 @@ class ComfortAccumulator:
             vdv_x=vd["x"], vdv_y=vd["y"], vdv_z=vd["z"], crest=crest,
             mtvv=dict(self._mtvv), exposure_s=exp.exposure_s, a8=exp.a8,
             a8_axis=exp.a8_axis, a8_verdict=exp.a8_verdict, vdv_day=exp.vdv_day,
-            vdv_axis=exp.vdv_axis, vdv_verdict=exp.vdv_verdict, band_rms=bands_out,
-            basic_method_ok=ok)
+            vdv_axis=exp.vdv_axis, vdv_verdict=exp.vdv_verdict, band_rms=bands_out)

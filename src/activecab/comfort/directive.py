@@ -22,7 +22,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from typing import Mapping, Sequence
+
 from activecab.comfort.iso2631 import K_HEALTH
+from activecab.comfort.methods import CRITERIA, additional_methods
 from activecab.errors import InputError
 
 __all__ = [
@@ -38,6 +41,11 @@ __all__ = [
     "VERDICTS",
     "worse",
     "exposure",
+    "Assessment",
+    "assess",
+    "short",
+    "VALUES_NOTE",
+    "table_note",
 ]
 
 REFERENCE_DURATION_S = 8 * 3600.0  # the 8-hour reference period T_0 of A(8)
@@ -47,6 +55,11 @@ ACTION_VDV = 9.1     # m/s^1.75, Art. 3(2)(b)
 LIMIT_VDV = 21.0     # m/s^1.75, Art. 3(2)(a)
 
 _AXES = ("x", "y", "z")
+
+#: the action and limit values in one line (under a table of verdicts)
+VALUES_NOTE = (f"directive 2002/44/EC: action value {ACTION_A8:g} m/s^2 A(8) or "
+               f"{ACTION_VDV:g} m/s^1.75 daily VDV, limit value {LIMIT_A8:g} m/s^2 or "
+               f"{LIMIT_VDV:g} m/s^1.75; the worse of the two verdicts applies")
 
 
 def _check_time(name: str, value: float) -> float:
@@ -190,3 +203,119 @@ def exposure(aw: dict[str, float], vdv: dict[str, float], measured_s: float,
                     a8_verdict=verdict(value, ACTION_A8, LIMIT_A8),
                     vdv_day=dose, vdv_axis=dose_axis,
                     vdv_verdict=verdict(dose, ACTION_VDV, LIMIT_VDV))
+
+
+def short(verdict_text: str) -> str:
+    """``"above action value"`` as ``"above action"`` (for narrow table cells).
+
+    Parameters
+    ----------
+    verdict_text : str
+        One of :data:`VERDICTS`.
+    """
+    return verdict_text.removesuffix(" value")
+
+
+@dataclass(frozen=True)
+class Assessment:
+    """The directive's verdict on one run as the directive gives it.
+
+    A(8) and the daily VDV, each with its axis and verdict; the combined verdict
+    (:attr:`verdict`, the worse of the two); and what ISO 2631-1 6.3 says of the basic
+    r.m.s. method on this run (:attr:`additional`, empty when it suffices), from which
+    :attr:`note` says which measure applies.
+    """
+
+    a8: float                 # m/s^2
+    a8_axis: str
+    a8_verdict: str
+    vdv_day: float            # m/s^1.75
+    vdv_axis: str
+    vdv_verdict: str
+    additional: tuple[str, ...] = ()
+
+    @property
+    def verdict(self) -> str:
+        """The worse of :attr:`a8_verdict` and :attr:`vdv_verdict` (:func:`worse`)."""
+        return worse(self.a8_verdict, self.vdv_verdict)
+
+    @property
+    def basic_method_ok(self) -> bool:
+        """True when ISO 2631-1 6.3 leaves the r.m.s. method (A(8)) sufficient."""
+        return not self.additional
+
+    @property
+    def note(self) -> str:
+        """One sentence: which measure applies on this run, and the combined verdict."""
+        if self.additional:
+            return (f"ISO 2631-1 6.3: {', '.join(self.additional)} exceed the basic "
+                    f"method's bounds ({CRITERIA}), so the r.m.s. A(8) may underestimate "
+                    f"the shocks and the daily VDV is the measure to read "
+                    f"({short(self.vdv_verdict)}); the directive's verdict, the worse of "
+                    f"the two, is {short(self.verdict)}")
+        return (f"ISO 2631-1 6.3: the basic r.m.s. method suffices ({CRITERIA}); A(8) "
+                f"and the daily VDV both apply, the worse of the two, "
+                f"{short(self.verdict)}, is the directive's verdict")
+
+    def summary(self) -> dict:
+        """The summary keys: ``a8``, ``a8_axis``, ``a8_verdict``, ``vdv_day``,
+        ``vdv_axis``, ``vdv_verdict``, ``verdict`` and ``additional_methods``."""
+        return {"a8": self.a8, "a8_axis": self.a8_axis, "a8_verdict": self.a8_verdict,
+                "vdv_day": self.vdv_day, "vdv_axis": self.vdv_axis,
+                "vdv_verdict": self.vdv_verdict, "verdict": self.verdict,
+                "additional_methods": list(self.additional)}
+
+
+def assess(comfort: Mapping, duration_s: float | None = None) -> Assessment:
+    """The directive's verdict on one run from its comfort numbers.
+
+    The one place a verdict is formed: the verdicts of A(8) and of the daily VDV against
+    the action and limit values (:func:`verdict`), their combination (:func:`worse`) and
+    the ISO 2631-1 6.3 criteria (:func:`activecab.comfort.methods.additional_methods`).
+
+    Parameters
+    ----------
+    comfort : mapping
+        A run's comfort numbers by summary name: ``a8``, ``a8_axis``, ``vdv_day``,
+        ``vdv_axis`` and, for the 6.3 criteria, ``aw_*``, ``crest_*``, ``mtvv_*``,
+        ``vdv_*`` (a variant's ``comfort`` section of ``summary.json``, or
+        :meth:`activecab.comfort.evaluate.ComfortResult.summary` without its prefix).
+    duration_s : float, optional
+        The measured duration (s), for the VDV ratio; default ``comfort["duration_s"]``.
+
+    Returns
+    -------
+    Assessment
+    """
+    a8_value, dose = float(comfort["a8"]), float(comfort["vdv_day"])
+    return Assessment(a8=a8_value, a8_axis=str(comfort.get("a8_axis", "")),
+                      a8_verdict=verdict(a8_value, ACTION_A8, LIMIT_A8),
+                      vdv_day=dose, vdv_axis=str(comfort.get("vdv_axis", "")),
+                      vdv_verdict=verdict(dose, ACTION_VDV, LIMIT_VDV),
+                      additional=tuple(additional_methods(comfort, duration_s)))
+
+
+def table_note(calls: Mapping[str, Sequence[str]]) -> str:
+    """The ISO 2631-1 6.3 line under a table of several runs' verdicts.
+
+    Parameters
+    ----------
+    calls : mapping of str to sequence of str
+        Each run's name and its :attr:`Assessment.additional` (runs whose basic method
+        suffices may be left out or map to an empty sequence).
+
+    Returns
+    -------
+    str
+        Which runs call for the additional methods and why, and that the daily VDV is
+        then the measure to read; or that the r.m.s. method suffices on every run.
+    """
+    found = {name: list(why) for name, why in calls.items() if why}
+    if not found:
+        return (f"ISO 2631-1 6.3: the basic r.m.s. method suffices on every run ({CRITERIA}); "
+                "A(8) and the daily VDV both apply, the worse of the two is the verdict")
+    return (f"ISO 2631-1 6.3 calls for the additional methods (the basic r.m.s. method "
+            f"holds for {CRITERIA}): "
+            + "; ".join(f"{name} {', '.join(why)}" for name, why in found.items())
+            + "; the r.m.s. A(8) may underestimate the shocks, so the daily VDV is the "
+              "measure to read; the directive's verdict is the worse of the two")

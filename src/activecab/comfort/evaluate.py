@@ -42,7 +42,7 @@ SUMMARY_UNITS: dict[str, str] = {
     "comfort.vdv_x": "m/s^1.75", "comfort.vdv_y": "m/s^1.75", "comfort.vdv_z": "m/s^1.75",
     "comfort.mtvv_z": "m/s^2", "comfort.crest_z": "1",
     "comfort.a8": "m/s^2", "comfort.vdv_day": "m/s^1.75",
-    "comfort.exposure_s": "s", "band_rms.*": "m/s^2 (x, y, z) or rad/s^2 (roll, pitch)",
+    "comfort.exposure_s": "s", "comfort.duration_s": "s", "band_rms.*": "m/s^2 (x, y, z) or rad/s^2 (roll, pitch)",
 }
 
 
@@ -58,8 +58,11 @@ class ComfortResult:
     of the weighted signal, ``mtvv_*`` the maxima of the 1 s linear running r.m.s.
     ``a8`` and ``vdv_day`` rate the stated daily exposure ``exposure_s``.
     ``band_rms`` holds the unweighted seat accelerations' r.m.s. per band, keys like
-    ``z_1_3hz``. ``basic_method_ok`` is False when a crest factor exceeds 9 (ISO 2631-1
-    6.2.1: the r.m.s. method may then underestimate; read the VDV).
+    ``z_1_3hz``. :attr:`assessment` is the directive's verdict
+    (:func:`activecab.comfort.directive.assess`): both verdicts, the combined one and the
+    ISO 2631-1 6.3 criteria (crest factor, MTVV/a_w, VDV ratio) the run exceeds;
+    :attr:`basic_method_ok` is False when it exceeds one (the r.m.s. method may then
+    underestimate; read the daily VDV).
     """
 
     duration_s: float
@@ -87,12 +90,22 @@ class ComfortResult:
     vdv_axis: str
     vdv_verdict: str
     band_rms: dict[str, float] = field(default_factory=dict)
-    basic_method_ok: bool = True
+
+    @property
+    def assessment(self) -> directive.Assessment:
+        """The directive's verdict on this run (:func:`activecab.comfort.directive.assess`)."""
+        return directive.assess(self._numbers())
 
     @property
     def verdict(self) -> str:
         """The directive's combined verdict: the worse of A(8)'s and the daily VDV's."""
-        return directive.worse(self.a8_verdict, self.vdv_verdict)
+        return self.assessment.verdict
+
+    @property
+    def basic_method_ok(self) -> bool:
+        """False when a crest factor, MTVV/a_w or the VDV ratio exceeds its ISO 2631-1
+        6.3 bound on x, y or z (:mod:`activecab.comfort.methods`)."""
+        return self.assessment.basic_method_ok
 
     @property
     def crest_z(self) -> float:
@@ -102,17 +115,25 @@ class ComfortResult:
     def mtvv_z(self) -> float:
         return self.mtvv["z"]
 
-    def summary(self) -> dict[str, float | str]:
-        """Flat keys for ``summary.json``: ``comfort.<name>`` and ``band_rms.<key>``."""
-        out: dict[str, float | str] = {}
-        for name in ("aw_x", "aw_y", "aw_z", "aw_roll", "aw_pitch", "aw_yaw", "vtv",
-                     "vtv_health", "vdv_x", "vdv_y", "vdv_z", "a8", "a8_axis",
-                     "a8_verdict", "vdv_day", "vdv_axis", "vdv_verdict", "verdict", "exposure_s"):
-            out[f"comfort.{name}"] = getattr(self, name)
-        for axis, value in self.crest.items():
-            out[f"comfort.crest_{axis}"] = value
-        for axis, value in self.mtvv.items():
-            out[f"comfort.mtvv_{axis}"] = value
+    def _numbers(self) -> dict:
+        """The comfort numbers by their summary names (without ``comfort.``)."""
+        out: dict = {name: getattr(self, name) for name in (
+            "aw_x", "aw_y", "aw_z", "aw_roll", "aw_pitch", "aw_yaw", "vtv", "vtv_health",
+            "vdv_x", "vdv_y", "vdv_z", "a8", "a8_axis", "vdv_day", "vdv_axis",
+            "exposure_s", "duration_s")}
+        out.update({f"crest_{axis}": value for axis, value in self.crest.items()})
+        out.update({f"mtvv_{axis}": value for axis, value in self.mtvv.items()})
+        return out
+
+    def summary(self) -> dict[str, float | str | list]:
+        """Flat keys for ``summary.json``: ``comfort.<name>`` and ``band_rms.<key>``.
+
+        The directive's verdicts (``a8_verdict``, ``vdv_verdict``, ``verdict``) and
+        ``additional_methods`` come from :attr:`assessment`.
+        """
+        numbers = self._numbers()
+        numbers.update(self.assessment.summary())
+        out: dict[str, float | str | list] = {f"comfort.{k}": v for k, v in numbers.items()}
         for key, value in self.band_rms.items():
             out[f"band_rms.{key}"] = value
         return out
@@ -166,7 +187,6 @@ def evaluate_seat(seat: SeatMotion, exposure_s: float = _EXPOSURE,
     for axis in ("x", "y", "z", "roll", "pitch"):
         for band, value in zip(bands, spectra.band_rms(raw[axis], fs, bands, segment_s)):
             bands_out[spectra.band_key(axis, band)] = value
-    ok = all(crest[a] <= 9.0 for a in ("x", "y", "z", "roll", "pitch") if aw[a] > 0)
     return ComfortResult(
         duration_s=seat.duration, fs=fs, seat_point=seat.point, method=method,
         aw_x=aw["x"], aw_y=aw["y"], aw_z=aw["z"], aw_roll=aw["roll"],
@@ -174,7 +194,7 @@ def evaluate_seat(seat: SeatMotion, exposure_s: float = _EXPOSURE,
         vdv_x=vd["x"], vdv_y=vd["y"], vdv_z=vd["z"], crest=crest, mtvv=mt,
         exposure_s=exp.exposure_s, a8=exp.a8, a8_axis=exp.a8_axis,
         a8_verdict=exp.a8_verdict, vdv_day=exp.vdv_day, vdv_axis=exp.vdv_axis,
-        vdv_verdict=exp.vdv_verdict, band_rms=bands_out, basic_method_ok=ok)
+        vdv_verdict=exp.vdv_verdict, band_rms=bands_out)
 
 
 def evaluate(t, position, velocity, acceleration, params=None, *, point=None,

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from activecab.comfort import directive
+from activecab.comfort import directive, methods
 from activecab.comfort.evaluate import ComfortResult
 
 __all__ = ["ComfortRow", "COMFORT_REACTIONS", "comfort_reaction", "comfort_rows",
@@ -48,6 +48,7 @@ def comfort_reaction(vtv: float) -> str:
 def comfort_rows(r: ComfortResult) -> list[ComfortRow]:
     """The comfort table of one run."""
     hours = r.exposure_s / 3600.0
+    v = r.assessment
     action_limit = f"action {directive.ACTION_A8:g}, limit {directive.LIMIT_A8:g}"
     rows = [
         ComfortRow("a_w x (Wd)", r.aw_x, "m/s^2", f"1.4 a_wx = {1.4 * r.aw_x:.3g}"),
@@ -59,17 +60,23 @@ def comfort_rows(r: ComfortResult) -> list[ComfortRow]:
                    comfort_reaction(r.vtv)),
         ComfortRow("VDV z over the record", r.vdv_z, "m/s^1.75"),
         ComfortRow("MTVV z", r.mtvv["z"], "m/s^2",
-                   "MTVV / a_w <= 1.5 for the r.m.s. method (ISO 2631-1 6.3)",
-                   _mtvv_verdict(r.mtvv["z"], r.aw_z)),
-        ComfortRow("crest factor z", r.crest["z"], "1", "<= 9 for the r.m.s. method",
-                   "ok" if r.basic_method_ok else "use VDV"),
-        ComfortRow(f"A(8), {hours:g} h a day (axis {r.a8_axis})", r.a8, "m/s^2",
-                   action_limit, r.a8_verdict),
-        ComfortRow(f"daily VDV, {hours:g} h a day (axis {r.vdv_axis})", r.vdv_day,
-                   "m/s^1.75", f"action {directive.ACTION_VDV:g}, limit "
-                   f"{directive.LIMIT_VDV:g}", r.vdv_verdict),
+                   f"MTVV/a_w <= {methods.MTVV_RATIO_LIMIT:g} for the r.m.s. method "
+                   "(ISO 2631-1 6.3.3)", _ratio_verdict("MTVV/a_w", r.mtvv["z"], r.aw_z,
+                                                        methods.MTVV_RATIO_LIMIT)),
+        ComfortRow("crest factor z", r.crest["z"], "1",
+                   f"<= {methods.CREST_LIMIT:g} for the r.m.s. method (ISO 2631-1 6.2.1)",
+                   _bound(r.crest["z"], methods.CREST_LIMIT)),
+        ComfortRow("r.m.s. method (ISO 2631-1 6.3, axes x, y, z)", math.nan, "",
+                   methods.CRITERIA + "; otherwise read the daily VDV",
+                   "suffices" if v.basic_method_ok else
+                   f"not enough ({', '.join(v.additional)}): read the daily VDV"),
+        ComfortRow(f"A(8), {hours:g} h a day", v.a8, "m/s^2", action_limit,
+                   f"axis {v.a8_axis}, {v.a8_verdict}"),
+        ComfortRow(f"daily VDV, {hours:g} h a day", v.vdv_day, "m/s^1.75",
+                   f"action {directive.ACTION_VDV:g}, limit {directive.LIMIT_VDV:g}",
+                   f"axis {v.vdv_axis}, {v.vdv_verdict}"),
         ComfortRow("directive 2002/44/EC (the worse of A(8) and daily VDV)", math.nan, "",
-                   "either measure is allowed; the worse verdict applies", r.verdict),
+                   "either measure is allowed; the worse verdict applies", v.verdict),
     ]
     for key, value in r.band_rms.items():
         if key.startswith("z_"):
@@ -80,12 +87,16 @@ def comfort_rows(r: ComfortResult) -> list[ComfortRow]:
     return rows
 
 
-def _mtvv_verdict(mtvv: float, aw: float) -> str:
-    """``"MTVV/a_w 1.23, ok"``, or ``"..., use VDV"`` above ISO 2631-1's 1.5."""
+def _bound(value: float, limit: float) -> str:
+    """``"<= 9"`` or ``"> 9"``: a value against an ISO 2631-1 bound."""
+    return f"{'<=' if value <= limit else '>'} {limit:g}"
+
+
+def _ratio_verdict(name: str, value: float, aw: float, limit: float) -> str:
+    """``"MTVV/a_w 2.33 > 1.5"``: a ratio to a_w against its bound ("" when a_w is 0)."""
     if not aw > 0:
         return ""
-    ratio = mtvv / aw
-    return f"MTVV/a_w {ratio:.2f}, {'ok' if ratio <= 1.5 else 'use VDV'}"
+    return f"{name} {value / aw:.2f} {_bound(value / aw, limit)}"
 
 
 def comparison_rows(results: dict[str, ComfortResult]

@@ -19,6 +19,8 @@ def _fmt(x, digits: int = 3) -> str:
 
 
 def _report(path: Path, cmp: Comparison) -> None:
+    from activecab.comfort.directive import VALUES_NOTE
+    from activecab.comfort.methods import CRITERIA
     from activecab.report.html import figure_html, table_html, write_report
     from activecab.report.simulation_figures import transmissibility_figure
 
@@ -37,7 +39,8 @@ def _report(path: Path, cmp: Comparison) -> None:
         comfort_rows.setdefault(key, []).append(
             [row["variant"], _fmt(row["a8_m_s2"]), row["a8_axis"], row["a8_verdict"],
              _fmt(row["vdv_day_m_s175"]), row["vdv_axis"], row["vdv_verdict"],
-             row["verdict"], _fmt(row["aw_x"]), _fmt(row["aw_y"]), _fmt(row["aw_z"]),
+             row["verdict"], row["additional_methods"] or "suffices",
+             _fmt(row["aw_x"]), _fmt(row["aw_y"]), _fmt(row["aw_z"]),
              _fmt(row["aw_roll"]), _fmt(row["aw_pitch"])])
         hw_rows.setdefault(key, []).append(
             [row["variant"], _fmt(row["max_stroke_mm"]), _fmt(row["mean_total_lpm"]),
@@ -46,6 +49,7 @@ def _report(path: Path, cmp: Comparison) -> None:
              row["warnings"]])
     comfort_head = ["variant", "A(8) (m/s^2)", "axis", "A(8) verdict",
                     "daily VDV (m/s^1.75)", "axis", "VDV verdict", "combined verdict",
+                    "r.m.s. method (ISO 2631-1 6.3)",
                     "a_w,x (m/s^2)", "a_w,y (m/s^2)", "a_w,z (m/s^2)",
                     "a_w,roll (rad/s^2)", "a_w,pitch (rad/s^2)"]
     hw_head = ["variant", "max |stroke| (mm)", "mean flow (l/min)", "peak flow (l/min)",
@@ -54,9 +58,9 @@ def _report(path: Path, cmp: Comparison) -> None:
     for d in cmp.drives:
         key = (d["speed"], d["seed"])
         sections.append((f"Comfort: {d['label']}", table_html(
-            comfort_head, comfort_rows[key], "2002/44/EC daily exposure (8 h): A(8) action "
-            "0.5, limit 1.15 m/s^2; VDV action 9.1, limit 21 m/s^1.75; the combined "
-            "verdict is the worse of the two")))
+            comfort_head, comfort_rows[key], f"{VALUES_NOTE}. The r.m.s. method column: "
+            f"'suffices' when {CRITERIA}; otherwise the criteria exceeded, and the r.m.s. "
+            "A(8) may underestimate the shocks: the daily VDV is the measure to read.")))
         sections.append((f"Strokes, flows, power: {d['label']}",
                          table_html(hw_head, hw_rows[key])))
     tr = cmp.transmissibility

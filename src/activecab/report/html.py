@@ -11,7 +11,7 @@ from activecab import __version__
 from activecab.report.figures import plt
 from activecab.outputs import write_text
 
-__all__ = ["figure_html", "table_html", "write_report"]
+__all__ = ["figure_html", "table_html", "list_html", "write_report"]
 
 
 def figure_html(fig, caption: str) -> str:
@@ -45,6 +45,16 @@ def table_html(header: list[str], rows: list[list], caption: str = "") -> str:
                    for row in rows)
     cap = f"<caption>{html.escape(caption)}</caption>" if caption else ""
     return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def list_html(items: list[str]) -> str:
+    """An HTML bullet list of plain-text items (escaped).
+
+    Parameters
+    ----------
+    items : list of str
+    """
+    return "<ul>" + "".join(f"<li>{html.escape(str(i))}</li>" for i in items) + "</ul>"
 
 
 _STYLE = """

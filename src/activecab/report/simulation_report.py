@@ -7,7 +7,6 @@ same files.
 
 from __future__ import annotations
 
-import html
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +14,7 @@ import numpy as np
 from activecab.comfort.report import comparison_rows
 from activecab.params.schema import ParameterSet
 from activecab.report import simulation_figures as sf
-from activecab.report.html import figure_html, table_html, write_report
+from activecab.report.html import figure_html, list_html, table_html, write_report
 
 __all__ = ["write_simulation_report", "write_flows"]
 
@@ -66,12 +65,13 @@ def write_simulation_report(path: str | Path, job, params: ParameterSet,
     s = job.summary
     header, rows = comparison_rows(job.comfort)
     warned = [w for c in runs for w in s[c].get("warnings", [])]
-    sections = [("Warnings", "<ul>" + "".join(f"<li>{html.escape(w)}</li>" for w in warned)
-                 + "</ul>")] if warned else []
+    sections = [("Warnings", list_html(warned))] if warned else []
+    notes = [f"{c}: {job.comfort[c].assessment.note}." for c in names]
     sections += [("Ride comfort at the seat (ISO 2631-1, 2002/44/EC)",
                  table_html(header, rows, "Seat accelerations as an accelerometer fixed to "
                             "the cabin measures them: translation from heave, roll and pitch "
-                            "about O, and the gravity component of the tilt.")),
+                            "about O, and the gravity component of the tilt.")
+                 + list_html(notes)),
                 ("Stroke, flow, power",
                  table_html(["quantity", *runs],
                             [["max |stroke| per cylinder (mm)",
@@ -82,7 +82,9 @@ def write_simulation_report(path: str | Path, job, params: ParameterSet,
                              ["peak total supply flow (l/min)",
                               *[f"{s[c]['flow']['peak_total_lpm']:.1f}" for c in runs]],
                              ["mean supply power (kW)",
-                              *[f"{s[c]['power']['mean_supply_kw']:.2f}" for c in runs]]],
+                              *[f"{s[c]['power']['mean_supply_kw']:.2f}" for c in runs]],
+                             ["peak supply power (kW)",
+                              *[f"{s[c]['power']['peak_supply_kw']:.2f}" for c in runs]]],
                             "Thesis (its measured track): 35 mm of +/-100 mm, mean flow "
                             "188.88 l/min; pump 220-280 l/min.")),
                 ("Motion", figure_html(sf.motion_figure(runs), "Accelerations, 20 s window")),

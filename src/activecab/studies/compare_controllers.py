@@ -18,28 +18,16 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from activecab.comfort import directive
 from activecab.errors import InputError
 from activecab.params.schema import ParameterSet
 from activecab.simulation.scenario import Scenario, load_scenario
 from activecab.studies.main_job import MIN_DURATION_S, build_excitation
 
-__all__ = ["Comparison", "VERDICTS", "worse_verdict", "check_options", "variant_names",
+__all__ = ["Comparison", "check_options", "variant_names",
            "compare_controllers", "comparison_row"]
 
-VERDICTS = ("below action value", "above action value", "above limit value")
-"""The directive's verdicts, from the best to the worst."""
-
 _MAX_SPEED = 10.0
-
-
-def worse_verdict(a: str, b: str) -> str:
-    """The worse of two verdicts of :data:`VERDICTS`.
-
-    Parameters
-    ----------
-    a, b : str
-    """
-    return a if VERDICTS.index(a) >= VERDICTS.index(b) else b
 
 
 def check_options(params: ParameterSet, laws: Sequence[str] | None,
@@ -198,18 +186,20 @@ def comparison_row(summary: dict, variant: str, law: str | None, speed: float,
     -------
     dict
         A(8) and daily VDV with axis and verdict, the combined verdict (the worse of the
-        two), a_w per axis, max stroke, mean and peak total flow and supply power, the
+        two) and the ISO 2631-1 6.3 criteria exceeded (``additional_methods``, "" when the
+        r.m.s. method suffices; :func:`activecab.comfort.directive.assess`), a_w per axis, max stroke, mean and peak total flow and supply power, the
         valve saturation fraction (``None`` without valves in the loop), the warnings
         count.
     """
     c = summary["comfort"]
+    v = directive.assess(c)
     sat = summary.get("force", {}).get("valve_saturated_fraction")
     return {"variant": variant, "hardware": variant.partition(":")[0], "law": law,
             "speed_m_s": float(speed), "seed": int(seed),
-            "a8_m_s2": c["a8"], "a8_axis": c["a8_axis"], "a8_verdict": c["a8_verdict"],
-            "vdv_day_m_s175": c["vdv_day"], "vdv_axis": c["vdv_axis"],
-            "vdv_verdict": c["vdv_verdict"],
-            "verdict": worse_verdict(c["a8_verdict"], c["vdv_verdict"]),
+            "a8_m_s2": v.a8, "a8_axis": v.a8_axis, "a8_verdict": v.a8_verdict,
+            "vdv_day_m_s175": v.vdv_day, "vdv_axis": v.vdv_axis,
+            "vdv_verdict": v.vdv_verdict, "verdict": v.verdict,
+            "additional_methods": "; ".join(v.additional),
             **{f"aw_{ax}": c[f"aw_{ax}"] for ax in ("x", "y", "z", "roll", "pitch")},
             "max_stroke_mm": max(summary["stroke"]["max_abs_mm"]),
             "mean_total_lpm": summary["flow"]["mean_total_lpm"],
