@@ -111,17 +111,31 @@ def test_outputs_are_ordinary_readable_files(tmp_path):
     assert path.stat().st_mode & 0o777 == 0o644
 
 
-@pytest.mark.parametrize("command", ["simulate", "tune", "sweep"])
-def test_every_option_of_the_long_commands_shows_its_default(command):
+def _parsers(parser, name="activecab"):
+    """Every (sub)command's parser, nested ones too (params show, sizing accumulator)."""
     import argparse
+    yield name, parser
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub_name, sub in action.choices.items():
+                yield from _parsers(sub, f"{name} {sub_name}")
+
+
+def test_every_option_of_every_command_has_help_and_shows_its_default():
+    import argparse
+    import re
 
     from activecab.cli import build_parser
-    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
-    parser = sub.choices[command]
-    for action in parser._actions:
-        if isinstance(action, argparse._HelpAction) or not action.option_strings:
-            continue
-        assert action.help and "default" in action.help, (command, action.option_strings)
+    missing = []
+    for name, parser in _parsers(build_parser()):
+        for action in parser._actions:
+            if isinstance(action, (argparse._HelpAction, argparse._VersionAction,
+                                   argparse._SubParsersAction)):
+                continue
+            if not action.help or (action.option_strings
+                                   and not re.search(r"\bdefault\b", action.help)):
+                missing.append((name, action.option_strings or action.dest))
+    assert not missing, missing
 
 
 def test_help_names_the_forest_scenarios_values():

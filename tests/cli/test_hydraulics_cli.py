@@ -41,3 +41,24 @@ def test_text_output_has_units_and_sensible_digits(capsys):
     assert "first-order" in line and "second-order" in line and line.endswith(" Hz")
     import re
     assert all(len(n.partition(".")[2]) <= 1 for n in re.findall(r"\d+\.\d+", line))
+
+
+def _significant(number: str) -> int:
+    """Significant digits of a printed number (``0.0178`` 3, ``1012.9`` 5, ``2.0e-10`` 2)."""
+    mantissa = number.lower().partition("e")[0].lstrip("+-")
+    digits = mantissa.replace(".", "").lstrip("0")
+    if "." not in mantissa:
+        digits = digits.rstrip("0") or "0"  # 600 or 220 are whole numbers, not 3 digits
+    return len(digits)
+
+
+def test_no_printed_number_has_more_than_four_significant_digits(capsys):
+    import re
+    assert main(["hydraulics"]) == 0
+    out = capsys.readouterr().out
+    numbers = re.findall(r"(?<![\w.])[-+]?\d+\.\d+(?:e[-+]?\d+)?|(?<![\w.])\d+e[-+]?\d+", out)
+    assert len(numbers) > 30  # the check sees the lines' numbers
+    too_long = [n for n in numbers if _significant(n) > 4]
+    assert not too_long, too_long
+    assert _significant("1012.9") == 5 and _significant("0.0178") == 3
+    assert "FD error" not in out and "relative error" in out

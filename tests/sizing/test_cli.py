@@ -96,6 +96,10 @@ def test_sizing_pump_sufficient_needs_no_accumulator(capsys, tmp_path, sine_seri
     assert data["accumulator"]["result"] is None
     code, out, _ = run(capsys, "sizing", "--from", str(tmp_path))
     assert "none needed" in out
+    # the user's own sizing, without the thesis' walk-through unless asked for
+    assert "thesis 8.3 accumulator steps" not in out
+    code, out, _ = run(capsys, "sizing", "--from", str(tmp_path), "--thesis-steps")
+    assert code == 0 and "thesis 8.3 accumulator steps" in out
 
 
 def test_options_before_and_after_the_subcommand(capsys, tmp_path):

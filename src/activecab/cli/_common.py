@@ -39,14 +39,16 @@ def add_params_options(parser, config: bool = True, params_help: str | None = No
     config : bool
         Add ``--config`` too.
     params_help : str, optional
-        Help text of ``--params`` (default: "TOML file overriding the defaults").
+        Help text of ``--params`` (default: "TOML file overriding the defaults
+        (default: none, the built-in set)").
     """
     if config:
         parser.add_argument("--config", choices=CONFIGURATIONS, default=None,
                             help="named default configuration (default: cabin, or the "
                                  "file's base)")
     parser.add_argument("--params", metavar="FILE", default=None,
-                        help=params_help or "TOML file overriding the defaults")
+                        help=params_help or "TOML file overriding the defaults (default: none, the "
+                                           "built-in set)")
 
 
 def params_from(args, check: bool = False) -> ParameterSet:
@@ -99,6 +101,21 @@ def add_scenario_overrides(parser, seed_help: str) -> None:
                              "scenario's; forest 1 m/s)")
     parser.add_argument("--seed", type=nonneg_int, default=None,
                         help=f"{seed_help} (default: the scenario's; forest 0)")
+
+
+def add_json_option(parser, what: str = "the result as JSON", dest: str = "json") -> None:
+    """``--json``: print ``what`` instead of the text table (the default).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+    what : str
+        What is printed, e.g. ``"summary.json"``.
+    dest : str
+        The attribute the flag sets.
+    """
+    parser.add_argument("--json", dest=dest, action="store_true",
+                        help=f"print {what} instead of the text table (default: the table)")
 
 
 def add_overwrite_option(parser) -> None:

@@ -5,8 +5,9 @@ from __future__ import annotations
 import sys
 import time
 
-from activecab.cli._common import (add_overwrite_option, add_params_options, comma_list, dumps,
-                                   finite_float, params_from, whole_number)
+from activecab.cli._common import (add_json_option, add_overwrite_option, add_params_options,
+                                   comma_list, dumps,
+                                   finite_float, params_from, significant, whole_number)
 
 
 def register(sub) -> None:
@@ -24,9 +25,11 @@ def register(sub) -> None:
     parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
                         help="seconds per drive (default the forest scenario's, 60 s)")
     add_params_options(parser, config=False)
-    parser.add_argument("--out", metavar="DIR", default="out/compare-controllers")
+    parser.add_argument("--out", metavar="DIR", default="out/compare-controllers",
+                        help="output folder: comparison.json, comparison.parquet, report.html "
+                             "(default out/compare-controllers)")
     add_overwrite_option(parser)
-    parser.add_argument("--json", action="store_true", help="print comparison.json's rows")
+    add_json_option(parser, "comparison.json's rows")
     parser.set_defaults(run=_run)
 
 
@@ -73,7 +76,7 @@ def _run(args) -> int:
         return 0
     _print_rows(cmp.rows)
     print(f"\nwrote {folder.final / 'comparison.json'}, comparison.parquet and report.html "
-          f"({time.perf_counter() - start:.0f} s)")
+          f"(whole command {significant(time.perf_counter() - start)} s wall)")
     return 0
 
 

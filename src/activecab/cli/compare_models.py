@@ -7,7 +7,7 @@ import sys
 import time
 from pathlib import Path
 
-from activecab.cli._common import add_overwrite_option, add_params_options, dumps
+from activecab.cli._common import add_json_option, add_overwrite_option, add_params_options, dumps
 from activecab.errors import InputError
 
 
@@ -16,14 +16,16 @@ def register(sub) -> None:
                             "with the 3-DOF model (3.10): sine cases, valve closed, "
                             "neglected motions")
     add_params_options(parser, config=False)
-    parser.add_argument("--json", action="store_true", help="print JSON")
+    add_json_option(parser, "the comparison as JSON")
     parser.add_argument("--out", metavar="DIR", default=None,
-                        help="write figures (and the rendered suspension) to DIR")
+                        help="write figures (and the rendered suspension) to DIR (default: none "
+                             "written)")
     add_overwrite_option(parser)
     parser.add_argument("--duration", type=float, default=16.0,
                         help="simulated seconds per sine case (default 16, >= 8)")
     parser.add_argument("--no-render", action="store_true",
-                        help="with --out: skip the MuJoCo still and animation")
+                        help="with --out: skip the MuJoCo still and animation (default: render "
+                             "them)")
     parser.set_defaults(run=_run)
 
 

@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
+from activecab.cli._common import add_json_option, add_overwrite_option, add_params_options, dumps, params_from
 
 if TYPE_CHECKING:
     from activecab.studies.design import DesignStudy
@@ -29,13 +29,13 @@ def register(sub) -> None:
     parser = sub.add_parser("design", help="design the roll, pitch and heave loops "
                             "(chapter 4): index tables, sensitivity, sine responses")
     add_params_options(parser)
-    parser.add_argument("--json", action="store_true", help="print JSON")
+    add_json_option(parser, "design.json's content")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="write Bode, sensitivity and response figures (PNG) and "
-                             "design.json here")
+                             "design.json here (default: none written)")
     add_overwrite_option(parser)
     parser.add_argument("--no-feedback-linearisation", action="store_true",
-                        help="switch off the compensation of 3.6 and 3.9")
+                        help="switch off the compensation of 3.6 and 3.9 (default: on)")
     parser.set_defaults(run=_run)
 
 
@@ -122,38 +122,56 @@ def write_figures(study: DesignStudy, out: Path) -> list[Path]:
 
     title = f"{study.params_name} ({study.base}); {study.provenance['controller']}"
     paths = []
+    # every axis its own colour, line style and marker: roll and pitch share their design
+    # and lie on one another, the dashes and hollow markers keep both visible
+    style = {"heave": dict(color="C0", ls="-", marker="o", mfc="C0"),
+             "roll": dict(color="C1", ls="--", marker="s", mfc="none", ms=9),
+             "pitch": dict(color="C2", ls=":", marker="^", mfc="C2")}
+    line = lambda axis: {k: v for k, v in style.get(axis, {}).items()  # noqa: E731
+                         if k in ("color", "ls")}
+    coincide = _coincident(study)
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
     for axis, a in study.axes.items():
         f = a.w / (2 * np.pi)
-        ax1.semilogx(f, 20 * np.log10(np.abs(a.L_resp)), label=axis)
-        ax2.semilogx(f, np.degrees(np.unwrap(np.angle(a.L_resp))), label=axis)
+        ax1.semilogx(f, 20 * np.log10(np.abs(a.L_resp)), label=axis, lw=1.4, **line(axis))
+        ax2.semilogx(f, np.degrees(np.unwrap(np.angle(a.L_resp))), label=axis, lw=1.4,
+                     **line(axis))
     ax1.set_ylabel("|L| (dB)")
     ax2.set_ylabel("phase L (deg)")
     ax2.set_xlabel("frequency (Hz)")
-    ax1.legend()
+    ax1.legend(title=coincide, title_fontsize=7, fontsize=8)
     ax1.set_title(f"loop G C_y (discrete)\n{title}", fontsize=8)
     paths.append(_save(fig, out / "bode.png"))
     fig, ax = plt.subplots(figsize=(7, 4))
     for axis, a in study.axes.items():
         f = a.w / (2 * np.pi)
-        ax.semilogx(f, 20 * np.log10(a.S_mag), label=f"S {axis}")
-        ax.semilogx(f, 20 * np.log10(a.T_mag), "--", label=f"T {axis}")
+        c = style.get(axis, {}).get("color")
+        ax.semilogx(f, 20 * np.log10(a.S_mag), color=c, ls=line(axis).get("ls", "-"),
+                    lw=1.6, label=f"S {axis}")
+        ax.semilogx(f, 20 * np.log10(a.T_mag), color=c, ls=line(axis).get("ls", "-"),
+                    lw=0.8, alpha=0.6, label=f"T {axis} (thin)")
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("magnitude (dB)")
-    ax.legend(fontsize=7)
-    ax.set_title(f"sensitivity and complementary sensitivity (fig. 4.4)\n{title}", fontsize=8)
+    ax.legend(fontsize=7, ncol=3, title=coincide, title_fontsize=7)
+    ax.set_title(f"sensitivity S (thick) and complementary sensitivity T (thin) "
+                 f"(fig. 4.4)\n{title}", fontsize=8)
     paths.append(_save(fig, out / "sensitivity.png"))
     fig, ax = plt.subplots(figsize=(7, 4))
     for axis, a in study.axes.items():
-        line, = ax.semilogx(a.f_curve, np.abs(a.transmissibility), label=f"{axis} (linear)")
+        ax.semilogx(a.f_curve, np.abs(a.transmissibility), lw=1.4, label=f"{axis} (linear)",
+                    **line(axis))
         ax.plot([r.freq_hz for r in a.responses], [r.amplitude_ratio for r in a.responses],
-                "o", color=line.get_color(), label=f"{axis} (3-DOF simulation)")
+                ls="none", label=f"{axis} (3-DOF simulation)",
+                **{k: v for k, v in style.get(axis, {}).items() if k != "ls"})
     ax.axhline(1.0, color="k", lw=0.5)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("upper / lower amplitude")
-    ax.legend(fontsize=7)
-    ax.set_title(f"transmissibility from the lower frame (cf. fig. 4.2)\n{title}", fontsize=8)
+    ax.legend(fontsize=7, title=coincide, title_fontsize=7)
+    ax.set_title("transmissibility from the lower frame (cf. fig. 4.2), ideal force "
+                 "actuators: lines the linear loop, markers the 3-DOF simulation\n(no oil "
+                 "column: the cascade's cylinders pass more above 5 Hz, see the heave line "
+                 f"on the cascade and compare-controllers)\n{title}", fontsize=8)
     paths.append(_save(fig, out / "transmissibility.png"))
     for axis, a in study.axes.items():
         fig, axs = plt.subplots(len(a.responses), 1, figsize=(7, 2.2 * len(a.responses)))
@@ -169,6 +187,17 @@ def write_figures(study: DesignStudy, out: Path) -> list[Path]:
                      fontsize=8)
         paths.append(_save(fig, out / f"response_{axis}.png"))
     return paths
+
+
+def _coincident(study) -> str | None:
+    """A legend title when two axes' loops are the same (their curves coincide)."""
+    import numpy as np
+
+    names = list(study.axes)
+    same = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]
+            if np.allclose(np.abs(study.axes[a].L_resp), np.abs(study.axes[b].L_resp))]
+    return ("; ".join(f"{a} and {b} coincide (the same design)" for a, b in same)
+            or None)
 
 
 def _save(fig, path: Path) -> Path:

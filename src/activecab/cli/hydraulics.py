@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
+from activecab.cli._common import add_json_option, add_overwrite_option, add_params_options, dumps, params_from
 
 if TYPE_CHECKING:
     from activecab.studies.hydraulics import ForceLoop, HydraulicsReport
@@ -14,9 +14,9 @@ def register(sub) -> None:
     parser = sub.add_parser("hydraulics", help="hydraulic actuator models, IMC force loop "
                             "and flow demand (thesis chapter 5)")
     add_params_options(parser)
-    parser.add_argument("--json", action="store_true", help="print JSON")
+    add_json_option(parser, "the studies' results as JSON")
     parser.add_argument("--out", metavar="DIR", default=None,
-                        help="write the figures (PNG) into DIR")
+                        help="write the figures (PNG) into DIR (default: no figures)")
     add_overwrite_option(parser)
     parser.set_defaults(run=_run)
 
@@ -76,6 +76,11 @@ def summary(rep: HydraulicsReport) -> dict:
     }
 
 
+def _hz(value: float) -> str:
+    """A frequency with at most 4 significant digits and one decimal (``32.0``, ``1013``)."""
+    return f"{value:.0f}" if abs(value) >= 1000 else f"{value:.1f}"
+
+
 _ORDER_NAMES = {"order1": "first-order", "order2": "second-order"}
 
 
@@ -88,12 +93,13 @@ def _print(rep: HydraulicsReport, s: dict) -> None:
     print(f"  end stop: overshoot {rep.end_stop.max_overshoot_m * 1e3:.3g} mm, leaves the stop "
           f"{rep.end_stop.leave_delay_s * 1e3:.1f} ms after the command reverses")
     print("  oil-column resonance: " + ", ".join(
-        f"{v:.1f} Hz at bulk modulus {float(k.partition('=')[2]):.3g} Pa"
-        if k.startswith("beta=") else f"{k} {v:.1f} Hz" for k, v in rep.bulk.resonance_hz.items()))
+        f"{_hz(v)} Hz at bulk modulus {float(k.partition('=')[2]):.3g} Pa"
+        if k.startswith("beta=") else f"{k} {_hz(v)} Hz" for k, v in rep.bulk.resonance_hz.items()))
     print(f"  linearisation (U_q {lin['point']['u_v']:.4f} V, P_Lq "
-          f"{lin['point']['p_l_pa'] / 1e5:.2f} bar): FD error {lin['fd_max_rel_error']:.1e}; "
-          f"step {lin['step_small_v']:g} V error {lin['step_error_small']:.2%} (P_L), "
-          f"step {lin['step_large_v']:g} V error {lin['step_error_large']:.2%}")
+          f"{lin['point']['p_l_pa'] / 1e5:.2f} bar): finite-difference Jacobian relative error "
+          f"{lin['fd_max_rel_error']:.1e}; "
+          f"step {lin['step_small_v']:g} V error {lin['step_error_small'] * 100:.2g} % (P_L), "
+          f"step {lin['step_large_v']:g} V error {lin['step_error_large'] * 100:.3g} %")
     rv = rep.real_valve
     print(f"  5.5.1 valve: C_d {rv.cd:.4f}, rated {rv.rated_flow_lpm:.1f} l/min; open loop "
           f"max |dP_A| {rv.max_diff['pa'] / 1e5:.2f} bar, |dx| {rv.max_diff['x'] * 1e3:.2f} mm")

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.cli._common import add_json_option, add_params_options, dumps, params_from
 from activecab.names import AXES
 
 
 def register(sub) -> None:
     parser = sub.add_parser("model", help="print the linear plant per axis (3.31, 4.12-4.15)")
     add_params_options(parser)
-    parser.add_argument("--json", action="store_true", help="print JSON")
+    add_json_option(parser, "the model's numbers as JSON")
     parser.set_defaults(run=_run)
 
 

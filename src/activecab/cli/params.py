@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from activecab.cli._common import add_params_options, dumps, params_from
+from activecab.cli._common import add_json_option, add_params_options, dumps, params_from
 
 
 def register(sub) -> None:
@@ -10,7 +10,7 @@ def register(sub) -> None:
     verbs = parser.add_subparsers(dest="verb", required=True, parser_class=type(parser))
     show = verbs.add_parser("show", help="print every value with its unit, tag and source")
     add_params_options(show)
-    show.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    add_json_option(show, "every value as JSON")
     show.set_defaults(run=_show)
     check = verbs.add_parser("check", help="validate a TOML parameter file: every check "
                              "any command runs on it (fields, plausibility, cross-field, "

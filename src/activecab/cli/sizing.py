@@ -11,7 +11,7 @@ bladder accumulator. JSON keys name their unit (``_l_min``, ``_bar``, ``_l``, ``
 
 from __future__ import annotations
 
-from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
+from activecab.cli._common import add_json_option, add_overwrite_option, add_params_options, dumps, params_from
 from activecab.names import CONFIGURATIONS
 
 _LPM, _BAR, _L = 60000.0, 1e-5, 1e3
@@ -30,9 +30,13 @@ def register(sub) -> None:
     parser.add_argument("--catalogue", metavar="FILE", default=None,
                         help="TOML with [[valve]] and/or [[sensor]] entries (default: the "
                              "shipped example numbers)")
-    parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.add_argument("--thesis-steps", action="store_true",
+                        help="also print the thesis' accumulator walk-through (8.3, its "
+                             "numbers beside ours; default: only without --from, where the "
+                             "sizing is the thesis' own)")
+    add_json_option(parser, "the sizing as JSON")
     parser.add_argument("--out", metavar="DIR", default=None,
-                        help="also write DIR/sizing.json and DIR/sizing.txt")
+                        help="also write DIR/sizing.json and DIR/sizing.txt (default: print only)")
     add_overwrite_option(parser)
     parser.set_defaults(run=_run)
     verbs = parser.add_subparsers(dest="verb", parser_class=type(parser),
@@ -43,9 +47,9 @@ def register(sub) -> None:
     acc.add_argument("--config", dest="acc_config", choices=CONFIGURATIONS, default=None,
                      help="named default configuration (default: cabin)")
     acc.add_argument("--params", dest="acc_params", metavar="FILE", default=None,
-                     help="TOML file overriding the defaults")
+                     help="TOML file overriding the defaults (default: none)")
     acc.add_argument("--delta-volume-l", type=float, required=True, metavar="V",
-                     help="oil volume to deliver (l)")
+                     help="oil volume to deliver in l (required, no default)")
     acc.add_argument("--p-min-bar", type=float, default=None, metavar="P1",
                      help="minimum working pressure, gauge (default hydraulics.p_min_work)")
     acc.add_argument("--p-max-bar", type=float, default=None, metavar="P2",
@@ -58,7 +62,7 @@ def register(sub) -> None:
                      help="polytropic exponent (default sizing.polytropic_exponent)")
     acc.add_argument("--efficiency", type=float, default=None, metavar="E",
                      help="efficiency factor in (0, 1] (default sizing.efficiency)")
-    acc.add_argument("--json", dest="acc_json", action="store_true", help="print JSON")
+    add_json_option(acc, "the accumulator's sizing as JSON", dest="acc_json")
     acc.set_defaults(run=_run_accumulator)
 
 
@@ -227,8 +231,15 @@ def accumulator_text(res) -> list[str]:
     return lines
 
 
-def study_text(st) -> str:
-    """The human-readable report of a sizing study."""
+def study_text(st, thesis_steps: bool = True) -> str:
+    """The human-readable report of a sizing study.
+
+    Parameters
+    ----------
+    st : SizingStudy
+    thesis_steps : bool
+        Include the thesis' accumulator walk-through (8.3), step by step.
+    """
     f, p, pv = st.flows, st.power, st.provenance
     out = [f"hardware sizing, parameter set {pv['params']!r}; flows: {pv['flows']}",
            "", "flows (l/min, per cylinder 1 FL, 2 FR, 3 RL, 4 RR)"]
@@ -257,8 +268,9 @@ def study_text(st) -> str:
     out += ["", f"accumulator ({st.accumulator_basis})"]
     out += accumulator_text(st.accumulator) if st.accumulator else \
         ["  none needed: the pump covers the demand"]
-    out += ["", "thesis 8.3 accumulator steps (thesis | computed)"]
-    for s in st.thesis_steps:
+    if thesis_steps:
+        out += ["", "thesis 8.3 accumulator steps (thesis | computed)"]
+    for s in (st.thesis_steps if thesis_steps else ()):
         th = "-" if s.thesis is None else f"{s.thesis:g}"
         out.append(f"  {s.step:<24} {s.formula:<44} {th:>7} | {s.computed:9.4g} {s.unit}")
         out.append(f"      {s.note}")
@@ -300,7 +312,7 @@ def _run(args) -> int:
     folder = None if args.out is None else OutputFolder(args.out, args.overwrite)
     flows = read_flow_dir(args.from_dir) if args.from_dir is not None else None
     study = sizing_study(params, flows, load_catalogue(args.catalogue))
-    text = study_text(study)
+    text = study_text(study, thesis_steps=args.thesis_steps or args.from_dir is None)
     data = dumps(study_json(study))
     if folder is not None:
         with folder as out:

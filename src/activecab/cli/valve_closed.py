@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from activecab.cli._common import add_overwrite_option, add_params_options, dumps, params_from
+from activecab.cli._common import add_json_option, add_overwrite_option, add_params_options, dumps, params_from
 from activecab.errors import InputError
 from activecab.names import AXES
 
@@ -19,17 +19,20 @@ def register(sub) -> None:
     parser = sub.add_parser("valve-closed", help="lower-frame sines with every valve closed "
                             "(3.10.1): the upper frame must follow")
     add_params_options(parser)
-    parser.add_argument("--axis", choices=AXES, default="roll")
+    parser.add_argument("--axis", choices=AXES, default="roll",
+                        help="the lower frame's sine in this axis (default roll)")
     parser.add_argument("--amplitude", type=float, default=None,
                         help="sine amplitude: deg for roll/pitch, mm for heave "
                              "(default 3 deg, 20 mm)")
     parser.add_argument("--freqs", type=float, nargs="+", default=[0.5, 1.0, 2.0, 3.0],
-                        metavar="HZ", help="excitation frequencies (Hz)")
-    parser.add_argument("--duration", type=float, default=4.0, help="seconds per run")
+                        metavar="HZ", help="excitation frequencies in Hz (default 0.5 1 2 3)")
+    parser.add_argument("--duration", type=float, default=4.0, metavar="S",
+                        help="simulated seconds per frequency (default 4)")
     parser.add_argument("--out", metavar="DIR", default=None,
-                        help="write valve_closed.png and valve_closed.json here")
+                        help="write valve_closed.png and valve_closed.json here (default: none "
+                             "written)")
     add_overwrite_option(parser)
-    parser.add_argument("--json", action="store_true", help="print JSON")
+    add_json_option(parser, "the runs' gains as JSON")
     parser.set_defaults(run=_run)
 
 
