@@ -235,7 +235,19 @@ def test_summary_json_has_a_unit_for_every_leaf(run):
                          for v in items):
             numeric += 1
             assert units[key], key
+            if units[key] == "1":  # a unit rule, not a fallback: only ratios and counts
+                name = key.rpartition(".")[2]
+                assert (name.startswith("crest_") or name.endswith(("_fraction", "seed"))
+                        or name == "sim_seconds_per_wall_second"), key
+        else:
+            assert units[key] == "", key  # text, flags, warnings
     assert numeric > 50
+    # the same unit names as the series' NetCDF attributes
+    ds = read_netcdf(out / "active.nc")
+    for axis in ("x", "y", "z"):
+        assert units[f"active.comfort.aw_{axis}"] == ds.series[f"seat_acc_{axis}"].unit
+    assert units["active.comfort.aw_roll"] == ds.series["seat_acc_rx"].unit == "rad/s^2"
+    assert units["active.comfort.additional_methods"] == ""
 
 
 def test_wrote_line_names_every_file(tmp_path, capsys):
