@@ -64,3 +64,12 @@ def test_worse_of_the_verdicts():
         worse("fine")
     with pytest.raises(InputError):
         worse()
+
+
+def test_per_axis_values_are_what_a8_and_the_daily_vdv_take_the_largest_of():
+    aw, vdv = {"x": 0.3, "y": 0.5, "z": 0.6}, {"x": 2.0, "y": 3.0, "z": 4.5}
+    each = d.per_axis(aw, vdv, 60.0, 4 * 3600.0)
+    assert max(v[0] for v in each.values()) == pytest.approx(d.a8(aw, 4 * 3600.0)[0])
+    assert max(v[1] for v in each.values()) == pytest.approx(
+        d.daily_vdv(vdv, 60.0, 4 * 3600.0)[0])
+    assert each["y"][0] == pytest.approx(1.4 * 0.5 * math.sqrt(0.5))

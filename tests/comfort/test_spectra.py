@@ -103,3 +103,17 @@ def test_mimo_transmissibility_separates_correlated_inputs():
     keep = (single.f > 0.5) & (single.f < 2.0)
     _, exact = signal.freqz(*direct[1], worN=single.f[keep], fs=fs)
     assert np.min(np.abs(single.h[keep]) - np.abs(exact)) > 1.0
+
+
+def test_third_octave_bands_of_iec_61260():
+    from activecab.comfort.spectra import band_rms, third_octave_bands
+    centres, bands = third_octave_bands(0.5, 80.0)
+    assert centres.size == 23 and centres[0] == pytest.approx(0.501, abs=1e-3)
+    assert centres[10] == pytest.approx(5.012, abs=1e-3) and centres[-1] == pytest.approx(79.43, abs=0.01)
+    assert all(b[1] == pytest.approx(n[0]) for b, n in zip(bands, bands[1:]))  # they tile
+    # a 5 Hz sine falls in the 5 Hz band, with its whole r.m.s.
+    fs = 500.0
+    t = np.arange(0, 60, 1 / fs)
+    rms = band_rms(np.sin(2 * np.pi * 5.0 * t), fs, bands)
+    assert int(np.argmax(rms)) == 10
+    assert float(np.sqrt(np.sum(np.square(rms)))) == pytest.approx(1 / np.sqrt(2), rel=0.02)

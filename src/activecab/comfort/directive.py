@@ -37,6 +37,7 @@ __all__ = [
     "Exposure",
     "a8",
     "daily_vdv",
+    "per_axis",
     "verdict",
     "VERDICTS",
     "worse",
@@ -118,6 +119,29 @@ def daily_vdv(vdv: dict[str, float], measured_s: float, exposure_s: float
     t = _check_time("exposure_s", exposure_s)
     value, axis = _highest(vdv)
     return value * (t / tm) ** 0.25, axis
+
+
+def per_axis(aw: dict[str, float], vdv: dict[str, float], measured_s: float,
+             exposure_s: float) -> dict[str, tuple[float, float]]:
+    """Each seat axis's daily A(8) and VDV: what :func:`a8` and :func:`daily_vdv` take the
+    largest of.
+
+    Parameters
+    ----------
+    aw, vdv : dict of str to float
+        a_wx, a_wy, a_wz (m/s^2) and VDV_x, VDV_y, VDV_z (m/s^1.75) of the measurement.
+    measured_s, exposure_s : float
+        The measurement's duration and the daily exposure time (s).
+
+    Returns
+    -------
+    dict of str to (float, float)
+        ``{"x": (1.4 a_wx sqrt(T / 8 h), 1.4 VDV_x (T / t)^(1/4)), "y": ..., "z": ...}``.
+    """
+    tm = _check_time("measured_s", measured_s)
+    t = _check_time("exposure_s", exposure_s)
+    return {ax: (K_HEALTH[ax] * aw[ax] * math.sqrt(t / REFERENCE_DURATION_S),
+                 K_HEALTH[ax] * vdv[ax] * (t / tm) ** 0.25) for ax in _AXES}
 
 
 def verdict(value: float, action: float, limit: float) -> str:

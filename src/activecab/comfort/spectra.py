@@ -8,6 +8,8 @@
   tile the axis add up (in power) to the signal's variance. Segments of
   ``segment_s`` = 10 s give df = 0.1 Hz; the lowest band loses what is below ~df (each
   segment's mean is removed). The default segment is ``Comfort.psd_segment``.
+- :func:`third_octave_bands`: the one-third-octave bands of IEC 61260-1 (base 10), for a
+  band spectrum by :func:`band_rms`.
 - :func:`transmissibility`: the H1 estimator H = S_xy / S_xx (``scipy.signal.csd`` and
   ``welch``; unbiased by noise on the output) with the ordinary coherence
   |S_xy|^2 / (S_xx S_yy); :func:`frame_transmissibility` per axis (heave, roll, pitch)
@@ -27,8 +29,9 @@ from activecab.params.schema import Comfort
 
 _SEGMENT = Comfort().psd_segment
 
-__all__ = ["BANDS", "band_key", "psd", "band_rms", "band_rms_of_psd", "Transmissibility", "transmissibility",
-           "frame_transmissibility", "mimo_transmissibility"]
+__all__ = ["BANDS", "band_key", "psd", "band_rms", "band_rms_of_psd", "third_octave_bands",
+           "Transmissibility", "transmissibility", "frame_transmissibility",
+           "mimo_transmissibility"]
 
 BANDS: tuple[tuple[float, float], ...] = ((0.0, 1.0), (1.0, 3.0), (3.0, 5.0))
 
@@ -115,6 +118,34 @@ def band_rms_of_psd(f: np.ndarray, p: np.ndarray, bands=BANDS) -> list[float]:
         overlap = np.clip(np.minimum(hi_edge, hi) - np.maximum(lo_edge, lo), 0.0, None)
         out.append(math.sqrt(float(np.sum(p * overlap))))
     return out
+
+
+def third_octave_bands(f_lo: float = 0.5, f_hi: float = 80.0
+                       ) -> tuple[np.ndarray, list[tuple[float, float]]]:
+    """The one-third-octave bands whose exact mid-band frequencies lie in [f_lo, f_hi].
+
+    IEC 61260-1, base 10: mid-band frequencies 1000 x 10^(n/10) Hz (0.501, 0.631, 0.794,
+    1, 1.26 ... Hz, nominally 0.5, 0.63, 0.8, 1, 1.25), edges at 10^(-/+1/20) of them;
+    ISO 2631-1 evaluates whole-body vibration over 0.5-80 Hz.
+
+    Parameters
+    ----------
+    f_lo, f_hi : float
+        Lowest and highest mid-band frequency (Hz), 0 < f_lo <= f_hi.
+
+    Returns
+    -------
+    centres : ndarray
+        Exact mid-band frequencies (Hz).
+    bands : list of (float, float)
+        Their lower and upper edges (Hz), for :func:`band_rms` or :func:`band_rms_of_psd`.
+    """
+    if not (0 < f_lo <= f_hi and math.isfinite(f_hi)):
+        raise InputError("f_lo, f_hi", (f_lo, f_hi), "0 < f_lo <= f_hi, finite (Hz)")
+    n = np.arange(math.ceil(10 * math.log10(f_lo / 1000.0) - 1e-9),
+                  math.floor(10 * math.log10(f_hi / 1000.0) + 1e-9) + 1)
+    centres = 1000.0 * 10.0 ** (n / 10.0)
+    return centres, [(float(c * 10 ** -0.05), float(c * 10 ** 0.05)) for c in centres]
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,11 @@ import numpy as np  # noqa: E402
 from activecab import __version__  # noqa: E402
 from activecab.outputs import atomic_path  # noqa: E402
 
-__all__ = ["stamp", "save", "valve_closed_figure", "envelope", "plot_line", "MAX_POINTS"]
+__all__ = ["stamp", "save", "valve_closed_figure", "envelope", "plot_line", "MAX_POINTS",
+           "FOOTER_PT"]
+
+#: font size of the provenance footer (points)
+FOOTER_PT = 8.5
 
 #: Points a plotted line keeps at most: a longer series is drawn as its min/max envelope
 #: (:func:`envelope`); ``None`` draws every point.
@@ -95,7 +99,8 @@ def stamp(fig, params: str, excitation: str, model: str) -> None:
         model.
     """
     fig.text(0.01, 0.005, f"params: {params} | excitation: {excitation} | model: {model} | "
-             f"activecab {__version__}", fontsize=6.5, color="0.35", ha="left", va="bottom",
+             f"activecab {__version__}", fontsize=FOOTER_PT, color="0.25", ha="left",
+             va="bottom",
              wrap=True)
 
 
@@ -126,6 +131,7 @@ def valve_closed_figure(results: Sequence, axis: str):
     axis : {"heave", "roll", "pitch"}
     """
     from activecab.excitation.motion import AXES
+    from activecab.report.styles import cylinder_style, series_style
 
     j = AXES.index(axis)
     scale, unit = (1e3, "mm") if axis == "heave" else (np.degrees(1.0), "deg")
@@ -133,13 +139,15 @@ def valve_closed_figure(results: Sequence, axis: str):
                              squeeze=False, sharex="col")
     for col, res in enumerate(results):
         top, bottom = axes[0, col], axes[1, col]
-        top.plot(res.t, res.lower[:, j] * scale, lw=2.2, color="0.7", label="lower frame")
-        top.plot(res.t, res.upper[:, j] * scale, lw=1.0, color="C0", label="upper frame")
+        top.plot(res.t, res.lower[:, j] * scale, label="lower frame",
+                 **series_style("lower frame"))
+        top.plot(res.t, res.upper[:, j] * scale, lw=1.0, color="#0072B2", label="upper frame")
         top.set_title(f"{res.excitation.split(' ')[-2]} Hz: gain {res.gain[axis]:.4f}",
                       fontsize=9)
         top.set_ylabel(f"{axis} ({unit})")
         for i in range(4):
-            bottom.plot(res.t, res.strokes[:, i] * 1e3, lw=0.8, label=f"cyl {i + 1}")
+            bottom.plot(res.t, res.strokes[:, i] * 1e3, label=f"cyl {i + 1}",
+                        **cylinder_style(i))
         bottom.set_xlabel("time (s)")
         bottom.set_ylabel("stroke from mid (mm)")
         if col == 0:
