@@ -30,7 +30,7 @@ from activecab.files import read_toml
 from activecab.params.defaults import CONFIGURATIONS, default
 from activecab.params.schema import Cabin, ParameterSet
 
-__all__ = ["load", "from_mapping", "describe", "dumps_toml", "Row", "provenance"]
+__all__ = ["load", "from_mapping", "describe", "dumps_toml", "Row", "provenance", "field_unit"]
 
 _SECTIONS = tuple(k for k, f in ParameterSet.model_fields.items()
                   if k not in ("name", "base"))
@@ -167,6 +167,18 @@ def _unit(loc: list[str]) -> str:
     model = next(a for a in getattr(ann, "__args__", (ann,)) if a is not type(None))
     field = model.model_fields.get(loc[1])
     return (field.json_schema_extra or {}).get("unit", "") if field else ""
+
+
+def field_unit(dotted: str) -> str:
+    """The unit of a parameter by its dotted name (``"hydraulics.P_s"`` is ``"Pa"``), ``""``
+    for a name that is no parameter.
+
+    Parameters
+    ----------
+    dotted : str
+        ``section.key``.
+    """
+    return _unit(dotted.split("."))
 
 
 def describe(params: ParameterSet) -> list[Row]:

@@ -31,7 +31,7 @@ def figure_html(fig, caption: str) -> str:
 
 
 def table_html(header: list[str], rows: list[list], caption: str = "") -> str:
-    """An HTML table.
+    """An HTML table, scrolled sideways inside the page when it is wider than the page.
 
     Parameters
     ----------
@@ -44,7 +44,8 @@ def table_html(header: list[str], rows: list[list], caption: str = "") -> str:
     body = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in row) + "</tr>"
                    for row in rows)
     cap = f"<caption>{html.escape(caption)}</caption>" if caption else ""
-    return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+    return (f"<div class='wide'><table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}"
+            "</tbody></table></div>")
 
 
 def list_html(items: list[str]) -> str:
@@ -61,6 +62,7 @@ _STYLE = """
 body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
 h1{font-size:1.5em}h2{font-size:1.2em;margin-top:2em;border-bottom:1px solid #ddd}
 table{border-collapse:collapse;margin:1em 0;font-size:.9em}
+.wide{max-width:100%;overflow-x:auto}
 td,th{border:1px solid #ccc;padding:.25em .6em;text-align:right}th{background:#f3f3f3}
 td:first-child,th:first-child{text-align:left}caption{text-align:left;font-weight:600}
 figure{margin:1.5em 0}img{max-width:100%}figcaption{font-size:.85em;color:#555}
