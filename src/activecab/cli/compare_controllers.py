@@ -64,7 +64,7 @@ def _run(args) -> int:
 
     def progress(p: dict) -> None:
         print(f"  [{p['index']}/{p['total']}] {p['variant']} at {p['speed']:g} m/s, seed "
-              f"{p['seed']}: {p['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
+              f"{p['seed']}: {significant(p['wall_time_s'])} s wall", file=sys.stderr, flush=True)
 
     cmp = compare_controllers(params, laws, chosen["speeds"], chosen["seeds"],
                               duration=args.duration, progress=progress,

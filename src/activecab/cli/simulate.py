@@ -74,13 +74,15 @@ class _Progress:
         frac = max(0.0, min(1.0, t / t_end)) if t_end > 0 else 1.0
         if self.tty:
             bar = "#" * int(30 * frac)
-            print(f"\r  {ctrl:<8} [{bar:<30}] {100 * frac:5.1f}% ({max(t, 0):.0f}/{t_end:.0f} s)",
+            print(f"\r  {ctrl:<8} [{bar:<30}] {100 * frac:5.1f}% ({significant(max(t, 0))}/"
+                  f"{significant(t_end)} s simulated)",
                   end="", file=sys.stderr, flush=True)
             if frac >= 1.0:
                 print(file=sys.stderr)
         elif frac >= 1.0 or time.monotonic() - self.last.get(ctrl, 0.0) > 5.0:
             self.last[ctrl] = time.monotonic()
-            print(f"  {ctrl}: {100 * frac:.0f}% ({max(t, 0):.0f}/{t_end:.0f} s simulated)",
+            print(f"  {ctrl}: {100 * frac:.0f}% ({significant(max(t, 0))}/{significant(t_end)} "
+                  "s simulated)",
                   file=sys.stderr, flush=True)
 
 
