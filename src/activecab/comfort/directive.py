@@ -13,6 +13,11 @@ The directive (Article 3(2), Annex B) rates a worker's daily exposure by
 and compares it with the exposure action value, 0.5 m/s^2 (VDV 9.1 m/s^1.75), and the
 exposure limit value, 1.15 m/s^2 (VDV 21 m/s^1.75).
 
+:func:`assess` is the one place a run's verdict is formed: both verdicts, the combined
+one (the worse of the two: the directive allows either measure) and, from
+:mod:`activecab.comfort.methods`, whether ISO 2631-1 6.3 leaves the r.m.s. method (A(8))
+sufficient or makes the daily VDV the measure to read.
+
 Thesis slip: Table 2.1 prints the whole-body limit value as 1.1 m/s^2; Article 3(2)(a)
 of the directive says 1.15 m/s^2, which is used here.
 """
