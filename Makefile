@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= out/demo
 
-.PHONY: demo test install bench compare render-deps clean
+.PHONY: demo test install bench compare render-deps browser-deps clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -21,8 +21,18 @@ demo: $(STAMP)
 	$(BIN)/activecab simulate --out $(OUT) --overwrite
 	@echo "report: $(OUT)/report.html"
 
-test: $(STAMP)
+test: $(STAMP) browser-deps
 	$(BIN)/python -m pytest -n 2 -q
+
+# Chromium for the reports' headless-browser tests (tests/report/test_browser.py), from
+# Debian's packages where root and apt-get are available; elsewhere those tests are
+# skipped with the reason.
+browser-deps:
+	@if command -v chromium >/dev/null 2>&1; then :; \
+	elif command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	  { apt-get update -qq && apt-get install -y -qq --no-install-recommends chromium >/dev/null; } \
+	  || echo "browser-deps: apt-get could not install chromium; the browser tests are skipped"; \
+	else echo "browser-deps: no root apt-get here; install chromium for the browser tests (skipped without it)"; fi
 
 # The multibody comparison (thesis 3.10.3) with its rendered picture and animation: the
 # headless EGL libraries come from Debian's packages (skipped with a note where apt-get is

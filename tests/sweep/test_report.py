@@ -8,34 +8,9 @@ import pytest
 
 from activecab.sweep.labels import design_key, input_label, is_categorical, output_label
 from activecab.sweep.report import designs, write_sweep_report
-from activecab.sweep.spec import parse_spec
-
-OUTPUTS = ["active.comfort.a8", "active.comfort.vdv_day", "active.stroke.max_abs_mm",
-           "active.flow.peak_total_lpm"]
-
-
-def _spec(outputs=OUTPUTS):
-    return parse_spec({"sweep": {"controllers": ["active"], "outputs": outputs},
-                       "parameters": {"hydraulics.P_s": [150e5, 210e5],
-                                      "cabin.mass": [1500.0, 1900.0],
-                                      "scenario.seed": [0, 1, 2]}}, "s.toml")
-
-
-def _rows():
-    rows, i = [], 0
-    for ps in (150e5, 210e5):
-        for mass in (1500.0, 1900.0):
-            for seed in (0, 1, 2):
-                a8 = 0.3 + 1e-8 * (ps - 150e5) * (1 if mass > 1600 else -1) + 0.05 * seed
-                rows.append({"index": i, "error": None,
-                             "inputs": {"hydraulics.P_s": ps, "cabin.mass": mass,
-                                        "scenario.seed": seed},
-                             "outputs": {"active.comfort.a8": a8,
-                                         "active.comfort.vdv_day": 8.0 + seed,
-                                         "active.stroke.max_abs_mm": 50.0 + 0.01 * mass,
-                                         "active.flow.peak_total_lpm": 100.0 + ps / 1e6}})
-                i += 1
-    return rows
+from sweep.sweep_rows import OUTPUTS
+from sweep.sweep_rows import rows as _rows
+from sweep.sweep_rows import spec as _spec
 
 
 def test_labels_in_display_units_and_seeds_as_categories():
