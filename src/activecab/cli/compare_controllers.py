@@ -5,8 +5,9 @@ from __future__ import annotations
 import sys
 import time
 
-from activecab.cli._common import (add_overwrite_option, add_params_options, comma_list, dumps,
-                                   finite_float, params_from, whole_number)
+from activecab.cli._common import (add_json_option, add_overwrite_option, add_params_options,
+                                   comma_list, dumps,
+                                   finite_float, params_from, significant, whole_number)
 
 
 def register(sub) -> None:
@@ -24,9 +25,11 @@ def register(sub) -> None:
     parser.add_argument("--duration", type=finite_float, default=None, metavar="S",
                         help="seconds per drive (default the forest scenario's, 60 s)")
     add_params_options(parser, config=False)
-    parser.add_argument("--out", metavar="DIR", default="out/compare-controllers")
+    parser.add_argument("--out", metavar="DIR", default="out/compare-controllers",
+                        help="output folder: comparison.json, comparison.parquet, report.html "
+                             "(default out/compare-controllers)")
     add_overwrite_option(parser)
-    parser.add_argument("--json", action="store_true", help="print comparison.json's rows")
+    add_json_option(parser, "comparison.json's rows")
     parser.set_defaults(run=_run)
 
 
@@ -61,7 +64,7 @@ def _run(args) -> int:
 
     def progress(p: dict) -> None:
         print(f"  [{p['index']}/{p['total']}] {p['variant']} at {p['speed']:g} m/s, seed "
-              f"{p['seed']}: {p['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
+              f"{p['seed']}: {significant(p['wall_time_s'])} s wall", file=sys.stderr, flush=True)
 
     cmp = compare_controllers(params, laws, chosen["speeds"], chosen["seeds"],
                               duration=args.duration, progress=progress,
@@ -71,12 +74,28 @@ def _run(args) -> int:
     if args.json:
         print(dumps(cmp.rows))
         return 0
-    print(f"\n{'variant':<16}{'speed':>6}{'seed':>5}{'A(8)':>8}  {'VDV day':>8}  "
-          f"{'verdict':<20}{'stroke mm':>10}{'flow l/min':>11}")
-    for r in cmp.rows:
-        print(f"{r['variant']:<16}{r['speed_m_s']:>6g}{r['seed']:>5}{r['a8_m_s2']:>8.3f}  "
-              f"{r['vdv_day_m_s175']:>8.3f}  {r['verdict']:<20}{r['max_stroke_mm']:>10.1f}"
-              f"{r['mean_total_lpm']:>11.2f}")
+    _print_rows(cmp.rows)
     print(f"\nwrote {folder.final / 'comparison.json'}, comparison.parquet and report.html "
-          f"({time.perf_counter() - start:.0f} s)")
+          f"(whole command {significant(time.perf_counter() - start)} s wall)")
     return 0
+
+
+def _print_rows(rows: list[dict]) -> None:
+    """The comparison's table: A(8) and daily VDV, each with its verdict, the combined
+    verdict, and the ISO 2631-1 6.3 note."""
+    from activecab.comfort import directive
+
+    short = directive.short
+    print(f"\n{'variant':<16}{'speed':>6}{'seed':>5}  {'A(8) m/s^2':>11} {'verdict':<13}"
+          f"{'VDV m/s^1.75':>13} {'verdict':<13}{'directive':<13}{'stroke mm':>10}"
+          f"{'flow l/min':>11}")
+    for r in rows:
+        print(f"{r['variant']:<16}{r['speed_m_s']:>6g}{r['seed']:>5}  "
+              f"{r['a8_m_s2']:>7.3g} ({r['a8_axis']}) {short(r['a8_verdict']):<13}"
+              f"{r['vdv_day_m_s175']:>9.3g} ({r['vdv_axis']}) {short(r['vdv_verdict']):<13}"
+              f"{short(r['verdict']):<13}{r['max_stroke_mm']:>10.1f}"
+              f"{r['mean_total_lpm']:>11.3g}")
+    print(directive.table_note({f"{r['variant']} ({r['speed_m_s']:g} m/s, seed "
+                                f"{r['seed']})": r["additional_methods"].split("; ")
+                                if r["additional_methods"] else [] for r in rows}))
+    print(directive.VALUES_NOTE)
