@@ -194,10 +194,9 @@ def worse(*verdicts: str) -> str:
 
 
 @dataclass(frozen=True)
-class Exposure:
-    """A day's exposure against the directive."""
+class _Verdicts:
+    """A(8) and the daily VDV, each with its governing axis and verdict."""
 
-    exposure_s: float
     a8: float                 # m/s^2
     a8_axis: str
     a8_verdict: str
@@ -209,6 +208,13 @@ class Exposure:
     def verdict(self) -> str:
         """The worse of :attr:`a8_verdict` and :attr:`vdv_verdict` (:func:`worse`)."""
         return worse(self.a8_verdict, self.vdv_verdict)
+
+
+@dataclass(frozen=True)
+class Exposure(_Verdicts):
+    """A day's exposure against the directive."""
+
+    exposure_s: float          # s
 
 
 def exposure(aw: dict[str, float], vdv: dict[str, float], measured_s: float,
@@ -246,7 +252,7 @@ def short(verdict_text: str) -> str:
 
 
 @dataclass(frozen=True)
-class Assessment:
+class Assessment(_Verdicts):
     """The directive's verdict on one run as the directive gives it.
 
     A(8) and the daily VDV, each with its axis and verdict; the combined verdict
@@ -255,18 +261,7 @@ class Assessment:
     :attr:`note` says which measure applies.
     """
 
-    a8: float                 # m/s^2
-    a8_axis: str
-    a8_verdict: str
-    vdv_day: float            # m/s^1.75
-    vdv_axis: str
-    vdv_verdict: str
     additional: tuple[str, ...] = ()
-
-    @property
-    def verdict(self) -> str:
-        """The worse of :attr:`a8_verdict` and :attr:`vdv_verdict` (:func:`worse`)."""
-        return worse(self.a8_verdict, self.vdv_verdict)
 
     @property
     def basic_method_ok(self) -> bool:
