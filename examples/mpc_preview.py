@@ -8,14 +8,22 @@ drive itself (perfect), or a look-ahead sensor 3 m ahead with 0.1 s latency and 
 
     python examples/mpc_preview.py            # forest track, 1 m/s, 60 s
     ACTIVECAB_EXAMPLE_SPEED=2 python examples/mpc_preview.py
+
+Last, the MPC with perfect preview on ``examples/lqg_tuned.toml`` (its 40 Hz force loops,
+which keep the transmissibility below 1 up to 10 Hz) with the force loops scheduled on the
+chamber volumes (``control.force_loop_schedule``, :mod:`activecab.control.volume_schedule`)
+and the Kalman estimator: the configuration that runs 2 m/s without a strike.
 """
 
 import os
+from pathlib import Path
 
 import activecab
 from activecab import excitation
 from activecab.control.mpc import MpcController
 from activecab.control.preview import PerfectPreview, SensorPreview
+from activecab.params import from_mapping
+from activecab.simulation.cascade import Settings
 
 duration = float(os.environ.get("ACTIVECAB_EXAMPLE_DURATION", "60"))
 speed = float(os.environ.get("ACTIVECAB_EXAMPLE_SPEED", "1.0"))
@@ -40,3 +48,16 @@ for label, law in laws.items():
     print(f"{label:<22} A(8) {c['a8']:.3f} m/s^2 ({c['a8_verdict']}), daily VDV "
           f"{c['vdv_day']:.2f} m/s^1.75 ({c['vdv_verdict']}), max stroke "
           f"{max(r['active'].summary['stroke']['max_abs_mm']):.0f} mm{extra}")
+
+tuned = activecab.load_params(Path(__file__).with_name("lqg_tuned.toml"))
+data = tuned.model_dump()
+scheduled = from_mapping({**data, "name": f"{tuned.name}-scheduled",
+                          "control": {**data["control"], "force_loop_schedule": True}})
+law = MpcController(scheduled, PerfectPreview(motion))
+r = activecab.simulate(scheduled, excitation=motion, seed=0, variants=["active"], law=law,
+                       settings=Settings(estimator="kalman"))
+c = r["active"].summary["comfort"]
+print(f"{'mpc, perfect, tuned':<22} A(8) {c['a8']:.3f} m/s^2 ({c['a8_verdict']}), daily VDV "
+      f"{c['vdv_day']:.2f} m/s^1.75 ({c['vdv_verdict']}), max stroke "
+      f"{max(r['active'].summary['stroke']['max_abs_mm']):.0f} mm ({scheduled.name}, "
+      "scheduled force loops, Kalman estimator)")

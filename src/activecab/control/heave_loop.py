@@ -171,7 +171,8 @@ def margins(L: control.LTI, n: int = 20000) -> dict[str, float]:
     return out
 
 
-def force_loop_gain(params: ParameterSet, mode: str = "heave") -> control.StateSpace:
+def force_loop_gain(params: ParameterSet, mode: str = "heave",
+                    x: float | None = None) -> control.StateSpace:
     """The 500 Hz force loop of one mode's pattern, broken at the valve command.
 
     L = Gc / (1 - Gc Gp) (the IMC as one controller, :func:`inner_loop`'s) times the
@@ -184,12 +185,15 @@ def force_loop_gain(params: ParameterSet, mode: str = "heave") -> control.StateS
     ----------
     params : ParameterSet
     mode : {"heave", "roll", "pitch"}
+    x : float, optional
+        Piston position of the cylinder's linearisation (m from retracted; default
+        mid-stroke, where the IMC is designed): the loop as it is near an end.
     """
     from activecab.control.heave_plant import _sample
     from activecab.control.modal import modal_designs
 
     ts = params.control.inner_ts
-    plant = _sample(heave_plant(params, True, mode), ts)
+    plant = _sample(heave_plant(params, True, mode, x), ts)
     P = control.ss(plant.A, plant.B[:, [0]], plant.C[[0], :], plant.D[[0], [0]], ts)
     imc = modal_designs(params)[("heave", "roll", "pitch").index(mode)]
     C = control.feedback(imc.gc_d, imc.gp_d, sign=+1)

@@ -50,7 +50,7 @@ def mode_mount(params: ParameterSet, mode: str) -> tuple[float, float, float]:
 
 
 def heave_plant(params: ParameterSet, friction: bool = True,
-                mode: str = "heave") -> control.StateSpace:
+                mode: str = "heave", x: float | None = None) -> control.StateSpace:
     """The continuous heave pattern of one cylinder (module docstring): (U, a_l) -> (F, z_r, a_u).
 
     States (z_r, v_r, P_L, u_v, u_v'), deviations from rest; U and u_v in V, F in N. With
@@ -65,11 +65,13 @@ def heave_plant(params: ParameterSet, friction: bool = True,
     friction : bool
         Keep the seals' viscous friction ``hydraulics.viscous_friction`` (eq. 5.5).
     mode : {"heave", "roll", "pitch"}
+    x : float, optional
+        Piston position of the linearisation (m from retracted); default mid-stroke.
     """
     import dataclasses
 
     m_q, k_b, d_b = mode_mount(params, mode)
-    point = operating_point(params, mass=params.mass / 4.0)
+    point = operating_point(params, mass=params.mass / 4.0, x=x)
     lin = linearize(params, dataclasses.replace(point, mass=m_q))
     hy = params.hydraulics
     d = (hy.viscous_friction if friction else 0.0) + d_b

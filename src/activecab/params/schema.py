@@ -431,6 +431,11 @@ class Control(_Section):
                                    "groundhook in the hybrid law, F = -G (alpha v_upper - "
                                    "(1 - alpha) v_lower) (Ahmadian 2004); 1 is skyhook, "
                                    "0.5 a passive damper of G / 2", ge=0, le=1)
+    force_loop_schedule: bool = quantity(False, "1", "estimate", "the force loops' "
+                                         "commands scaled by the mid-stroke over the local "
+                                         "valve-to-pressure gain (beyond the thesis: "
+                                         "activecab.control.volume_schedule), so that the "
+                                         "loops keep their margins near the stroke's ends")
     # ---- stroke guard (activecab.control.stroke_guard), after every law --------------
     stroke_guard: bool = quantity(True, "1", "estimate", "the stroke-dependent centring "
                                   "added to every active law's force references once the "

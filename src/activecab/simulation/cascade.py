@@ -40,6 +40,7 @@ from activecab.control.interface import (ESTIMATOR_STEP, LAW_STEP, FunctionPoint
 from activecab.control.laws import DEFAULT_LAW, get_law
 from activecab.control.modal import Warp, modal_designs, warp_gains
 from activecab.control.stroke_guard import Guard, guard_coefficients
+from activecab.control.volume_schedule import Sched, schedule_coefficients
 from activecab.errors import InputError
 from activecab.excitation.motion import LowerFrameMotion, lower_frame_at
 from activecab.hydraulics.linear import operating_point
@@ -301,7 +302,8 @@ class Cascade:
                                                   for d in designs])),
             warp=warp, f_ref=f0.copy(), f_override=np.zeros(4), u=np.full(4, op.u),
             ubuf=np.full((delay + 1, 4), op.u), f_meas=np.zeros(4), cmd=np.zeros(4),
-            guard=guard_coefficients(p) if mode == Mode.ACTIVE else np.zeros(Guard.SIZE))
+            guard=guard_coefficients(p) if mode == Mode.ACTIVE else np.zeros(Guard.SIZE),
+            sched=schedule_coefficients(p) if mode == Mode.ACTIVE else np.zeros(Sched.SIZE))
 
     # ---- running --------------------------------------------------------------------
     @property

@@ -55,8 +55,10 @@ from numba import njit, types
 
 from activecab.control.estimate import Est
 from activecab.control.interface import ARRAY, ESTIMATOR_STEP, LAW_STEP
+from activecab.control.force import Imc
 from activecab.control.modal import force_loop_step
 from activecab.control.stroke_guard import guard_forces
+from activecab.control.volume_schedule import schedule_step
 from activecab.excitation.motion import lower_frame_at
 from activecab.hydraulics.cylinder import working_volumes
 from activecab.hydraulics.valve import valve_advance
@@ -161,6 +163,7 @@ class ControlArrays(NamedTuple):
     f_meas: np.ndarray      # (4,) scratch: measured forces (N)
     cmd: np.ndarray         # (4,) scratch: commands before the delay (V)
     guard: np.ndarray       # the stroke guard (control.stroke_guard.Guard)
+    sched: np.ndarray       # the force loops' volume schedule (control.volume_schedule)
 
 
 class Integration(NamedTuple):
@@ -180,7 +183,7 @@ _F = types.float64
 _PLANT_T = types.NamedUniTuple(ARRAY, 6, PlantArrays)  # homogeneous: numba types it so
 _DRIVE_T = types.NamedTuple([_A2, ARRAY, _F, _F], Drive)
 _SENSING_T = types.NamedTuple([_A2, ARRAY, _A2, ARRAY, _A2, ARRAY, _A2, _A2, _A2], Sensing)
-_CONTROL_T = types.NamedTuple([ARRAY] * 7 + [_A2, _A2] + [ARRAY] * 4 + [_A2, ARRAY, ARRAY, ARRAY],
+_CONTROL_T = types.NamedTuple([ARRAY] * 7 + [_A2, _A2] + [ARRAY] * 4 + [_A2] + [ARRAY] * 4,
                               ControlArrays)
 _INTEG_T = types.NamedTuple([ARRAY, ARRAY, _A2, ARRAY, _A2, ARRAY], Integration)
 _LAW_T = types.FunctionType(LAW_STEP)
@@ -224,6 +227,7 @@ def _tick(k, row_o, row_i, opt, ts_inner, pc, pm, sensing, ctl, est_step, law_st
     for i in range(4):
         f_meas[i] = meas[_I0 + 2 * i] * pc[Cyl.A_A] - meas[_I0 + 2 * i + 1] * pc[Cyl.A_B]
     force_loop_step(ctl.imc, ctl.imc_s, ctl.warp, ts_inner, ctl.f_ref, f_meas, ctl.cmd)
+    schedule_step(ctl.sched, ctl.est, ctl.imc[0, Imc.U_Q], ctl.imc[0, Imc.U_MAX], ctl.cmd)
     slot = k % (delay + 1)
     for i in range(4):
         ctl.ubuf[slot, i] = ctl.cmd[i]
