@@ -116,7 +116,8 @@ def _run(args) -> int:
 
     params = params_from(args, check=True)
     scenario = _scenario(args)
-    check_tune(params, args.budget, args.metric, law=args.law)  # before the cluster starts
+    check_tune(params, args.budget, args.metric, law=args.law,
+               transmissibility_max=args.transmissibility)  # before the cluster starts
     allowed = "whole numbers >= 0, separated by commas"
     seeds = ([int(scenario.seed)] if args.seeds is None
              else comma_list(args.seeds, "--seeds", whole_number, allowed))

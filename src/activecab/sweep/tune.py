@@ -318,7 +318,8 @@ def law_space(params: ParameterSet, law: str = "thesis") -> dict:
 
 
 def check_tune(params: ParameterSet, budget: int = 64, metric: str = "a8",
-               space: dict | None = None, law: str = "thesis") -> dict:
+               space: dict | None = None, law: str = "thesis",
+               transmissibility_max: float | None = None) -> dict:
     """Everything :func:`tune` checks before its first trial; returns the search space.
 
     Run before a cluster is started: the metric, the budget, and the starting design
@@ -334,7 +335,14 @@ def check_tune(params: ParameterSet, budget: int = 64, metric: str = "a8",
         Keys of ``control`` to (low, high, log); default :func:`law_space`.
     law : str
         The law whose design is tuned.
+    transmissibility_max : float, optional
+        The transmissibility bound (finite, > 0).
     """
+    if transmissibility_max is not None and not (
+            isinstance(transmissibility_max, (int, float))
+            and math.isfinite(transmissibility_max) and transmissibility_max > 0):
+        raise InputError("--transmissibility", transmissibility_max,
+                         "a finite transmissibility bound > 0 (1: no amplification)")
     if metric not in METRICS:
         raise InputError("--metric", metric, f"one of {', '.join(METRICS)}")
     if isinstance(budget, bool) or not isinstance(budget, int) or budget < 2:
@@ -392,12 +400,7 @@ def tune(params: ParameterSet, scenario: Scenario, client, budget: int = 64,
     """
     import optuna
 
-    if transmissibility_max is not None and not (
-            isinstance(transmissibility_max, (int, float)) and transmissibility_max > 0):
-        raise InputError("--transmissibility", transmissibility_max,
-                         "a transmissibility bound > 0 (1: no amplification)")
-
-    space = check_tune(params, budget, metric, space, law)
+    space = check_tune(params, budget, metric, space, law, transmissibility_max)
     seeds = [int(scenario.seed)] if seeds is None else [int(x) for x in seeds]
     check_seeds = [] if check_seeds is None else [int(x) for x in check_seeds]
     check_seed_sets(seeds, check_seeds)
