@@ -158,8 +158,9 @@ def test_the_transmissibility_table_is_simulated_and_predicted(out, comparison):
 
 def test_a_python_controller_joins_the_comparison(tmp_path):
     """``--laws thesis,activecab.control.mpc:MpcPerfectPreview``: the MPC runs on the same
-    drive, a fresh controller per drive, with its report in the summary; the sine tests
-    are the registered laws' only."""
+    drive, a fresh controller per drive, with its report in the summary; its sine tests
+    (a fresh controller per frequency) are in the transmissibility table, without a
+    prediction (a Python controller has no linear model to give)."""
     folder = tmp_path / "out"
     name = "activecab.control.mpc:MpcPerfectPreview"
     assert main(["compare-controllers", "--laws", f"thesis,{name}", "--duration", "2",
@@ -169,8 +170,19 @@ def test_a_python_controller_joins_the_comparison(tmp_path):
     assert [r["seed"] for r in mpc_rows] == [0, 1]
     runs = [r for r in cmp["runs"] if r["variant"] == f"active:{name}"]
     assert all(r["summary"]["comfort"]["a8"] > 0 for r in runs)
-    assert f"active:{name}" not in cmp["transmissibility"]["variants"]
+    mpc = cmp["transmissibility"]["variants"][f"active:{name}"]
     assert "active:thesis" in cmp["transmissibility"]["variants"]
+    for axis in ("heave", "roll", "pitch"):
+        assert mpc[axis]["predicted"] is None
+        assert all(0.0 < v < 5.0 for v in mpc[axis]["simulated"])
+    # the same as a sine test of its own
+    from activecab.params import default
+    from activecab.studies.sine_transmissibility import sine_transmissibility
+
+    direct = abs(sine_transmissibility(default("cabin"), "pitch", [5.0], "active", name,
+                                       seed=0)[0])
+    f_hz = cmp["transmissibility"]["f_hz"]
+    assert mpc["pitch"]["simulated"][f_hz.index(5.0)] == pytest.approx(direct, rel=1e-12)
 
 
 def test_terminal_table_shows_both_verdicts_the_worse_and_the_note(comparison, capsys):

@@ -221,8 +221,8 @@ def transmissibility_table(params: ParameterSet, variants: dict, settings=None,
     """Transmissibility of each variant per axis by sine tests, beside the law's prediction.
 
     Simulated: :func:`activecab.studies.sine_transmissibility.sine_transmissibility` (one
-    lower-frame sine per axis and frequency, the whole nonlinear cascade; registered laws
-    only, the comparison leaves Python controllers out of it) at
+    lower-frame sine per axis and frequency, the whole nonlinear cascade; a Python
+    controller a fresh one per frequency) at
     :data:`TRANSMISSIBILITY_HZ` and on a 1 Hz grid over :data:`TRANSMISSIBILITY_BAND_HZ`,
     whose maximum is reported. Predicted: the law's linear model
     (:attr:`activecab.control.interface.Law.transmissibility`), where the law has one.
@@ -259,7 +259,8 @@ def transmissibility_table(params: ParameterSet, variants: dict, settings=None,
                      "rad/s^2)",
            "variants": {}}
     for variant, (hardware, law_name) in variants.items():
-        predict = get_law(law_name).transmissibility if law_name else None
+        predict = (get_law(law_name).transmissibility
+                   if law_name and ":" not in law_name else None)
         rows = {}
         for axis in ("heave", "roll", "pitch"):
             mag = dict(zip(freqs, np.abs(sine_transmissibility(
@@ -371,5 +372,4 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
                       wall_time_s=time.perf_counter() - start,
                       transmissibility=transmissibility_table(
                           params, {v: (v.partition(":")[0], v.partition(":")[2] or None)
-                                   for v in default_runs
-                                   if ":" not in v.partition(":")[2]}, settings, seeds[0]))
+                                   for v in default_runs}, settings, seeds[0]))

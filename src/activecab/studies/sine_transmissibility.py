@@ -83,8 +83,11 @@ def sine_transmissibility(params: ParameterSet, axis: str, freqs: Sequence[float
     freqs : sequence of float
         Hz.
     hardware : {"active", "passive", "locked"}
-    law : str or Law, optional
-        The active law (default the registry's default).
+    law : str, Law or class, optional
+        The active law (default the registry's default): a registered one, or a Python
+        controller as ``"module:Class"`` or a class (:func:`activecab.control.
+        python_laws.resolve_law`), a fresh one for each frequency, run by
+        :func:`activecab.simulation.cascade.run_with_controller`.
     settings : Settings, optional
     seed : int
         Sensor-noise seed.
@@ -100,9 +103,10 @@ def sine_transmissibility(params: ParameterSet, axis: str, freqs: Sequence[float
     """
     from activecab.control.laws import DEFAULT_LAW
     from activecab.excitation.signals import sine
-    from activecab.simulation.cascade import Cascade
+    from activecab.simulation.cascade import Cascade, run_with_controller
 
     law = DEFAULT_LAW if law is None else law
+    python_law = isinstance(law, type) or (isinstance(law, str) and ":" in law)
 
     if axis not in SERIES:
         raise InputError("axis", axis, f"one of {', '.join(SERIES)}")
@@ -112,8 +116,14 @@ def sine_transmissibility(params: ParameterSet, axis: str, freqs: Sequence[float
         amp = test_amplitude(axis, f) if amplitude is None else float(amplitude)
         settle = max(min_settle_s, settle_periods / f)
         motion = sine(axis, amp, f, settle + periods / f)
-        run = Cascade(params, motion, hardware, seed, settings, law=law).run()
-        ts = run.result()
+        if python_law:
+            from activecab.control.python_laws import resolve_law
+
+            controller = resolve_law(law, params)[1]
+            ts = run_with_controller(Cascade(params, motion, hardware, seed, settings),
+                                     controller)
+        else:
+            ts = Cascade(params, motion, hardware, seed, settings, law=law).run().result()
         keep = ts.t >= settle
         out[i] = (fundamental(ts.t[keep], ts[upper][keep], f)
                   / fundamental(ts.t[keep], ts[lower][keep], f))
