@@ -81,3 +81,20 @@ def test_the_mpc_moves_within_the_reach_of_small_valves():
     assert np.all(f[:, 0] <= force + up * ts + tol) and np.all(f[:, 0] >= force - down * ts - tol)
     steps = np.diff(f, axis=1)
     assert np.all(steps <= up[:, None] * ts + tol) and np.all(steps >= -down[:, None] * ts - tol)
+
+
+def test_the_compiled_bounds_are_reach_less_the_static_forces():
+    p = default("cabin")
+    des = mpc.design(p, horizon=6)
+    rng = np.random.default_rng(1)
+    force = static_forces(p) + rng.normal(0, 3e3, 4)
+    up, down = rng.uniform(1e5, 3e5, 4), rng.uniform(1e5, 3e5, 4)
+    lo, hi = des.bounds(force, up, down)
+    f_lo, f_hi = fr.reach(force, up, down, des.model["ts"], 6, *fr.static_limits(p))
+    rows = 4 * 6
+    assert lo[4 * rows:5 * rows] == pytest.approx((f_lo - static_forces(p)).ravel(), rel=1e-12)
+    assert hi[4 * rows:5 * rows] == pytest.approx((f_hi - static_forces(p)).ravel(), rel=1e-12)
+    ts = des.model["ts"]
+    assert hi[5 * rows:] == pytest.approx(np.tile(up * ts, 5), rel=1e-12)
+    assert lo[5 * rows:] == pytest.approx(np.tile(-down * ts, 5), rel=1e-12)
+    assert np.array_equal(lo[:4 * rows], des.row_lo[:4 * rows])

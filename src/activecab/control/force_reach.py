@@ -24,10 +24,15 @@ bounds bind for small valves, soft oil or a cylinder moving at its flow limit.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
+from activecab.hydraulics.cylinder import pressure_rates
+from activecab.hydraulics.valve import valve_flows
+from activecab.params.flat import Cyl
 from activecab.params.schema import ParameterSet
 
-__all__ = ["force_rates", "rest_force_rates", "static_limits", "reach"]
+__all__ = ["force_rates", "force_rates_into", "rest_force_rates", "static_limits", "reach",
+           "reach_into"]
 
 
 def force_rates(params: ParameterSet, pa, pb, x, xdot) -> tuple[np.ndarray, np.ndarray]:
@@ -43,22 +48,40 @@ def force_rates(params: ParameterSet, pa, pb, x, xdot) -> tuple[np.ndarray, np.n
     xdot : array_like, shape (4,)
         Stroke rates (m/s, positive extending).
     """
-    from activecab.hydraulics.cylinder import pressure_rates
-    from activecab.hydraulics.valve import valve_flows
     from activecab.params.flat import cylinder_array, hydraulics_array
 
-    c, h = cylinder_array(params), hydraulics_array(params)
-    hy = params.hydraulics
     up, down = np.empty(4), np.empty(4)
-    for i in range(4):
-        rates = []
-        for xv in (hy.x_v_max, -hy.x_v_max):
-            q_a, q_b, _, _ = valve_flows(xv, float(pa[i]), float(pb[i]), h)
-            dpa, dpb = pressure_rates(float(x[i]), float(xdot[i]), float(pa[i]),
-                                      float(pb[i]), q_a, q_b, 0.0, c)
-            rates.append(hy.A_A * dpa - hy.A_B * dpb)
-        up[i], down[i] = max(rates[0], 0.0), max(-rates[1], 0.0)
+    force_rates_into(cylinder_array(params), hydraulics_array(params),
+                     params.hydraulics.x_v_max, *(np.ascontiguousarray(v, dtype=float)
+                                                  for v in (pa, pb, x, xdot)), up, down)
     return up, down
+
+
+@njit(cache=True)
+def force_rates_into(c, h, x_v_max, pa, pb, x, xdot, up, down):
+    """:func:`force_rates` on the flat cylinder and valve arrays, into ``up`` and ``down``.
+
+    Parameters
+    ----------
+    c, h : ndarray
+        :func:`~activecab.params.flat.cylinder_array`,
+        :func:`~activecab.params.flat.hydraulics_array`.
+    x_v_max : float
+        The spool's full opening (m).
+    pa, pb, x, xdot : ndarray, shape (4,)
+        As :func:`force_rates`.
+    up, down : ndarray, shape (4,)
+        Receive the rates (N/s).
+    """
+    for i in range(4):
+        for sign in (1.0, -1.0):
+            q_a, q_b, _, _ = valve_flows(sign * x_v_max, pa[i], pb[i], h)
+            dpa, dpb = pressure_rates(x[i], xdot[i], pa[i], pb[i], q_a, q_b, 0.0, c)
+            rate = c[Cyl.A_A] * dpa - c[Cyl.A_B] * dpb
+            if sign > 0.0:
+                up[i] = max(rate, 0.0)
+            else:
+                down[i] = max(-rate, 0.0)
 
 
 def rest_force_rates(params: ParameterSet) -> tuple[np.ndarray, np.ndarray]:
@@ -115,3 +138,39 @@ def reach(force, up, down, ts: float, n: int, lo: float, hi: float
     upper = np.clip(f + np.asarray(up, float)[None, :] * t, lo, hi)
     lower = np.clip(f - np.asarray(down, float)[None, :] * t, lo, hi)
     return np.minimum(lower, upper), upper
+
+
+@njit(cache=True)
+def reach_into(force, up, down, ts, n, lo, hi, f0, start, lower, upper):
+    """:func:`reach` less ``f0``, written into the rows of a QP's bounds.
+
+    Rows ``start + 4 j + i`` of ``lower``/``upper`` get cylinder i's bounds at step j
+    (deviations from the static forces ``f0``), the ``4 (n - 1)`` rows after them the
+    force rates' bounds over one sample, -down ts and up ts (the MPC's force and
+    force-rate rows, :meth:`activecab.control.mpc.MpcDesign.bounds`).
+
+    Parameters
+    ----------
+    force, up, down : ndarray, shape (4,)
+    ts : float
+    n : int
+    lo, hi : float
+        :func:`static_limits`.
+    f0 : ndarray, shape (4,)
+    start : int
+    lower, upper : ndarray
+        Modified in place.
+    """
+    for j in range(n):
+        t = ts * (j + 1)
+        for i in range(4):
+            u = min(max(force[i] + up[i] * t, lo), hi)
+            d = min(max(force[i] - down[i] * t, lo), hi)
+            k = start + 4 * j + i
+            lower[k] = min(d, u) - f0[i]
+            upper[k] = u - f0[i]
+    rate = start + 4 * n
+    for j in range(n - 1):
+        for i in range(4):
+            lower[rate + 4 * j + i] = -down[i] * ts
+            upper[rate + 4 * j + i] = up[i] * ts

@@ -55,7 +55,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from activecab.control.axis_model import AXES
-from activecab.control.force_reach import force_rates, rest_force_rates, static_limits
+from activecab.control.force_reach import force_rates_into, rest_force_rates, static_limits
 from activecab.errors import InputError
 from activecab.params.memo import by_params
 from activecab.params.schema import ParameterSet
@@ -213,15 +213,14 @@ class MpcDesign:
         up, down : array_like, shape (4,)
             :func:`activecab.control.force_reach.force_rates` (N/s).
         """
-        from activecab.control.force_reach import reach
+        from activecab.control.force_reach import reach_into
 
-        N, rows, ts = self.horizon, 4 * self.horizon, self.model["ts"]
         lo, hi = self.row_lo.copy(), self.row_hi.copy()
-        f_lo, f_hi = reach(force, up, down, ts, N, *self.force_limits)
-        lo[4 * rows:5 * rows] = (f_lo - self.f0).ravel()
-        hi[4 * rows:5 * rows] = (f_hi - self.f0).ravel()
-        lo[5 * rows:] = np.tile(-np.asarray(down, float) * ts, N - 1)
-        hi[5 * rows:] = np.tile(np.asarray(up, float) * ts, N - 1)
+        reach_into(np.ascontiguousarray(force, dtype=float),
+                   np.ascontiguousarray(up, dtype=float),
+                   np.ascontiguousarray(down, dtype=float), self.model["ts"], self.horizon,
+                   self.force_limits[0], self.force_limits[1], self.f0, 16 * self.horizon,
+                   lo, hi)
         return lo, hi
 
     def disturbance_prediction(self, d0: np.ndarray) -> np.ndarray:
@@ -528,9 +527,11 @@ class MpcController:
 
     def __init__(self, params: ParameterSet, preview=None, horizon: int | None = None,
                  time_limit_s: float = 0.0, delay_samples: int = 0):
-        from activecab.params.flat import mechanics_array
+        from activecab.params.flat import cylinder_array, hydraulics_array, mechanics_array
 
         self.params = params
+        self._cyl, self._hyd = cylinder_array(params), hydraulics_array(params)
+        self._rates = (np.zeros(4), np.zeros(4))
         self.design = design(params, horizon)
         if isinstance(preview, str) and preview not in PREVIEWS:
             raise InputError("preview", preview, f"one of {', '.join(PREVIEWS)} or a preview")
@@ -629,10 +630,13 @@ class MpcController:
             D = (seq[1:] - seq[0] + d_est).ravel()
         # the forces' bounds from the pressures now (control.force_reach)
         pr = np.asarray(measurements["pressures"], float)
-        pa, pb = pr[0::2], pr[1::2]
+        pa, pb = pr[0::2].copy(), pr[1::2].copy()
         hy = self.params.hydraulics
-        up, down = force_rates(self.params, pa, pb, measurements["positions"],
-                               measurements["estimate"]["stroke_rates"])
+        up, down = self._rates
+        force_rates_into(self._cyl, self._hyd, hy.x_v_max, pa, pb,
+                         np.ascontiguousarray(measurements["positions"], dtype=float),
+                         np.ascontiguousarray(measurements["estimate"]["stroke_rates"],
+                                              dtype=float), up, down)
         bounds = des.bounds(pa * hy.A_A - pb * hy.A_B, up, down)
         sol = solve(des, nxt, D, self.time_limit_s, bounds=bounds)
         st = self.stats
