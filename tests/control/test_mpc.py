@@ -308,3 +308,16 @@ def test_run_after_python_forces_goes_back_to_the_law(params):
     cas2.measure()
     with pytest.raises(InputError, match="measure"):
         cas2.run()
+
+
+def test_the_estimate_vector_is_the_named_estimate():
+    """``measurements()["estimate_vector"]`` (what the MPC reads) is the named estimate
+    as one array (:func:`mpc.estimate_array`)."""
+    from activecab import excitation
+    from activecab.simulation.cascade import Cascade
+
+    p = default("cabin")
+    c = Cascade(p, excitation.build(p, duration=2.0, seed=0, settle=1.0), "active", 0)
+    c.run(until=0.5)
+    m = c.measurements()
+    assert np.array_equal(m["estimate_vector"], mpc.estimate_array(m["estimate"]))

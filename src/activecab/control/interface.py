@@ -180,6 +180,7 @@ class OuterController(Protocol):
             estimate by name (:mod:`activecab.control.estimate`, lower case: ``z_abs``,
             ``v_abs`` (the upper frame's absolute heave velocity, m/s), ``phi``, ``theta``,
             ``r``, ``p``, ``z_rel``, ``phi_d``, ``theta_d``, ``a_lower``, and the four
-            ``strokes``, ``stroke_rates`` and ``forces``).
+            ``strokes``, ``stroke_rates`` and ``forces``), and ``estimate_vector``, the
+            same as one array in the order of :data:`activecab.control.estimate.Est`.
         """
         ...

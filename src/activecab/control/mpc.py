@@ -605,7 +605,9 @@ class MpcController:
         from activecab.control.estimate import Est
         from activecab.control.outer import linearised_allocation
 
-        est = estimate_array(measurements["estimate"])
+        est = measurements.get("estimate_vector")
+        if est is None:                 # a caller's own measurements, by name only
+            est = estimate_array(measurements["estimate"])
         bm, des = self.design.model, self.design
         A, B = bm["A"], bm["B"]
         self.x[self.measured] = self._measured_values(est)

@@ -388,6 +388,7 @@ class Cascade:
         est.update(strokes=e[Est.S1:Est.S1 + 4], stroke_rates=e[Est.SD1:Est.SD1 + 4],
                    forces=e[Est.F1:Est.F1 + 4])
         out["estimate"] = est
+        out["estimate_vector"] = e
         return out
 
     def step(self, forces=None) -> Cascade:
