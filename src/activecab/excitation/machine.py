@@ -3,7 +3,7 @@
 The thesis drove its model with motion measured on a forwarder (chapter 6). Without those
 data this module makes the lower frame's motion from terrain: a mid-size eight-wheel
 forwarder (parameters :class:`~activecab.params.schema.Forwarder`, all estimates) driving
-at constant speed over :class:`~activecab.excitation.terrain.TrackProfiles`.
+at constant speed over the tracks of :mod:`~activecab.excitation.terrain`.
 
 Model (seven degrees of freedom, small angles):
 
@@ -44,9 +44,18 @@ Model (seven degrees of freedom, small angles):
 
 Integration: classical Runge-Kutta 4 with a fixed step dt in a compiled loop
 (:func:`integrate`). The wheel-path inputs are arrays in time at half steps, made from the
-profiles sampled in distance (s = v t): the ground under each wheel at the RK4 stages is
-exact, not interpolated. The machine starts at rest in static equilibrium on the level
-start of the tracks; ``settle`` seconds are driven and dropped before the output begins.
+profiles sampled in distance (s = v t, linear interpolation between the samples); the
+drive's tracks are sampled at s = v dt / 2, so the ground under each wheel at the RK4
+stages lies on or next to a sample. The machine starts at rest in static equilibrium on
+the level start of the tracks; ``settle`` seconds are driven and dropped before the output
+begins.
+
+Segments: :class:`ForwarderDrive` integrates in blocks of steps, the RK4 state carried from
+one block to the next, each block sampling the tracks only over the stretch its wheels
+cross (the footprint average carried across blocks, :class:`_Envelope`); so an 8-hour
+drive holds a block, not the 28.8 million samples of its record, and every sample is the
+same bit for bit whatever the blocks or the segments asked for
+(``tests/excitation/test_segments.py``).
 """
 
 from __future__ import annotations
@@ -59,7 +68,6 @@ from numba import njit
 
 from activecab.errors import InputError
 from activecab.excitation.motion import LowerFrameMotion
-from activecab.excitation.terrain import TrackProfiles
 from activecab.params.flat import Fwd, forwarder_array
 from activecab.params.schema import ParameterSet
 
@@ -68,11 +76,11 @@ __all__ = [
     "ChassisResponse",
     "footprint_filter",
     "wheel_x",
-    "wheel_paths",
     "wheel_forces",
     "chassis_rhs",
     "integrate",
     "respond",
+    "ForwarderDrive",
     "forwarder_motion",
 ]
 
@@ -226,12 +234,66 @@ def integrate(y0, u_half, ud_half, dt, p, states, rates):
     return lifted
 
 
+class _Envelope:
+    """The footprint average of :func:`footprint_filter`, made forward in segments.
+
+    The moving sum over m samples is the difference of one running sum c of the profile
+    (continued with its end values), c_0 = 0 and c_{q+1} = c_q + h_{clip(q - m // 2)}; c is
+    carried from one segment to the next and kept only from the first sample asked for
+    on, so every value equals that of the whole record at once, bit for bit.
+
+    Parameters
+    ----------
+    ground : callable
+        ``ground(i0, i1)``: the profiles' rows (r, i1 - i0) at samples i0 <= i < i1.
+    rows : int
+        r.
+    n_total : int
+        Samples of the profiles.
+    ds, contact_length : float
+        Sample spacing and footprint length (m).
+    """
+
+    def __init__(self, ground, rows: int, n_total: int, ds: float, contact_length: float):
+        self.ground, self.n = ground, int(n_total)
+        self.m = max(1, int(round(contact_length / ds)))
+        self.lo = self.m // 2
+        self.c = np.zeros((rows, 1))   # c_q for q = c_start .. c_start + c.shape[1] - 1
+        self.c_start = 0
+
+    def at(self, i0: int, i1: int) -> np.ndarray:
+        """The averaged rows (r, i1 - i0) at samples i0 <= i < i1, i0 never decreasing.
+
+        Parameters
+        ----------
+        i0, i1 : int
+            Sample range within the profiles.
+        """
+        if self.m == 1:
+            return np.array(self.ground(i0, i1), dtype=float)
+        if i0 < self.c_start:
+            raise ValueError(f"the envelope has moved past sample {i0}")
+        m = self.m
+        end = self.c_start + self.c.shape[1]
+        if i1 + m > end:  # c up to q = i1 + m - 1 from the profile at q - 1 - lo
+            idx = np.clip(np.arange(end - 1, i1 + m - 1) - self.lo, 0, self.n - 1)
+            g = self.ground(int(idx[0]), int(idx[-1]) + 1)[:, idx - idx[0]]
+            new = np.cumsum(np.concatenate([self.c[:, -1:], g], axis=1), axis=1)[:, 1:]
+            self.c = np.concatenate([self.c[:, i0 - self.c_start:], new], axis=1)
+        else:
+            self.c = self.c[:, i0 - self.c_start:]
+        self.c_start = i0
+        n = i1 - i0
+        return (self.c[:, m:m + n] - self.c[:, :n]) / m
+
+
 def footprint_filter(h: np.ndarray, ds: float, contact_length: float) -> np.ndarray:
     """Ground height averaged over a tyre footprint centred on each point (enveloping).
 
     A moving average over ``round(contact_length / ds)`` samples (at least 1); at the ends
     the profile is continued with its end values. Its gain for wavelength lambda is
     |sinc(L / lambda)| (L the contact length): -3 dB near lambda = 2.3 L, zero at L.
+    (The whole record of what :class:`ForwarderDrive` makes segment by segment.)
 
     Parameters
     ----------
@@ -242,13 +304,9 @@ def footprint_filter(h: np.ndarray, ds: float, contact_length: float) -> np.ndar
     contact_length : float
         Tyre contact length (m).
     """
-    m = max(1, int(round(contact_length / ds)))
-    if m == 1:
-        return np.array(h, dtype=float)
-    lo, hi = m // 2, m - 1 - m // 2
-    padded = np.concatenate([np.full(lo, h[0]), h, np.full(hi, h[-1])])
-    c = np.concatenate([[0.0], np.cumsum(padded)])
-    return (c[m:] - c[:-m]) / m
+    h = np.asarray(h, dtype=float)
+    env = _Envelope(lambda a, b: h[None, a:b], 1, h.size, ds, contact_length)
+    return env.at(0, h.size)[0]
 
 
 def wheel_x(params: ParameterSet) -> np.ndarray:
@@ -259,51 +317,6 @@ def wheel_x(params: ParameterSet) -> np.ndarray:
         pivot = f.rear_bogie_x if w // 2 >= 2 else f.front_bogie_x
         x[w] = pivot - f.bogie_half_length if w % 2 == 0 else pivot + f.bogie_half_length
     return x
-
-
-def wheel_paths(params: ParameterSet, profiles: TrackProfiles, speed: float, dt: float,
-                n_steps: int) -> tuple[np.ndarray, np.ndarray]:
-    """Enveloped ground height and rate under each wheel at half steps, (8, 2 n + 1) each.
-
-    At t = 0 the rearmost axle is at s = 0 of the profiles; a wheel a distance d ahead of
-    it is at s = d + speed t. The enveloped profile is sampled at these distances (linear
-    interpolation between the profile samples) and its slope times the speed gives the
-    rate.
-
-    Parameters
-    ----------
-    params : ParameterSet
-    profiles : TrackProfiles
-        The two wheel tracks.
-    speed : float
-        Forward speed (m/s).
-    dt : float
-        Time step (s).
-    n_steps : int
-        Number of steps.
-    """
-    xw = wheel_x(params)
-    lead = xw.max() - xw
-    t_half = np.arange(2 * n_steps + 1) * (0.5 * dt)
-    need = lead.max() + speed * t_half[-1]
-    if need > profiles.length + 1e-9:
-        raise InputError("profiles", f"{profiles.length:g} m", f"tracks of at least "
-                         f"{need:.6g} m for {t_half[-1]:g} s at {speed:g} m/s (machine "
-                         f"length {lead.max():g} m)")
-    ds = profiles.ds
-    contact = params.forwarder.contact_length
-    u = np.empty((8, t_half.size))
-    ud = np.empty((8, t_half.size))
-    for side, track in ((0, profiles.left), (1, profiles.right)):
-        env = footprint_filter(track, ds, contact)
-        slope = np.gradient(env, ds)
-        for w in range(8):
-            if (w // 2) % 2 != side:
-                continue
-            s = lead[w] + speed * t_half
-            u[w] = np.interp(s, profiles.s, env)
-            ud[w] = speed * np.interp(s, profiles.s, slope)
-    return u, ud
 
 
 @dataclass(frozen=True)
@@ -355,17 +368,246 @@ def respond(params: ParameterSet, u_half: np.ndarray, ud_half: np.ndarray,
     return ChassisResponse(np.arange(n + 1) * dt, states, rates, lifted / (8.0 * (n + 1)))
 
 
-def forwarder_motion(params: ParameterSet, profiles: TrackProfiles, speed: float | None = None,
-                     duration: float = 60.0, dt: float = 0.001,
-                     settle: float = 10.0) -> LowerFrameMotion:
-    """The lower frame's motion of a forwarder driving over ``profiles``.
+
+
+def _slope(env: np.ndarray, a: int, e0: int, e1: int, n: int, ds: float) -> np.ndarray:
+    """d env / ds at samples e0 <= i < e1 from ``env`` at a <= i < a + env.shape[1], as
+    :func:`numpy.gradient` gives it on the whole record (central inside, one-sided at the
+    record's ends)."""
+    out = np.empty((env.shape[0], e1 - e0))
+    lo, hi = max(e0, 1), min(e1, n - 1)
+    out[:, lo - e0:hi - e0] = (env[:, lo + 1 - a:hi + 1 - a] - env[:, lo - 1 - a:hi - 1 - a]) \
+        / (2.0 * ds)
+    if e0 == 0:
+        out[:, 0] = (env[:, 1 - a] - env[:, 0 - a]) / ds
+    if e1 == n:
+        out[:, -1] = (env[:, n - 1 - a] - env[:, n - 2 - a]) / ds
+    return out
+
+
+class _Pass:
+    """One pass of the drive from its start: the chassis state, the envelope, the counts."""
+
+    def __init__(self, drive: ForwarderDrive):
+        t = drive.tracks
+        self.env = _Envelope(t.ground, 2, t.n_samples, t.ds, drive.contact_length)
+        self.y = np.zeros(Chassis.SIZE)
+        self.k = 0                       # next chassis sample
+        self.lifted = 0
+        self.f = np.empty(8)
+
+
+class ForwarderDrive:
+    """The lower frame's motion of a forwarder driving over two tracks, made in segments.
+
+    The model of the module doc, integrated block by block (``block`` steps at a time,
+    the RK4 state carried from one block to the next): each block samples the enveloped
+    tracks under the wheels over its own stretch of track (:class:`_Envelope`), so what is
+    held does not grow with the duration. :meth:`segment` gives any range of samples
+    (made as it is asked for, kept ``retain_s`` behind the furthest asked for; a range
+    before that starts the drive again); :meth:`whole` gives all of it as one
+    :class:`~activecab.excitation.motion.LowerFrameMotion`. Every sample is the same,
+    bit for bit, whatever the blocks and the segments asked for.
 
     Parameters
     ----------
     params : ParameterSet
         ``params.forwarder`` (machine, cabin mount, default speed) and gravity.
-    profiles : TrackProfiles
-        From :func:`~activecab.excitation.terrain.track_profiles`; at least
+    tracks : Tracks or TrackProfiles
+        The two wheel tracks (:func:`~activecab.excitation.terrain.tracks`, or whole
+        profiles): ``ground(i0, i1)``, ``n_samples``, ``ds``, ``length``, ``label``,
+        ``meta``; at least ``machine length + speed (settle + duration)`` long.
+    speed : float, optional
+        Forward speed (m/s), default ``params.forwarder.speed``.
+    duration : float
+        Length of the output (s), > 0.
+    dt : float
+        Integration and output step (s).
+    settle : float
+        Driving time (s) before the output starts, dropped (the start transient).
+    block : int
+        Chassis steps per block.
+    retain_s : float
+        How far (s) behind the furthest segment asked for the made samples are kept.
+
+    Attributes
+    ----------
+    label : str
+        ``"synthetic forwarder ... seed N"``.
+    meta : dict
+        Kind, seed, speed, duration, terrain class, ...; the lift-off share is known once
+        the drive has been made to its end (:attr:`liftoff_fraction`).
+    """
+
+    def __init__(self, params: ParameterSet, tracks, speed: float | None = None,
+                 duration: float = 60.0, dt: float = 0.001, settle: float = 10.0,
+                 block: int = 8192, retain_s: float = 30.0):
+        f = params.forwarder
+        speed = f.speed if speed is None else speed
+        if not (isinstance(speed, (int, float)) and 0 < speed <= 10.0):
+            raise InputError("speed", speed, "a forward speed > 0 and <= 10 m/s")
+        if not duration > 0:
+            raise InputError("duration", duration, "a duration > 0 s")
+        if not settle >= 0:
+            raise InputError("settle", settle, "a time >= 0 s")
+        if not 0 < dt <= 0.01:
+            raise InputError("dt", dt, "a time step > 0 and <= 0.01 s")
+        self.tracks, self.speed, self._dt = tracks, float(speed), float(dt)
+        self.n_settle = int(round(settle / dt))
+        self.n_out = int(round(duration / dt))
+        self.n_steps = self.n_settle + self.n_out
+        xw = wheel_x(params)
+        self._lead = xw.max() - xw
+        need = self._lead.max() + speed * (2 * self.n_steps * (0.5 * dt))
+        if need > tracks.length + 1e-9:
+            raise InputError("profiles", f"{tracks.length:g} m", f"tracks of at least "
+                             f"{need:.6g} m for {self.n_steps * dt:g} s at {speed:g} m/s "
+                             f"(machine length {self._lead.max():g} m)")
+        self.contact_length = f.contact_length
+        self.block = max(1, int(block))
+        self._retain = int(round(retain_s / dt))
+        self._p = forwarder_array(params)
+        self._mount = (f.cabin_x, f.cabin_y)
+        meta = dict(tracks.meta)
+        seed = meta.get("seed")
+        meta.update({"kind": "synthetic", "generator": "forwarder", "seed": seed,
+                     "speed_m_s": float(speed), "duration_s": float(self.n_out * dt),
+                     "settle_s": self.n_settle * dt, "dt_s": dt,
+                     "terrain_class": meta.get("terrain_class"), "terrain": tracks.label,
+                     "machine_mass_kg": f.mass, "cabin_x_m": f.cabin_x,
+                     "cabin_y_m": f.cabin_y,
+                     "model": "rigid chassis on 4 balanced tandem bogies, 8 tyres with "
+                              "footprint enveloping, RK4; articulation ignored"})
+        self.meta = meta
+        name = meta.get("terrain_name", "terrain")
+        self.label = (f"synthetic forwarder {f.mass / 1000:g} t {name} track {speed:g} m/s "
+                      f"seed {seed}")
+        self.liftoff_fraction: float | None = None
+        self._pass: _Pass | None = None
+        self._kept: list[tuple[int, np.ndarray]] = []  # (first sample, (r, 9) rows)
+        self._kept_from = 0   # the first sample still kept
+        self._furthest = 0    # the furthest first sample asked for
+
+    @property
+    def dt(self) -> float:
+        """Sample time (s)."""
+        return self._dt
+
+    @property
+    def n_samples(self) -> int:
+        """Samples of the motion (from t = 0 to the duration)."""
+        return self.n_out + 1
+
+    @property
+    def duration(self) -> float:
+        """Time of the last sample (s)."""
+        return float(self.n_out * self._dt)
+
+    def _step_block(self, run: _Pass) -> np.ndarray:
+        """Integrate the next block of ``run``; its output rows (r, 9): heave, roll, pitch,
+        their rates and accelerations, from output sample ``k0 - n_settle`` on."""
+        k0 = run.k
+        k1 = min(k0 + self.block, self.n_steps)
+        n = k1 - k0
+        dt, speed, ds = self._dt, self.speed, self.tracks.ds
+        t_half = np.arange(2 * k0, 2 * k1 + 1) * (0.5 * dt)
+        s = self._lead[:, None] + speed * t_half[None, :]
+        n_tr = self.tracks.n_samples
+        e0 = max(0, int(np.floor(s.min() / ds)) - 1)
+        e1 = min(n_tr, int(np.floor(s.max() / ds)) + 3)
+        a, b = max(e0 - 1, 0), min(e1 + 1, n_tr)
+        env = run.env.at(a, b)
+        slope = _slope(env, a, e0, e1, n_tr, ds)
+        xp = np.arange(e0, e1) * ds
+        u = np.empty((8, t_half.size))
+        ud = np.empty((8, t_half.size))
+        for w in range(8):
+            side = (w // 2) % 2
+            u[w] = np.interp(s[w], xp, env[side, e0 - a:e1 - a])
+            ud[w] = speed * np.interp(s[w], xp, slope[side])
+        states = np.empty((n + 1, Chassis.SIZE))
+        rates = np.empty((n + 1, Chassis.SIZE))
+        run.lifted += integrate(run.y, u, ud, dt, self._p, states, rates)
+        last = k1 == self.n_steps
+        if not last:  # the block's last sample is the next one's first
+            run.lifted -= 8 - wheel_forces(states[-1], np.ascontiguousarray(u[:, -1]),
+                                           np.ascontiguousarray(ud[:, -1]), self._p, run.f)
+        run.y = states[-1].copy()
+        run.k = k1
+        if last:
+            self.liftoff_fraction = run.lifted / (8.0 * (self.n_steps + 1))
+        r0 = max(0, self.n_settle - k0)
+        st = states[r0:n + 1 if last else n]
+        dr = rates[r0:n + 1 if last else n]
+        xc, yc = self._mount
+        out = np.empty((st.shape[0], 9))
+        for col, src in ((0, st), (3, st[:, 7:]), (6, dr[:, 7:])):
+            out[:, col] = src[:, 0] + yc * src[:, 1] + (-xc) * src[:, 2]
+            out[:, col + 1] = src[:, Chassis.PHI]
+            out[:, col + 2] = src[:, Chassis.THETA]
+        return out
+
+    def _made(self, run: _Pass) -> int:
+        """Output samples ``run`` has made (those before the next block's first row)."""
+        return self.n_samples if run.k >= self.n_steps else max(0, run.k - self.n_settle)
+
+    def segment(self, i0: int, i1: int) -> LowerFrameMotion:
+        """Samples i0 <= i < i1 (clipped to the motion) as a :class:`LowerFrameMotion`.
+
+        Parameters
+        ----------
+        i0, i1 : int
+            Sample range; ``t = i dt``.
+        """
+        i0 = min(max(0, int(i0)), self.n_samples)
+        i1 = min(max(i0, int(i1)), self.n_samples)
+        if self._pass is None or i0 < self._kept_from:  # (again) from the start
+            self._pass, self._kept, self._kept_from, self._furthest = _Pass(self), [], 0, 0
+        run = self._pass
+        while self._made(run) < i1:
+            first = self._made(run)
+            rows = self._step_block(run)
+            if rows.shape[0]:
+                self._kept.append((first, rows))
+        self._furthest = max(self._furthest, i0)
+        keep = min(i0, self._furthest - self._retain)
+        while len(self._kept) > 1 and self._kept[0][0] + self._kept[0][1].shape[0] <= keep:
+            self._kept.pop(0)
+            self._kept_from = self._kept[0][0]
+        parts = [rows[max(i0 - f0, 0):max(i1 - f0, 0)] for f0, rows in self._kept
+                 if f0 < i1 and f0 + rows.shape[0] > i0]
+        rows = np.concatenate(parts) if parts else np.empty((0, 9))
+        return LowerFrameMotion(np.arange(i0, i0 + rows.shape[0]) * self._dt, rows[:, 0:3],
+                                rows[:, 3:6], rows[:, 6:9], label=self.label,
+                                meta=self.meta)
+
+    def whole(self) -> LowerFrameMotion:
+        """All samples, as one :class:`LowerFrameMotion` (a pass of its own)."""
+        run = _Pass(self)
+        out = np.empty((self.n_samples, 9))
+        while run.k < self.n_steps:
+            first = self._made(run)
+            rows = self._step_block(run)
+            out[first:first + rows.shape[0]] = rows
+        meta = dict(self.meta, liftoff_fraction=self.liftoff_fraction)
+        return LowerFrameMotion(np.arange(self.n_samples) * self._dt, out[:, 0:3],
+                                out[:, 3:6], out[:, 6:9], label=self.label, meta=meta)
+
+
+def forwarder_motion(params: ParameterSet, profiles, speed: float | None = None,
+                     duration: float = 60.0, dt: float = 0.001,
+                     settle: float = 10.0) -> LowerFrameMotion:
+    """The lower frame's motion of a forwarder driving over ``profiles``, whole.
+
+    :meth:`ForwarderDrive.whole`.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        ``params.forwarder`` (machine, cabin mount, default speed) and gravity.
+    profiles : TrackProfiles or Tracks
+        From :func:`~activecab.excitation.terrain.track_profiles` (or
+        :func:`~activecab.excitation.terrain.tracks`); at least
         ``machine length + speed (settle + duration)`` long.
     speed : float, optional
         Forward speed (m/s), default ``params.forwarder.speed``.
@@ -383,41 +625,4 @@ def forwarder_motion(params: ParameterSet, profiles: TrackProfiles, speed: float
         ``"synthetic forwarder ... seed N"``; ``meta`` has kind, seed, speed, duration,
         terrain class, and the lift-off share.
     """
-    f = params.forwarder
-    speed = f.speed if speed is None else speed
-    if not (isinstance(speed, (int, float)) and 0 < speed <= 10.0):
-        raise InputError("speed", speed, "a forward speed > 0 and <= 10 m/s")
-    if not duration > 0:
-        raise InputError("duration", duration, "a duration > 0 s")
-    if not settle >= 0:
-        raise InputError("settle", settle, "a time >= 0 s")
-    if not 0 < dt <= 0.01:
-        raise InputError("dt", dt, "a time step > 0 and <= 0.01 s")
-    n_settle = int(round(settle / dt))
-    n_out = int(round(duration / dt))
-    u, ud = wheel_paths(params, profiles, speed, dt, n_settle + n_out)
-    r = respond(params, u, ud, dt)
-    st = r.states[n_settle:]
-    dr = r.rates[n_settle:]
-    xc, yc = f.cabin_x, f.cabin_y
-    gain = np.array([1.0, yc, -xc])
-    pos = np.column_stack([st[:, :3] @ gain, st[:, Chassis.PHI], st[:, Chassis.THETA]])
-    vel = np.column_stack([st[:, 7:10] @ gain, st[:, Chassis.PHI_DOT],
-                           st[:, Chassis.THETA_DOT]])
-    acc = np.column_stack([dr[:, 7:10] @ gain, dr[:, Chassis.PHI_DOT],
-                           dr[:, Chassis.THETA_DOT]])
-    t = np.arange(pos.shape[0]) * dt
-    meta = dict(profiles.meta)
-    seed = meta.get("seed")
-    meta.update({"kind": "synthetic", "generator": "forwarder", "seed": seed,
-                 "speed_m_s": float(speed), "duration_s": float(t[-1]),
-                 "settle_s": n_settle * dt, "dt_s": dt,
-                 "terrain_class": meta.get("terrain_class"), "terrain": profiles.label,
-                 "machine_mass_kg": f.mass, "cabin_x_m": xc, "cabin_y_m": yc,
-                 "liftoff_fraction": r.liftoff_fraction,
-                 "model": "rigid chassis on 4 balanced tandem bogies, 8 tyres with "
-                          "footprint enveloping, RK4; articulation ignored"})
-    name = meta.get("terrain_name", "terrain")
-    return LowerFrameMotion(t, pos, vel, acc,
-                            label=f"synthetic forwarder {f.mass / 1000:g} t {name} track "
-                                  f"{speed:g} m/s seed {seed}", meta=meta)
+    return ForwarderDrive(params, profiles, speed, duration, dt, settle).whole()

@@ -4,6 +4,11 @@
 default scenario (the forwarder of ``params.forwarder`` on a synthetic track of
 ``params.terrain``, by default the loaded mid-size forwarder on a forest track at 1 m/s),
 with a CSV it imports the measured motion (:func:`~activecab.excitation.measured.load_csv`).
+The forest drive comes whole (a :class:`~activecab.excitation.motion.LowerFrameMotion`) or,
+with ``whole=False``, as the source the simulation reads segment by segment
+(:class:`~activecab.excitation.machine.ForwarderDrive`: what it holds does not grow with the
+duration); both are the same samples bit for bit. A measured file is bounded and comes
+whole (a :class:`~activecab.excitation.motion.LowerFrameMotion` is a source too).
 """
 
 from __future__ import annotations
@@ -12,10 +17,10 @@ from pathlib import Path
 
 
 from activecab.errors import InputError
-from activecab.excitation.machine import forwarder_motion, wheel_x
+from activecab.excitation.machine import ForwarderDrive, wheel_x
 from activecab.excitation.measured import load_csv
-from activecab.excitation.motion import LowerFrameMotion
-from activecab.excitation.terrain import track_profiles
+from activecab.excitation.motion import LowerFrameMotion, MotionSource
+from activecab.excitation.terrain import tracks
 from activecab.params.schema import ParameterSet
 
 __all__ = ["build", "forest_drive"]
@@ -23,12 +28,13 @@ __all__ = ["build", "forest_drive"]
 
 def forest_drive(params: ParameterSet | None = None, duration: float = 60.0,
                  speed: float | None = None, seed: int = 0, dt: float = 0.001,
-                 settle: float = 10.0) -> LowerFrameMotion:
+                 settle: float = 10.0, whole: bool = True) -> MotionSource:
     """The forwarder of ``params`` driving over a synthetic track of ``params.terrain``.
 
     The tracks are made for exactly this drive: long enough for the machine, the settling
     time and ``duration`` at ``speed``, sampled at ``speed * dt / 2`` (the RK4 half step),
-    with a level start under the whole machine plus 2 m.
+    with a level start under the whole machine plus 2 m
+    (:func:`~activecab.excitation.terrain.tracks`).
 
     Parameters
     ----------
@@ -44,6 +50,10 @@ def forest_drive(params: ParameterSet | None = None, duration: float = 60.0,
         Integration and output step (s).
     settle : float
         Driving time dropped before the output (s).
+    whole : bool
+        Return the whole :class:`LowerFrameMotion`; ``False``: the
+        :class:`~activecab.excitation.machine.ForwarderDrive` that makes it segment by
+        segment (for long runs: its memory does not grow with ``duration``).
     """
     if params is None:
         from activecab.params import default
@@ -58,19 +68,19 @@ def forest_drive(params: ParameterSet | None = None, duration: float = 60.0,
     machine_length = float(xw.max() - xw.min())
     ds = speed * dt / 2.0
     length = machine_length + speed * (settle + duration) + 4.0 * ds + 1.0
-    profiles = track_profiles(params.terrain, params.forwarder.track_width, length, ds,
-                              seed, flat_start=machine_length + 2.0)
-    motion = forwarder_motion(params, profiles, speed=speed, duration=duration, dt=dt,
-                              settle=settle)
-    motion.meta["params"] = params.name
-    return motion
+    ground = tracks(params.terrain, params.forwarder.track_width, length, ds, seed,
+                    flat_start=machine_length + 2.0)
+    drive = ForwarderDrive(params, ground, speed=speed, duration=duration, dt=dt,
+                           settle=settle)
+    drive.meta["params"] = params.name
+    return drive.whole() if whole else drive
 
 
 def build(params: ParameterSet | None = None, *, csv: str | Path | None = None,
           duration: float | None = None, speed: float | None = None, seed: int = 0,
           dt: float = 0.001, settle: float = 10.0, rate_hz: float | None = None,
-          columns: dict[str, str] | None = None, highpass_hz: float = 0.1
-          ) -> LowerFrameMotion:
+          columns: dict[str, str] | None = None, highpass_hz: float = 0.1,
+          whole: bool = True) -> MotionSource:
     """The excitation of a run: measured (``csv``) or the default synthetic forest drive.
 
     Parameters
@@ -89,6 +99,9 @@ def build(params: ParameterSet | None = None, *, csv: str | Path | None = None,
         Measured: output rate (default 1 / dt).
     columns, highpass_hz :
         Measured: column mapping and drift-removal corner.
+    whole : bool
+        Synthetic: the whole :class:`LowerFrameMotion`, or (``False``) the source made
+        segment by segment (:func:`forest_drive`). A measured file comes whole.
 
     Examples
     --------
@@ -98,7 +111,7 @@ def build(params: ParameterSet | None = None, *, csv: str | Path | None = None,
     """
     if csv is None:
         return forest_drive(params, 60.0 if duration is None else duration, speed, seed,
-                            dt, settle)
+                            dt, settle, whole=whole)
     motion = load_csv(csv, rate_hz=rate_hz if rate_hz is not None else 1.0 / dt,
                       columns=columns, highpass_hz=highpass_hz)
     if duration is None:
