@@ -231,8 +231,9 @@ class SimulationResult:
         (``name``, ``kind``), with ``plant="both"`` also ``detailed``.
     variants : tuple of str
     params : ParameterSet
-    motion : LowerFrameMotion
-        The excitation the variants ran on.
+    motion : LowerFrameMotion or MotionSource
+        The excitation the variants ran on (the synthetic drive as the source they read
+        in segments: ``motion.whole()`` gives all of it).
     units : dict of str to str
         The unit of each leaf of ``summary`` (:func:`summary_units`).
     """
@@ -481,7 +482,7 @@ def run_variants(params: ParameterSet, motion, variants=VARIANTS, *, law=THESIS_
     Parameters
     ----------
     params : ParameterSet
-    motion : LowerFrameMotion
+    motion : LowerFrameMotion or MotionSource
     variants : sequence of str
         Some of ``locked``, ``passive``, ``active``, in run order.
     law : str, class or object
@@ -528,10 +529,11 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
     scenario : str, Path, Scenario or mapping, optional
         The built-in ``"forest"`` (default), a scenario TOML file, or its ``[scenario]``
         table as a mapping (``duration``, ``speed``, ``seed``, ``excitation``).
-    excitation : str, Path or LowerFrameMotion, optional
+    excitation : str, Path, LowerFrameMotion or MotionSource, optional
         A measured CSV of the lower frame's motion instead of the synthetic track, or a
-        motion already built (:func:`activecab.excitation.build`; then ``duration``,
-        ``speed`` and ``seed`` do not change it, ``seed`` still seeds the sensor noise).
+        motion already built (:func:`activecab.excitation.build`, whole or with
+        ``whole=False`` the source made segment by segment; then ``duration``, ``speed``
+        and ``seed`` do not change it, ``seed`` still seeds the sensor noise).
     variants : sequence of str or str
         Some of ``"locked"``, ``"passive"``, ``"active"`` (in this order by default), or
         ``"all"``.
@@ -583,10 +585,10 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
     if plant not in _PLANTS:
         raise InputError("plant", plant, f"one of {', '.join(_PLANTS)}")
     _checked_law(law, p, order)  # refused before the excitation is built
-    from activecab.excitation.motion import LowerFrameMotion
+    from activecab.excitation.motion import MotionSource
     from activecab.studies.main_job import build_excitation
 
-    if isinstance(excitation, LowerFrameMotion):
+    if isinstance(excitation, MotionSource):
         if duration is not None or speed is not None:
             raise InputError("duration/speed", (duration, speed), "not with a motion "
                              "already built (build it with them instead)")
@@ -595,7 +597,8 @@ def simulate(params=None, *, scenario=None, excitation=None, variants=VARIANTS,
         motion = build_excitation(p, sc, csv=None if excitation is None else str(excitation),
                                   duration=duration, speed=speed, seed=seed, columns=columns)
     else:
-        raise InputError("excitation", excitation, "a CSV file or a LowerFrameMotion")
+        raise InputError("excitation", excitation, "a CSV file, a LowerFrameMotion or a "
+                         "motion source")
     sensor_seed = sc.seed if seed is None else seed
     report = (_StderrProgress() if progress is True else
               progress if callable(progress) else None)

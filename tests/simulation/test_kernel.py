@@ -64,7 +64,7 @@ def test_settling_ramps_the_lower_frame_into_its_first_motion():
     w = np.empty((t.size, 6))
     a = np.empty(t.size)
     for i, ti in enumerate(t):
-        a[i] = lower_frame_at(ti, t_settle, w_grid, a_grid, dt, w[i])
+        a[i] = lower_frame_at(ti, t_settle, w_grid, a_grid, dt, 0, w[i])
     assert np.all(w[t <= -1.0][:, 1::2] == 0.0) and np.all(a[t < -1.0] == 0.0)
     assert np.allclose(w[-1], w_grid[0], rtol=0, atol=1e-15)
     for j in range(0, 6, 2):  # position = integral of rate
@@ -73,5 +73,5 @@ def test_settling_ramps_the_lower_frame_into_its_first_motion():
         assert np.allclose(w[:, j] - w[0, j], integral, atol=1e-9)
     assert np.allclose(a[t > -1.0], 0.15 / 1.0)  # the heave rate's ramp
     after = np.empty(6)
-    lower_frame_at(1e-9, t_settle, w_grid, a_grid, dt, after)
+    lower_frame_at(1e-9, t_settle, w_grid, a_grid, dt, 0, after)
     assert np.allclose(after, w_grid[0], atol=1e-6)

@@ -137,7 +137,7 @@ def _simulate(args, params, scenario, columns, out: Path, start: float) -> int:
     controllers = CONTROLLERS if args.controller == "all" else (args.controller,)
     order = [c for c in ("locked", "passive", "active") if c in controllers]
     law = f" (law {args.law})" if "active" in order else ""
-    print(f"simulating {', '.join(order)}{law} on {motion.label} ({motion.t[-1]:.0f} s), "
+    print(f"simulating {', '.join(order)}{law} on {motion.label} ({motion.duration:.0f} s), "
           f"parameter set {params.name!r}", file=sys.stderr)
     settings = Settings()
     first = "detailed" if args.plant == "detailed" else "simplified"

@@ -504,7 +504,9 @@ class MpcController:
 
         Parameters
         ----------
-        motion : LowerFrameMotion
+        motion : MotionSource
+            The run's drive (:class:`~activecab.excitation.motion.MotionSource`), read a
+            horizon at a time.
         """
         from activecab.control.preview import PerfectPreview, SensorPreview
 

@@ -433,6 +433,7 @@ def simulate(params: ParameterSet, motion: LowerFrameMotion, ctl: np.ndarray | N
     ClosedLoopRun
     """
     ts = params.control.outer_ts
+    motion = motion.whole()  # all of it (a source made in segments, too)
     ctl = controller_array(params) if ctl is None else ctl
     if substeps is None:
         substeps = int(round(ts / (2 * motion.dt)))

@@ -6,7 +6,7 @@ coming horizon: heave rate, roll and roll rate, pitch and pitch rate (the order 
 j = 0 .. N - 1. Two sources:
 
 - :class:`PerfectPreview`: the drive itself (its :class:`~activecab.excitation.motion.
-  LowerFrameMotion`, interpolated): what a perfect terrain map and forwarder model would
+  MotionSource`, interpolated): what a perfect terrain map and forwarder model would
   give; an upper bound.
 - :class:`SensorPreview`: a look-ahead sensor that sees the terrain ``range_m`` ahead of
   the cabin mount at the forwarder's ``speed``: the preview reaches ``range_m / speed -
@@ -16,6 +16,10 @@ j = 0 .. N - 1. Two sources:
   simplification: the sensor previews the lower frame's motion directly; the
   forwarder's chassis between the terrain and the cabin mount (its axles, tyres and
   bogies) is not modelled again here.
+
+Both read the drive a horizon at a time (:meth:`~activecab.excitation.motion.MotionSource.
+segment` over the horizon's samples), ahead of the run's own segments and across their
+boundaries, so a preview holds no more of a long drive than the run does.
 """
 
 from __future__ import annotations
@@ -24,40 +28,38 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from activecab.excitation.motion import LowerFrameMotion
+from activecab.excitation.motion import MotionSource
 
 __all__ = ["PerfectPreview", "SensorPreview", "lower_states"]
 
 
-def lower_states(motion: LowerFrameMotion, t: np.ndarray) -> np.ndarray:
+def lower_states(motion: MotionSource, t: np.ndarray) -> np.ndarray:
     """The lower frame's states (v_z, phi, phi', theta, theta') at the times ``t``.
+
+    Read from the segment of ``motion`` the times reach.
 
     Parameters
     ----------
-    motion : LowerFrameMotion
+    motion : MotionSource
     t : ndarray
         Times (s); held at the drive's ends beyond it.
     """
-    tt = np.clip(t, motion.t[0], motion.t[-1])
-    pos, vel = motion.position, motion.velocity
+    tt = np.clip(t, 0.0, motion.duration)
+    dt = motion.dt
+    seg = motion.segment(int(np.floor(tt.min() / dt)) - 1, int(np.floor(tt.max() / dt)) + 3)
+    pos, vel = seg.position, seg.velocity
     cols = [vel[:, 0], pos[:, 1], vel[:, 1], pos[:, 2], vel[:, 2]]
-    return np.column_stack([np.interp(tt, motion.t, c) for c in cols])
+    return np.column_stack([np.interp(tt, seg.t, c) for c in cols])
 
 
 class _OnGrid:
-    """The lower frame's states on the outer samples' grid, computed once per sample time."""
+    """The lower frame's states on the outer samples' grid over a horizon."""
 
     def _states(self, t0: float, ts: float, n: int) -> np.ndarray:
-        grid = getattr(self, "_grid", None)
-        if grid is None or grid[0] != ts:
-            t = np.arange(0.0, self.motion.t[-1] + (n + 2) * ts, ts)
-            self._grid = (ts, lower_states(self.motion, t))
-        states = self._grid[1]
         i0 = int(round(t0 / ts))
         if abs(i0 * ts - t0) > 1e-6 * ts or i0 < 0:  # off the grid: interpolate
             return lower_states(self.motion, t0 + ts * np.arange(1, n + 1))
-        idx = np.minimum(np.arange(i0 + 1, i0 + n + 1), states.shape[0] - 1)
-        return states[idx]
+        return lower_states(self.motion, np.arange(i0 + 1, i0 + n + 1) * ts)
 
 
 @dataclass
@@ -66,10 +68,10 @@ class PerfectPreview(_OnGrid):
 
     Attributes
     ----------
-    motion : LowerFrameMotion
+    motion : MotionSource
     """
 
-    motion: LowerFrameMotion
+    motion: MotionSource
 
     def sequence(self, t0: float, ts: float, n: int, d0=None, a_dd=None) -> np.ndarray:
         """(d_1 .. d_n) flattened: the states at t0 + j ts, j = 1 .. n.
@@ -94,7 +96,7 @@ class SensorPreview(_OnGrid):
 
     Attributes
     ----------
-    motion : LowerFrameMotion
+    motion : MotionSource
     speed : float
         m/s.
     range_m : float
@@ -106,7 +108,7 @@ class SensorPreview(_OnGrid):
     seed : int
     """
 
-    motion: LowerFrameMotion
+    motion: MotionSource
     speed: float
     range_m: float = 3.0
     latency_s: float = 0.1

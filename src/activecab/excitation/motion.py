@@ -4,11 +4,20 @@ A :class:`LowerFrameMotion` is a sampled time series of the lower frame's heave,
 pitch in the earth frame with their first and second derivatives, plus a label saying
 where it came from (measured file, or synthetic generator with its seed), so that every
 result made from it can say so.
+
+A simulation reads its drive through :class:`MotionSource`: the sample time, the number of
+samples, label and meta, and :meth:`~MotionSource.segment` for any range of samples, so
+that it holds a segment, never the whole record. A :class:`LowerFrameMotion` is one (its
+segments are slices); the synthetic forest drive
+(:class:`~activecab.excitation.machine.ForwarderDrive`) is another, made segment by
+segment as they are asked for; :meth:`~MotionSource.whole` of either is the whole
+:class:`LowerFrameMotion`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numba import njit
@@ -16,8 +25,7 @@ from numba import njit
 from activecab.mechanics.frame import Dist
 from activecab.names import AXES
 
-__all__ = ["LowerFrameMotion", "AXES", "lower_frame_at"]
-
+__all__ = ["LowerFrameMotion", "MotionSource", "AXES", "lower_frame_at"]
 
 
 @dataclass(frozen=True)
@@ -50,6 +58,33 @@ class LowerFrameMotion:
         """Sample time (s)."""
         return float(self.t[1] - self.t[0])
 
+    @property
+    def n_samples(self) -> int:
+        """Number of samples."""
+        return int(self.t.size)
+
+    @property
+    def duration(self) -> float:
+        """Time of the last sample (s)."""
+        return float(self.t[-1])
+
+    def segment(self, i0: int, i1: int) -> LowerFrameMotion:
+        """Samples i0 <= i < i1 (clipped to the record): views of the arrays.
+
+        Parameters
+        ----------
+        i0, i1 : int
+            Sample range.
+        """
+        i0 = min(max(0, int(i0)), self.t.size)
+        i1 = min(max(i0, int(i1)), self.t.size)
+        return LowerFrameMotion(self.t[i0:i1], self.position[i0:i1], self.velocity[i0:i1],
+                                self.acceleration[i0:i1], label=self.label, meta=self.meta)
+
+    def whole(self) -> LowerFrameMotion:
+        """The motion itself (see :class:`MotionSource`)."""
+        return self
+
     def disturbance(self) -> np.ndarray:
         """The (N, 6) disturbance array of :class:`~activecab.mechanics.frame.Dist`."""
         w = np.empty((self.t.size, Dist.SIZE))
@@ -63,8 +98,51 @@ class LowerFrameMotion:
         return np.array([np.interp(t, self.t, w[:, j]) for j in range(Dist.SIZE)])
 
 
+@runtime_checkable
+class MotionSource(Protocol):
+    """What a simulation reads its drive through: any range of samples of a motion.
+
+    Sample i is at t = i ``dt``, i = 0 .. ``n_samples`` - 1. :class:`LowerFrameMotion` and
+    :class:`~activecab.excitation.machine.ForwarderDrive` are sources.
+
+    Attributes
+    ----------
+    label : str
+        Provenance, as :attr:`LowerFrameMotion.label`.
+    meta : dict
+        Machine-readable provenance.
+    """
+
+    label: str
+    meta: dict
+
+    @property
+    def dt(self) -> float:
+        """Sample time (s)."""
+
+    @property
+    def n_samples(self) -> int:
+        """Number of samples."""
+
+    @property
+    def duration(self) -> float:
+        """Time of the last sample (s)."""
+
+    def segment(self, i0: int, i1: int) -> LowerFrameMotion:
+        """Samples i0 <= i < i1 (clipped to the motion), their ``t`` from the start.
+
+        Parameters
+        ----------
+        i0, i1 : int
+            Sample range.
+        """
+
+    def whole(self) -> LowerFrameMotion:
+        """All samples as one :class:`LowerFrameMotion`."""
+
+
 @njit(cache=True)
-def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, w):
+def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
     """Lower-frame disturbance at time ``t`` into ``w``; returns its heave acceleration.
 
     From t = 0 on, the motion's samples, linearly interpolated. While the suspension
@@ -73,6 +151,11 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, w):
     pose at t = 0: a run starts without a velocity step (which would strike the cabin
     with an impulse no terrain makes).
 
+    The grids hold a segment of the motion, its samples ``i0`` .. ``i0 + M - 1``
+    (:meth:`MotionSource.segment`): it must hold the two samples about ``t`` (and the
+    first sample, i0 = 0, while settling); past its last sample the last is held (the end
+    of the motion).
+
     Parameters
     ----------
     t : float
@@ -80,11 +163,13 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, w):
     t_settle : float
         Length of the settling phase before t = 0 (s).
     w_grid : ndarray, shape (M, 6)
-        Disturbance (:class:`~activecab.mechanics.frame.Dist`) every ``dt_w`` from t = 0.
+        Disturbance (:class:`~activecab.mechanics.frame.Dist`) at t = (i0 + i) ``dt_w``.
     a_grid : ndarray, shape (M,)
         Heave acceleration on the same grid (m/s^2).
     dt_w : float
         Sample time of the grid (s).
+    i0 : int
+        The motion's sample at the grids' first row.
     w : ndarray, shape (6,)
         Receives the disturbance.
     """
@@ -99,11 +184,12 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, w):
         return w_grid[0, Dist.Z_L_DOT] / ramp if ramp > 0.0 and s > 0.0 else 0.0
     s = t / dt_w
     i = int(s)
+    f = s - i
+    i -= i0
     if i >= n - 1:
         for j in range(Dist.SIZE):
             w[j] = w_grid[n - 1, j]
         return a_grid[n - 1]
-    f = s - i
     for j in range(Dist.SIZE):
         w[j] = w_grid[i, j] + f * (w_grid[i + 1, j] - w_grid[i, j])
     return a_grid[i] + f * (a_grid[i + 1] - a_grid[i])

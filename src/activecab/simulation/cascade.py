@@ -41,7 +41,7 @@ from activecab.control.laws import DEFAULT_LAW, get_law
 from activecab.control.modal import Warp, modal_designs, warp_gains
 from activecab.control.stroke_guard import Guard, guard_coefficients
 from activecab.errors import InputError
-from activecab.excitation.motion import LowerFrameMotion, lower_frame_at
+from activecab.excitation.motion import MotionSource, lower_frame_at
 from activecab.hydraulics.linear import operating_point
 from activecab.jsontext import to_jsonable
 from activecab.hydraulics.locked import holding_pressures
@@ -136,8 +136,12 @@ class Cascade:
     Parameters
     ----------
     params : ParameterSet
-    motion : LowerFrameMotion
-        The lower frame's motion from t = 0.
+    motion : MotionSource
+        The lower frame's motion from t = 0: a
+        :class:`~activecab.excitation.motion.LowerFrameMotion` or a source made
+        segment by segment (:class:`~activecab.excitation.machine.ForwarderDrive`). Each
+        compiled call gets the segment it reaches (:attr:`window`), so the run holds a
+        segment of the drive, never all of it.
     hardware : {"active", "passive", "locked"}
     seed : int
         Seed of the sensor noise.
@@ -155,7 +159,7 @@ class Cascade:
         With a sink, :meth:`result` is not available.
     """
 
-    def __init__(self, params: ParameterSet, motion: LowerFrameMotion,
+    def __init__(self, params: ParameterSet, motion: MotionSource,
                  hardware: str = "active", seed: int = 0,
                  settings: Settings | None = None, law: str | Law = DEFAULT_LAW,
                  plant: str = "simplified", sink=None):
@@ -174,7 +178,7 @@ class Cascade:
                              f"control.inner_ts = {ctl.inner_ts:g} s")
         self.inner_per_outer = int(round(ratio))
         self.n_settle = int(round(s.settle_s / self.ts))
-        self.n_total = int(math.floor(motion.t[-1] / self.ts + 1e-9)) + 1
+        self.n_total = int(math.floor(motion.duration / self.ts + 1e-9)) + 1
         self.k = 0  # next force-loop sample, counted from the start of settling
         self._build()
         self.plant = plant_class(plant)(self)
@@ -189,12 +193,12 @@ class Cascade:
         self.wall_time_s = 0.0
 
     @staticmethod
-    def rows(params: ParameterSet, motion: LowerFrameMotion,
+    def rows(params: ParameterSet, motion: MotionSource,
              settings: Settings | None = None) -> int:
         """The log rows a run of ``motion`` makes (from t = 0, every ``log_every``)."""
         s = settings or Settings()
         ts = params.control.inner_ts
-        n_total = int(math.floor(motion.t[-1] / ts + 1e-9)) + 1
+        n_total = int(math.floor(motion.duration / ts + 1e-9)) + 1
         n_settle = int(round(s.settle_s / ts))
         up = lambda k: -(-k // s.log_every)  # noqa: E731 - ceil(k / log_every)
         return up(n_settle + n_total) - up(n_settle)  # samples k with k % log_every == 0
@@ -218,12 +222,11 @@ class Cascade:
         pa0, pb0 = holding_pressures(f0, 0.5 * p.hydraulics.P_s, pc)
         pb[8:12], pb[12:16] = pa0, pb0
 
-        w = np.ascontiguousarray(self.motion.disturbance())
-        a = np.ascontiguousarray(self.motion.acceleration[:, 0])
         t_settle = self.n_settle * self.ts
-        self.drive = Drive(w=w, a=a, dt=float(self.motion.dt), t_settle=float(t_settle))
+        self._window(0, 0)
+        d = self.drive
         w_start = np.empty(Dist.SIZE)  # where the lower frame rests at the start of settling
-        lower_frame_at(-t_settle, t_settle, w, a, self.motion.dt, w_start)
+        lower_frame_at(-t_settle, t_settle, d.w, d.a, d.dt, d.i0, w_start)
         y = np.zeros(Plant.SIZE)
         y[State.Z_E], y[State.PHI], y[State.THETA] = (w_start[Dist.Z_L], w_start[Dist.PHI_L],
                                                       w_start[Dist.THETA_L])
@@ -301,6 +304,20 @@ class Cascade:
             ubuf=np.full((delay + 1, 4), op.u), f_meas=np.zeros(4), cmd=np.zeros(4),
             guard=guard_coefficients(p) if mode == Mode.ACTIVE else np.zeros(Guard.SIZE))
 
+    def _window(self, k_from: int, k_to: int) -> None:
+        """The drive of force-loop samples k_from <= k < k_to (:attr:`drive`,
+        :attr:`window`): the motion's samples they reach, two more on either side, and
+        from the first sample on while they include settling."""
+        dt_w = float(self.motion.dt)
+        t_a = (k_from - self.n_settle) * self.ts
+        t_b = (k_to - self.n_settle) * self.ts  # the last step of the call reaches it
+        i_a = 0 if t_a <= 0.0 else max(0, int(t_a / dt_w) - 2)
+        i_b = max(int(max(t_b, 0.0) / dt_w) + 3, i_a + 2)
+        self.window = seg = self.motion.segment(i_a, i_b)
+        self.drive = Drive(w=np.ascontiguousarray(seg.disturbance()),
+                           a=np.ascontiguousarray(seg.acceleration[:, 0]), dt=dt_w,
+                           t_settle=float(self.n_settle * self.ts), i0=int(i_a))
+
     # ---- running --------------------------------------------------------------------
     @property
     def samples(self) -> int:
@@ -328,6 +345,7 @@ class Cascade:
             if self.log.shape[0] < need:
                 self.log = np.zeros((need, self.log.shape[1]))
         t0 = time.perf_counter()
+        self._window(self.k, k_end)
         self.n_log = self.plant.advance(self, k_end, sensing)
         self.wall_time_s += time.perf_counter() - t0
         self.k = k_end - 1 if self.opt[Opt.PENDING] else k_end  # paused at k_end - 1
@@ -367,7 +385,7 @@ class Cascade:
         while self.k < k_end:
             self._advance(min(self.k + step, k_end))
             if progress is not None:
-                progress(self.time, self.motion.t[-1])
+                progress(self.time, self.motion.duration)
         return self
 
     def measurements(self) -> dict:
@@ -475,7 +493,7 @@ class Cascade:
                 "package": f"activecab {__version__}"}
 
 
-def simulate(params: ParameterSet, motion: LowerFrameMotion, controller: str = "active",
+def simulate(params: ParameterSet, motion: MotionSource, controller: str = "active",
              seed: int = 0, settings: Settings | None = None,
              progress: Callable[[float, float], None] | None = None,
              law: str | Law = DEFAULT_LAW, plant: str = "simplified"
@@ -485,7 +503,9 @@ def simulate(params: ParameterSet, motion: LowerFrameMotion, controller: str = "
     Parameters
     ----------
     params : ParameterSet
-    motion : LowerFrameMotion
+    motion : MotionSource
+        A :class:`~activecab.excitation.motion.LowerFrameMotion` or a source made in
+        segments.
     controller : {"active", "passive", "locked"}
         The hardware mode.
     seed : int

@@ -41,8 +41,10 @@ The arguments come in a few named records (:class:`PlantArrays`, :class:`Drive`,
 :class:`Sensing`, :class:`ControlArrays`, :class:`Integration`) whose array sizes follow
 from the layouts of the plant, the sensors, the estimate and the law. All state lives in
 them, so segments chain exactly: the command line runs a long simulation as a sequence of
-segments (showing progress), and the step-wise API one outer sample at a time. Nothing is
-allocated in the loop but the segment's few scratch vectors.
+segments (showing progress), and the step-wise API one outer sample at a time. The drive
+of a call is the segment of the lower frame's motion it reaches (:class:`Drive`), so an
+8-hour drive is never held whole. Nothing is allocated in the loop but the segment's few
+scratch vectors.
 """
 
 from __future__ import annotations
@@ -119,12 +121,13 @@ class PlantArrays(NamedTuple):
 
 
 class Drive(NamedTuple):
-    """The lower frame's motion the plant is driven by (:func:`lower_frame_at`)."""
+    """The segment of the lower frame's motion a call is driven by (:func:`lower_frame_at`)."""
 
-    w: np.ndarray           # (M, 6) disturbance (mechanics.frame.Dist) every dt from t = 0
+    w: np.ndarray           # (M, 6) disturbance (mechanics.frame.Dist) at t = (i0 + i) dt
     a: np.ndarray           # (M,) heave acceleration (m/s^2) on the same grid
     dt: float               # its sample time (s)
     t_settle: float         # settling before t = 0 (s)
+    i0: int                 # the motion's sample at the first row
 
 
 class Sensing(NamedTuple):
@@ -178,7 +181,7 @@ _A2 = types.float64[:, ::1]
 _I1 = types.int64[::1]
 _F = types.float64
 _PLANT_T = types.NamedUniTuple(ARRAY, 6, PlantArrays)  # homogeneous: numba types it so
-_DRIVE_T = types.NamedTuple([_A2, ARRAY, _F, _F], Drive)
+_DRIVE_T = types.NamedTuple([_A2, ARRAY, _F, _F, types.int64], Drive)
 _SENSING_T = types.NamedTuple([_A2, ARRAY, _A2, ARRAY, _A2, ARRAY, _A2, _A2, _A2], Sensing)
 _CONTROL_T = types.NamedTuple([ARRAY] * 7 + [_A2, _A2] + [ARRAY] * 4 + [_A2, ARRAY, ARRAY, ARRAY],
                               ControlArrays)
@@ -359,6 +362,8 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
         Options (:class:`Opt`).
     plant : PlantArrays
     drive : Drive
+        The segment of the motion samples ``k0 .. k1`` reach (and the first sample while
+        settling).
     sensing : Sensing
         Its noise holds the segment's draws
         (:meth:`~activecab.sensors.models.SensorNoise.block`).
@@ -379,7 +384,7 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
     ipo = opt[Opt.INNER_PER_OUTER]
     pm, pc, ph, pb = plant.pm, plant.pc, plant.ph, plant.pb
     y, spool, mat, piv, jw = integ.y, integ.spool, integ.mat, integ.piv, integ.jw
-    w_grid, a_grid, dt_w, t_settle = drive.w, drive.a, drive.dt, drive.t_settle
+    w_grid, a_grid, dt_w, t_settle, i_w = drive.w, drive.a, drive.dt, drive.t_settle, drive.i0
     mid = 0.5 * pc[Cyl.STROKE]
     tick0 = first_outer_sample(k0, ipo)  # the row of noise_o[0]
     log_est = log.shape[1] >= Log.SIZE + Est.SIZE
@@ -410,7 +415,7 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
 
     for k in range(k0, k1):
         t = t0 + k * ts_inner
-        a_l = lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, w)
+        a_l = lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i_w, w)
         frame = y[:State.SIZE]
         cylinder_displacements(frame, w, pm, z)
         # the plant's rates at the sample: the upper frame's accelerometer reads them, and
@@ -448,7 +453,7 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
             for i in range(4):
                 xv0[i] = spool[2 * i]
                 xv1[i], xvd1[i] = valve_advance(xv0[i], spool[2 * i + 1], u[i], vst, ph)
-            lower_frame_at(tj + h_loc, t_settle, w_grid, a_grid, dt_w, w1)
+            lower_frame_at(tj + h_loc, t_settle, w_grid, a_grid, dt_w, i_w, w1)
             if j > 0:
                 plant_derivatives(y, xv0, w, mode, pm, pc, ph, pb, f0, aux)
             if j == 0 and logging and n_log < log.shape[0]:

@@ -345,7 +345,7 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
             motion = build_excitation(params, scenario, duration=duration, speed=speed,
                                       seed=seed)
             drives.append({"speed": float(speed), "seed": int(seed),
-                           "duration": float(motion.t[-1]), "label": motion.label})
+                           "duration": motion.duration, "label": motion.label})
             jobs = [(("locked", "passive"), "thesis", None)]
             jobs += [(("active",), law, law) for law in laws]
             for variants, law, law_name in jobs:

@@ -17,7 +17,7 @@ import numpy as np
 
 from activecab import excitation
 from activecab.errors import InputError
-from activecab.excitation.motion import LowerFrameMotion
+from activecab.excitation.motion import MotionSource
 from activecab.params.schema import ParameterSet
 from activecab.control.laws import DEFAULT_LAW
 from activecab.simulation.cascade import CONTROLLERS, Cascade, Settings, run_with_controller
@@ -44,7 +44,8 @@ class MainJob:
 
     Attributes
     ----------
-    motion : LowerFrameMotion
+    motion : MotionSource
+        The excitation (:func:`build_excitation`).
     runs : dict of str to TimeSeries
         Empty for a streamed job (:func:`run_main_job` with ``out``).
     summary : dict
@@ -55,7 +56,7 @@ class MainJob:
         What the report draws of each run (made from ``runs`` when asked for).
     """
 
-    motion: LowerFrameMotion
+    motion: MotionSource
     runs: dict[str, TimeSeries]
     summary: dict
     comfort: dict
@@ -77,8 +78,13 @@ class MainJob:
 def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None = None,
                      duration: float | None = None, speed: float | None = None,
                      seed: int | None = None, columns: dict[str, str] | None = None
-                     ) -> LowerFrameMotion:
+                     ) -> MotionSource:
     """The lower frame's motion of a scenario, with command-line overrides.
+
+    A measured file comes whole (:class:`~activecab.excitation.motion.LowerFrameMotion`),
+    the synthetic forest drive as the source a run reads segment by segment
+    (:class:`~activecab.excitation.machine.ForwarderDrive`; ``.whole()`` makes all of it):
+    an 8-hour drive is never held whole.
 
     Parameters
     ----------
@@ -107,7 +113,7 @@ def build_excitation(params: ParameterSet, scenario: Scenario, csv: str | None =
     if speed is not None and not 0 < speed <= 10:
         raise InputError("--speed", speed, "m/s, > 0 and <= 10")
     return excitation.build(params, duration=duration, speed=speed,
-                            seed=scenario.seed if seed is None else seed)
+                            seed=scenario.seed if seed is None else seed, whole=False)
 
 
 def _measured(params, csv, duration, columns, option):
@@ -140,7 +146,7 @@ def law_report(controller) -> dict:
     return {"report": report()} if callable(report) else {}
 
 
-def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CONTROLLERS,
+def run_main_job(params: ParameterSet, motion: MotionSource, controllers=CONTROLLERS,
                  seed: int = 0, settings: Settings | None = None,
                  progress: Callable[[str, float, float], None] | None = None,
                  params_source: str | None = None, plant: str = "simplified",
@@ -152,7 +158,9 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
     Parameters
     ----------
     params : ParameterSet
-    motion : LowerFrameMotion
+    motion : MotionSource
+        A :class:`~activecab.excitation.motion.LowerFrameMotion` or a source made in
+        segments (each variant reads it from its start).
     controllers : sequence of str
         Any of ``locked``, ``passive``, ``active``.
     seed : int
@@ -200,7 +208,7 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
     digests = {}
     meta = dict(motion.meta)
     exc = {"kind": meta.get("kind"), "seed": meta.get("seed"),
-           "speed": meta.get("speed_m_s"), "duration": float(motion.t[-1]),
+           "speed": meta.get("speed_m_s"), "duration": motion.duration,
            "label": motion.label, "file": meta.get("file")}
     if fmt not in FORMATS:
         raise InputError("--format", fmt, f"one of {', '.join(FORMATS)}")
@@ -231,7 +239,7 @@ def run_main_job(params: ParameterSet, motion: LowerFrameMotion, controllers=CON
         if kept is not None:
             runs[ctrl] = kept.series(stream.attrs)
         per[ctrl]["wall_time_s"] = cascade.wall_time_s
-    simulated = len(controllers) * (motion.t[-1] + (settings or Settings()).settle_s)
+    simulated = len(controllers) * (motion.duration + (settings or Settings()).settle_s)
     summary = {
         "excitation": exc,
         "params": {"name": params.name, "base": params.base, "file": params_source},

@@ -151,6 +151,7 @@ def valve_closed_response(params: ParameterSet, motion: LowerFrameMotion,
     p_b = 0.5 * params.hydraulics.P_s if rod_pressure is None else rod_pressure
     pa0, pb0 = holding_pressures(static_forces(params), p_b, pc)
 
+    motion = motion.whole()  # a short sine: all of it
     w = np.ascontiguousarray(motion.disturbance())
     n_sub = max(1, int(np.ceil(motion.dt / max_step - 1e-9)))
     h = motion.dt / n_sub

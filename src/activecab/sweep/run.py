@@ -198,7 +198,7 @@ def run_point(task: Task) -> dict:
             summaries[ctrl] = summarize(ts, params, ctrl)
             summaries[ctrl]["wall_time_s"] = cascade.wall_time_s
             row["loop_wall_s"] += cascade.wall_time_s
-            row["simulated_s"] += float(motion.t[-1]) + settings.settle_s
+            row["simulated_s"] += motion.duration + settings.settle_s
         row["outputs"] = {k: output_value(summaries, k) for k in task.outputs}
     except InputError as err:  # e.g. a design target the point's values cannot reach
         row["error"] = f"InputError: {named(err, f'{task.origin}: point {task.index}')}"
@@ -238,7 +238,7 @@ MOTION_CACHE_MAX_S = 120.0
 def _cached_motion(key: _MotionKey):
     from activecab.studies.main_job import build_excitation
 
-    return build_excitation(key.params, key.scenario)
+    return build_excitation(key.params, key.scenario).whole()  # shared: made once, read-only
 
 
 def point_motion(params, scenario):

@@ -144,12 +144,12 @@ class DetailedPlant:
         self._settle = max(run.settings.settle_s, 1e-9)
         self._w = np.empty(Dist.SIZE)
         d = run.drive
-        lower_frame_at(-self._settle, self._settle, d.w, d.a, d.dt, self._w)
+        lower_frame_at(-self._settle, self._settle, d.w, d.a, d.dt, d.i0, self._w)
         self._rest = self._w[0::2].copy()
         self._prev = None  # the frame's rates at the last sample, for the accelerometer
 
     def _lower(self, run, t: float):
-        m = run.motion
+        m = run.window  # the segment of the motion this call reaches (Cascade._window)
         d = run.drive
         if t <= 0.0:
             # settling: the MuJoCo linkage starts level at zero, so the lower frame first
@@ -162,10 +162,11 @@ class DetailedPlant:
                 r = self._rest
                 return r * s, r * ds / half, r * dds / half**2, 0.0
             w = self._w
-            a_l = lower_frame_at(t, self._settle, d.w, d.a, d.dt, w)
+            a_l = lower_frame_at(t, self._settle, d.w, d.a, d.dt, d.i0, w)
             return w[0::2].copy(), w[1::2].copy(), m.velocity[0] / half, float(a_l)
-        i = min(int(t / m.dt), m.t.size - 2)
-        f = t / m.dt - i
+        i = min(int(t / d.dt), run.motion.n_samples - 2)
+        f = t / d.dt - i
+        i -= d.i0
         lerp = lambda a: a[i] + f * (a[i + 1] - a[i])  # noqa: E731
         return lerp(m.position), lerp(m.velocity), lerp(m.acceleration), float(
             lerp(m.acceleration[:, 0]))
