@@ -1,19 +1,31 @@
-"""The default scenario's results are those computed before the controller redesign.
+"""The default scenario's results are those of the reference summary, to 1e-9.
 
-``data/default_summary_before_redesign.json`` was written by the code of commit 98dfedd
-(before laws, estimator and plants moved behind interfaces): ``summary.json`` of the
-default scenario (cabin, forest track at 1 m/s, 60 s, seed 0) for the locked, passive and
-active (``thesis`` law) variants, without the wall times. Every number must agree to
-1e-9 relative; strings and the warnings must be equal.
+``data/default_summary_before_redesign.json`` is ``summary.json`` of the default scenario
+(cabin, forest track at 1 m/s, 60 s, seed 0) for the locked, passive and active
+(``thesis`` law) variants, without the wall times. Every number must agree to 1e-9
+relative; strings and the warnings must be equal. Its generator is this module::
 
-That code stored the force loops' IMC time constant as a parameter
-(``control.imc_lambda_default = 0.00679`` s, rounded); it is now derived from
+    PYTHONPATH=src python tests/simulation/test_default_regression.py --write
+
+History. It was first written by the code of commit 98dfedd (before laws, estimator and
+plants moved behind interfaces), to check that the redesign of the controller
+architecture changed no result. That code stored the force loops' IMC time constant as a
+parameter (``control.imc_lambda_default = 0.00679`` s, rounded); it is now derived from
 ``control.inner_bandwidth_hz`` (6.7924 ms with the cabin), so the test pins the earlier
-value through ``control.force_loop_lambda``: what it checks is that the redesign of the
-controller architecture changed no result. (With the derived value the default active
+value through ``control.force_loop_lambda``. (With the derived value the default active
 run's A(8) moves from 0.41734 to 0.41758 m/s^2.) The stroke guard
 (:mod:`activecab.control.stroke_guard`, which came later and is on by default) is
 turned off for the same reason: with it the default active run's A(8) is 0.425 m/s^2.
+
+It was rewritten by the generator when the synthetic drive came to be made segment by
+segment (issue 15: the roughness through a coarse grid, :mod:`activecab.excitation.terrain`,
+within 1e-13 of the track's r.m.s. of the whole-record inverse FFT, the lower frame's
+motion within 2e-12 of its peak). The locked and passive variants agree with the earlier
+file to 3e-10; the active one is sensitive to the last bits of its drive through its
+discrete events (sensor quantisation, end-stop refinement, the saturating valves): its
+A(8) moved from 0.417338 to 0.417298 m/s^2 (-0.010 %), aw_x by +0.11 %, the crest
+factors by up to 0.37 %; a random perturbation of 1e-12 of the r.m.s. of the old tracks
+moves them as much (A(8) +0.012 %, the pitch crest factor 0.7 %).
 """
 
 from __future__ import annotations
@@ -27,6 +39,8 @@ from activecab.simulation.scenario import load_scenario
 from activecab.studies.main_job import build_excitation, run_main_job
 
 REFERENCE = Path(__file__).with_name("data") / "default_summary_before_redesign.json"
+KEYS = ("excitation", "params", "model", "plant", "sensor_seed", "locked", "passive", "active")
+"""The summary's sections the reference holds (not the wall times, law or units)."""
 
 
 def _compare(ref, new, path, bad):
@@ -49,8 +63,9 @@ def _compare(ref, new, path, bad):
         bad.append(f"{path}: {new!r} != {ref!r}")
 
 
-def test_default_scenario_summary_unchanged_by_the_redesign():
-    reference = json.loads(REFERENCE.read_text())
+def default_summary() -> dict:
+    """``summary.json`` of the default scenario with the pinned parameters, as plain JSON
+    values: its sections :data:`KEYS`, without the wall times."""
     params = from_mapping({"name": "cabin", "control": {"force_loop_lambda": 0.00679,
                                                       "stroke_guard": False}})
     scenario = load_scenario(None)
@@ -59,6 +74,22 @@ def test_default_scenario_summary_unchanged_by_the_redesign():
     new = json.loads(json.dumps(job.summary, default=float))
     for variant in ("locked", "passive", "active"):
         new[variant].pop("wall_time_s", None)
+    return {key: new[key] for key in KEYS}
+
+
+def test_default_scenario_summary_unchanged_by_the_redesign():
+    reference = json.loads(REFERENCE.read_text())
+    new = default_summary()
     bad: list[str] = []
     _compare(reference, new, "summary", bad)
     assert not bad, "\n".join(bad[:20])
+
+
+if __name__ == "__main__":
+    import sys
+
+    if sys.argv[1:] != ["--write"]:
+        sys.exit("usage: PYTHONPATH=src python tests/simulation/test_default_regression.py "
+                 "--write")
+    REFERENCE.write_text(json.dumps(default_summary(), indent=1) + "\n")
+    print(f"wrote {REFERENCE}")
