@@ -47,7 +47,8 @@ import numpy as np
 from numba import njit
 
 from activecab.numerics.rk4 import rk4_combine, rk4_point
-from activecab.mechanics.kinematics import body_rates, euler_rates, pose_to_strokes, stroke_rates
+from activecab.mechanics.kinematics import (body_rates, euler_rates_of, stroke_rates_of,
+                                            strokes_of)
 from activecab.params.flat import Mech
 from activecab.params.schema import ParameterSet
 
@@ -56,11 +57,15 @@ __all__ = [
     "rk4_frame_step",
     "Dist",
     "frame_derivatives",
+    "frame_derivatives_of",
+    "frame_trig",
     "frame_rhs",
     "generalized_forces",
     "input_matrix",
     "cylinder_displacements",
+    "cylinder_displacements_of",
     "cylinder_velocities",
+    "cylinder_velocities_of",
     "static_forces",
     "mechanical_energy",
 ]
@@ -109,7 +114,12 @@ def generalized_forces(F, phi_d, theta_d, p):
     -------
     F_z, tau_phi, tau_theta : float
     """
-    c = math.cos(phi_d) * math.cos(theta_d)
+    return _forces_of(F, math.cos(phi_d) * math.cos(theta_d), p)
+
+
+@njit(cache=True)
+def _forces_of(F, c, p):
+    """:func:`generalized_forces` with c = cos(phi_d) cos(theta_d) given."""
     fz = 0.0
     t_phi = 0.0
     t_theta = 0.0
@@ -139,8 +149,34 @@ def input_matrix(params: ParameterSet, phi_d: float = 0.0, theta_d: float = 0.0,
 
 
 @njit(cache=True)
+def frame_trig(x):
+    """The cosines, sines and tangent of a state's angles, each computed once.
+
+    Parameters
+    ----------
+    x : ndarray, shape (8,) or longer
+        State (:class:`State`).
+
+    Returns
+    -------
+    tuple of float
+        cos(phi), sin(phi), cos(theta), sin(theta), tan(theta) of the upper frame and
+        cos(phi_d), sin(phi_d), cos(theta_d), sin(theta_d) of the angle differences: what
+        :func:`frame_derivatives_of`, :func:`cylinder_displacements_of` and
+        :func:`cylinder_velocities_of` take (one plant evaluation computes them once, not
+        25 times over its functions).
+    """
+    phi, theta = x[State.PHI], x[State.THETA]
+    phi_d, theta_d = x[State.PHI_D], x[State.THETA_D]
+    return (math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.tan(theta),
+            math.cos(phi_d), math.sin(phi_d), math.cos(theta_d), math.sin(theta_d))
+
+
+@njit(cache=True)
 def frame_derivatives(x, F, w, p, dx):
     """Right-hand side of the nonlinear 3-DOF model, written into ``dx``.
+
+    :func:`frame_derivatives_of` with the angles' functions of :func:`frame_trig`.
 
     Parameters
     ----------
@@ -156,14 +192,36 @@ def frame_derivatives(x, F, w, p, dx):
     dx : ndarray, shape (8,) or longer
         Receives the time derivative of the state in its first eight entries.
     """
-    phi = x[State.PHI]
-    theta = x[State.THETA]
+    return frame_derivatives_of(x, F, w, p, dx, frame_trig(x))
+
+
+@njit(cache=True)
+def frame_derivatives_of(x, F, w, p, dx, trig):
+    """Right-hand side of the nonlinear 3-DOF model, written into ``dx``.
+
+    Parameters
+    ----------
+    x : ndarray, shape (8,) or longer
+        State (:class:`State`) in its first eight entries (the integrated plant passes its
+        whole state, the chamber pressures after the frame's).
+    F : ndarray, shape (4,)
+        Cylinder forces (N).
+    w : ndarray, shape (6,)
+        Lower-frame disturbance (:class:`Dist`).
+    p : ndarray
+        Mechanical parameters (:class:`activecab.params.flat.Mech`).
+    dx : ndarray, shape (8,) or longer
+        Receives the time derivative of the state in its first eight entries.
+    trig : tuple of float
+        :func:`frame_trig` of ``x``.
+    """
+    c_phi, s_phi, c_th, s_th, t_th, c_phd, _, c_thd, _ = trig
     r = x[State.R]
     q = x[State.P]
     phi_d = x[State.PHI_D]
     theta_d = x[State.THETA_D]
 
-    fz, u_phi, u_theta = generalized_forces(F, phi_d, theta_d, p)
+    fz, u_phi, u_theta = _forces_of(F, c_phd * c_thd, p)                  # 3.18
     r_l, p_l = body_rates(w[Dist.PHI_L], w[Dist.THETA_L], w[Dist.PHI_L_DOT],
                           w[Dist.THETA_L_DOT])
     t_phi = -p[Mech.D_ROLL] * (r - r_l) - p[Mech.K_ROLL] * phi_d            # 3.20
@@ -172,10 +230,10 @@ def frame_derivatives(x, F, w, p, dx):
     m = p[Mech.MASS]
     g = p[Mech.G]
     s = p[Mech.STATIC_MOMENT]
-    gravity_z = -m * g * math.cos(phi) * math.cos(theta)                    # 3.19
+    gravity_z = -m * g * c_phi * c_th                                       # 3.19
     centrifugal = s * (r * r + q * q)                                       # 3.32
-    tip_phi = (g * s * math.cos(theta) + p[Mech.COEFF_ROD]) * math.sin(phi)  # 3.33, 3.35
-    tip_theta = (g * s + p[Mech.COEFF_ROD]) * math.sin(theta)               # 3.34, 3.36
+    tip_phi = (g * s * c_th + p[Mech.COEFF_ROD]) * s_phi                    # 3.33, 3.35
+    tip_theta = (g * s + p[Mech.COEFF_ROD]) * s_th                          # 3.34, 3.36
 
     v = x[State.V_BZ]
     m_phi = u_phi + t_phi + tip_phi - s * v * r          # transport moment of 3.32's pair
@@ -185,7 +243,7 @@ def frame_derivatives(x, F, w, p, dx):
     iyy = p[Mech.I_YY]
     det = ixx * iyy - ixy * ixy
 
-    z_dot, phi_dot, theta_dot = euler_rates(phi, theta, v, r, q)            # 3.9
+    z_dot, phi_dot, theta_dot = euler_rates_of(c_phi, s_phi, c_th, t_th, v, r, q)  # 3.9
     dx[State.Z_E] = z_dot
     dx[State.V_BZ] = (fz + gravity_z + centrifugal) / m
     dx[State.PHI] = phi_dot
@@ -228,8 +286,24 @@ def cylinder_displacements(x, w, p, out):
     out : ndarray, shape (4,)
         Receives the displacements.
     """
-    return pose_to_strokes(x[State.Z_E] - w[Dist.Z_L], x[State.PHI_D], x[State.THETA_D],
-                           p[Mech.X1:Mech.X1 + 4], p[Mech.Y1:Mech.Y1 + 4], out)
+    return cylinder_displacements_of(x, w, p, out, frame_trig(x))
+
+
+@njit(cache=True)
+def cylinder_displacements_of(x, w, p, out, trig):
+    """:func:`cylinder_displacements` with the angles' functions given (eqs. 3.12-3.14).
+
+    Parameters
+    ----------
+    x, w, p : ndarray
+        State, lower-frame disturbance and mechanical parameters.
+    out : ndarray, shape (4,)
+        Receives the displacements.
+    trig : tuple of float
+        :func:`frame_trig` of ``x``.
+    """
+    return strokes_of(x[State.Z_E] - w[Dist.Z_L], trig[6] * trig[7], trig[8],
+                      p[Mech.X1:Mech.X1 + 4], p[Mech.Y1:Mech.Y1 + 4], out)
 
 
 @njit(cache=True)
@@ -244,11 +318,28 @@ def cylinder_velocities(x, w, p, out):
     out : ndarray, shape (4,)
         Receives the rates.
     """
-    z_dot, phi_dot, theta_dot = euler_rates(x[State.PHI], x[State.THETA], x[State.V_BZ],
-                                            x[State.R], x[State.P])
-    return stroke_rates(x[State.PHI_D], x[State.THETA_D], z_dot - w[Dist.Z_L_DOT],
-                        phi_dot - w[Dist.PHI_L_DOT], theta_dot - w[Dist.THETA_L_DOT],
-                        p[Mech.X1:Mech.X1 + 4], p[Mech.Y1:Mech.Y1 + 4], out)
+    return cylinder_velocities_of(x, w, p, out, frame_trig(x))
+
+
+@njit(cache=True)
+def cylinder_velocities_of(x, w, p, out, trig):
+    """:func:`cylinder_velocities` with the angles' functions given.
+
+    Parameters
+    ----------
+    x, w, p : ndarray
+        State, lower-frame disturbance and mechanical parameters.
+    out : ndarray, shape (4,)
+        Receives the rates.
+    trig : tuple of float
+        :func:`frame_trig` of ``x``.
+    """
+    c_phi, s_phi, c_th, _, t_th, c_phd, s_phd, c_thd, s_thd = trig
+    z_dot, phi_dot, theta_dot = euler_rates_of(c_phi, s_phi, c_th, t_th, x[State.V_BZ],
+                                               x[State.R], x[State.P])
+    return stroke_rates_of(c_phd, s_phd, c_thd, s_thd, z_dot - w[Dist.Z_L_DOT],
+                           phi_dot - w[Dist.PHI_L_DOT], theta_dot - w[Dist.THETA_L_DOT],
+                           p[Mech.X1:Mech.X1 + 4], p[Mech.Y1:Mech.Y1 + 4], out)
 
 
 def static_forces(params: ParameterSet) -> np.ndarray:

@@ -24,11 +24,14 @@ from numba import njit
 
 __all__ = [
     "pose_to_strokes",
+    "strokes_of",
     "stroke_rates",
+    "stroke_rates_of",
     "pose_from_strokes",
     "strokes_to_pose",
     "rigid_body_residual",
     "euler_rates",
+    "euler_rates_of",
     "euler_accelerations",
     "body_rates",
 ]
@@ -47,8 +50,27 @@ def pose_to_strokes(z_d, phi_d, theta_d, x, y, out):
     out : ndarray, shape (4,)
         Receives z_1..z_4 (m), positive when the cylinder is extended.
     """
-    s_roll = math.sin(phi_d) * math.cos(theta_d)
-    s_pitch = math.sin(theta_d)
+    return strokes_of(z_d, math.sin(phi_d) * math.cos(theta_d), math.sin(theta_d), x, y, out)
+
+
+@njit(cache=True)
+def strokes_of(z_d, s_roll, s_pitch, x, y, out):
+    """:func:`pose_to_strokes` from sin(phi_d) cos(theta_d) and sin(theta_d).
+
+    The form a caller takes that has the angles' sines and cosines already (the plant's
+    right-hand side computes them once per evaluation).
+
+    Parameters
+    ----------
+    z_d : float
+        Relative heave (m).
+    s_roll, s_pitch : float
+        sin(phi_d) cos(theta_d) and sin(theta_d).
+    x, y : ndarray, shape (4,)
+        Body coordinates of the upper cylinder joints (m).
+    out : ndarray, shape (4,)
+        Receives z_1..z_4 (m).
+    """
     for i in range(4):
         out[i] = z_d + y[i] * s_roll - x[i] * s_pitch
     return out
@@ -69,8 +91,25 @@ def stroke_rates(phi_d, theta_d, z_d_dot, phi_d_dot, theta_d_dot, x, y, out):
     out : ndarray, shape (4,)
         Receives the four extension rates.
     """
-    c_phi, s_phi = math.cos(phi_d), math.sin(phi_d)
-    c_th, s_th = math.cos(theta_d), math.sin(theta_d)
+    return stroke_rates_of(math.cos(phi_d), math.sin(phi_d), math.cos(theta_d),
+                           math.sin(theta_d), z_d_dot, phi_d_dot, theta_d_dot, x, y, out)
+
+
+@njit(cache=True)
+def stroke_rates_of(c_phi, s_phi, c_th, s_th, z_d_dot, phi_d_dot, theta_d_dot, x, y, out):
+    """:func:`stroke_rates` from the cosines and sines of phi_d and theta_d.
+
+    Parameters
+    ----------
+    c_phi, s_phi, c_th, s_th : float
+        cos(phi_d), sin(phi_d), cos(theta_d), sin(theta_d).
+    z_d_dot, phi_d_dot, theta_d_dot : float
+        The relative heave rate (m/s) and the angles' rates (rad/s).
+    x, y : ndarray, shape (4,)
+        Body coordinates of the upper joints (m).
+    out : ndarray, shape (4,)
+        Receives the four extension rates.
+    """
     roll_rate = c_phi * c_th * phi_d_dot - s_phi * s_th * theta_d_dot
     pitch_rate = c_th * theta_d_dot
     for i in range(4):
@@ -172,9 +211,29 @@ def euler_rates(phi, theta, v_bz, r, p):
     -------
     z_e_dot, phi_dot, theta_dot : float
     """
-    c_phi = math.cos(phi)
-    z_dot = c_phi * math.cos(theta) * v_bz
-    phi_dot = r + math.sin(phi) * math.tan(theta) * p
+    return euler_rates_of(math.cos(phi), math.sin(phi), math.cos(theta), math.tan(theta),
+                          v_bz, r, p)
+
+
+@njit(cache=True)
+def euler_rates_of(c_phi, s_phi, c_th, t_th, v_bz, r, p):
+    """:func:`euler_rates` from cos(phi), sin(phi), cos(theta) and tan(theta).
+
+    Parameters
+    ----------
+    c_phi, s_phi, c_th, t_th : float
+        cos(phi), sin(phi), cos(theta), tan(theta) of the upper frame.
+    v_bz : float
+        Heave velocity along body z (m/s).
+    r, p : float
+        Body roll and pitch rates (rad/s).
+
+    Returns
+    -------
+    z_e_dot, phi_dot, theta_dot : float
+    """
+    z_dot = c_phi * c_th * v_bz
+    phi_dot = r + s_phi * t_th * p
     theta_dot = c_phi * p
     return z_dot, phi_dot, theta_dot
 

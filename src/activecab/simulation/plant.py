@@ -31,8 +31,9 @@ from numba import njit
 from activecab.hydraulics.cylinder import piston_force
 from activecab.hydraulics.locked import valve_closed_force
 from activecab.hydraulics.single import chamber_rhs_flows
-from activecab.mechanics.frame import (State, cylinder_displacements, cylinder_velocities,
-                                       frame_derivatives)
+from activecab.mechanics.frame import (State, cylinder_displacements_of,
+                                       cylinder_velocities_of, frame_derivatives_of,
+                                       frame_trig)
 from activecab.mechanics.passive import passive_forces
 from activecab.params.flat import Cyl, Mech
 from activecab.sensors.channels import Meas
@@ -123,9 +124,11 @@ def plant_derivatives(y, xv, w, mode, pm, pc, ph, pb, dy, aux):
     z = aux[Aux.X]
     zd = aux[Aux.XDOT]
     # the frame's functions read and write the first State.SIZE entries only: they get the
-    # whole arrays (a slice would cost a reference count in the hot loop)
-    cylinder_displacements(y, w, pm, z)
-    cylinder_velocities(y, w, pm, zd)
+    # whole arrays (a slice would cost a reference count in the hot loop); the angles'
+    # cosines and sines once for all three
+    trig = frame_trig(y)
+    cylinder_displacements_of(y, w, pm, z, trig)
+    cylinder_velocities_of(y, w, pm, zd, trig)
     mid = 0.5 * pc[Cyl.STROKE]
     F = aux[Aux.FORCE]
     if mode == 2:
@@ -146,7 +149,7 @@ def plant_derivatives(y, xv, w, mode, pm, pc, ph, pb, dy, aux):
             aux[Aux.Q_A, i] = aux[Aux.Q_B, i] = aux[Aux.Q_PA, i] = aux[Aux.Q_PB, i] = 0.0
         F[i] += _stop_force(x, xdot, pc, pb[0], pb[1])
         z[i] = x  # the row now holds the position from fully retracted
-    frame_derivatives(y, F, w, pm, dy)
+    frame_derivatives_of(y, F, w, pm, dy, trig)
     return dy
 
 
