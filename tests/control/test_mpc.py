@@ -321,3 +321,41 @@ def test_the_estimate_vector_is_the_named_estimate():
     c.run(until=0.5)
     m = c.measurements()
     assert np.array_equal(m["estimate_vector"], mpc.estimate_array(m["estimate"]))
+
+
+def _lq_cost(des, x0, U, u_prev, w):
+    """The MPC's cost of the plan U (N, 3) from x0, by simulating its model (no preview)."""
+    bm = des.model
+    A, B, Q, R, P = bm["A"], bm["B"], bm["Q"], bm["R"], bm["P"]
+    x, J, last = x0.copy(), 0.0, u_prev
+    for j, u in enumerate(U):
+        x = A @ x + B @ u
+        J += x @ (P if j == len(U) - 1 else Q) @ x + u @ R @ u
+        J += w * (u - last) @ R @ (u - last)
+        last = u
+    return J
+
+
+def test_the_force_rate_cost_is_minimised_and_smooths_the_plan():
+    """With mpc_force_rate_weight = 5 the unconstrained plan minimises the cost with the
+    force rates (no random perturbation lowers it, simulated on the model), it moves less
+    from the last move than the weight-0 plan, and weight 0 is the LQ law's plan."""
+    from activecab.params import from_mapping
+
+    w = 5.0
+    p0 = default("cabin")
+    pw = from_mapping({"name": "cabin", "control": {"mpc_force_rate_weight": w}})
+    d0, dw = mpc.design(p0, horizon=12), mpc.design(pw, horizon=12)
+    assert not d0.G_u.any() and not d0.F_u.any()
+    rng = np.random.default_rng(5)
+    x0 = 1e-4 * rng.standard_normal(d0.model["A"].shape[0])
+    u_prev = np.array([800.0, -150.0, 300.0])
+    sol = mpc.solve(dw, x0, u_prev=u_prev)
+    assert sol.ok and sol.iterations == 0          # the unconstrained minimiser
+    J = _lq_cost(dw, x0, sol.plan, u_prev, w)
+    for _ in range(20):
+        trial = sol.plan + 20.0 * rng.standard_normal(sol.plan.shape)
+        assert _lq_cost(dw, x0, trial, u_prev, w) > J
+    plain = mpc.solve(d0, x0, u_prev=u_prev)
+    assert np.abs(sol.u0 - u_prev).sum() < np.abs(plain.u0 - u_prev).sum()
+    assert plain.u0 == pytest.approx(-d0.model["K"] @ x0, rel=1e-8)

@@ -13,7 +13,9 @@ U = (U_0 .. U_{N-1}), D = (d_1 .. d_N)
 
 Cost (the LQG law's, :mod:`activecab.control.laws.lqg`): sum_{j<N} x_j' Q x_j + U_j' R U_j
 + x_N' P x_N, P the axes' discrete Riccati solutions, so that without constraints and
-without preview the first move is the LQ law's, U_0 = -K x_0 (tested). As a dense QP in
+without preview the first move is the LQ law's, U_0 = -K x_0 (tested); with
+``control.mpc_force_rate_weight`` = w > 0 also the force rates, sum_{j<N} (U_j -
+U_{j-1})' w R (U_j - U_{j-1}), U_{-1} the move of the last sample. As a dense QP in
 z = (U, e, e_v):
 
     min 1/2 z' H z + f' z,   H = 2 (Gamma' Qb Gamma + Rb) (+ w for e and e_v),
@@ -127,8 +129,11 @@ class MpcDesign:
         Condensed prediction, (nN, n), (nN, 3N), (nN, n_d N).
     H : ndarray
         QP Hessian over z = (U, e), (3N + 1, 3N + 1).
-    F_x, F_d : ndarray
-        f = F_x x_0 + F_d D (+ rho on e).
+    F_x, F_d, F_u : ndarray
+        f = F_x x_0 + F_d D + F_u U_{-1} (+ rho on e); F_u is the force rates' cost
+        (``control.mpc_force_rate_weight``; zero without it).
+    G_u : ndarray
+        The unconstrained minimiser's part on U_{-1}.
     A_c : ndarray
         Constraint rows over z: strokes at or below the limit, at or above minus it
         (soft: the strokes' slack), stroke rates at or below the extending flow's limit,
@@ -174,6 +179,8 @@ class MpcDesign:
     H: np.ndarray
     F_x: np.ndarray
     F_d: np.ndarray
+    F_u: np.ndarray
+    G_u: np.ndarray
     A_c: np.ndarray
     row_x: np.ndarray
     row_d: np.ndarray
@@ -285,11 +292,15 @@ def design(params: ParameterSet, horizon: int | None = None, lam: float | None =
         Qb[j * n:(j + 1) * n, j * n:(j + 1) * n] = P if j == N - 1 else Q
     Rb = np.kron(np.eye(N), R)
     # the cost of x_0 is a constant: the QP is over U; x_1..x_N weighted (x_N by P)
-    H_u = 2.0 * (Gamma.T @ Qb @ Gamma + Rb)
+    # the force rates' cost: (U_j - U_{j-1})' w R (U_j - U_{j-1}), U_{-1} the last move
+    Dm = np.kron(np.eye(N) - np.eye(N, k=-1), np.eye(3))
+    Rd = float(ctl.mpc_force_rate_weight) * Rb
+    H_u = 2.0 * (Gamma.T @ Qb @ Gamma + Rb + Dm.T @ Rd @ Dm)
     H_u = 0.5 * (H_u + H_u.T)
     w_e = float(ctl.mpc_slack_weight)
     F_x = 2.0 * Gamma.T @ Qb @ Phi
     F_d = 2.0 * Gamma.T @ Qb @ Psi
+    F_u = -2.0 * Dm.T @ Rd[:, :3]              # f's part on U_{-1}
     # the constrained quantities of each predicted state: strokes s_i = z_r - x_i theta_r
     # + y_i phi_r and their rates (the same of the relative rates v_u - v_l)
     x, y = params.geometry.joints()
@@ -353,9 +364,11 @@ def design(params: ParameterSet, horizon: int | None = None, lam: float | None =
     H_chol = cho_factor(H[:3 * N, :3 * N])
     G_x = -cho_solve(H_chol, F_x * scale[:3 * N, None])
     G_d = -cho_solve(H_chol, F_d * scale[:3 * N, None])
+    G_u = -cho_solve(H_chol, F_u * scale[:3 * N, None])
     Pi = np.vstack([np.linalg.matrix_power(A_dd, j) for j in range(1, N + 1)])
     return MpcDesign(horizon=N, model=bm, Phi=Phi, Gamma=Gamma, Psi=Psi, H=H,
-                     F_x=F_x * scale[:3 * N, None], F_d=F_d * scale[:3 * N, None], A_c=A_c,
+                     F_x=F_x * scale[:3 * N, None], F_d=F_d * scale[:3 * N, None],
+                     F_u=F_u * scale[:3 * N, None], G_u=G_u, A_c=A_c,
                      row_x=row_x, row_d=row_d, row_lo=row_lo.astype(float),
                      row_hi=row_hi.astype(float), f0=f0, force_limits=(f_lo, f_hi),
                      row_size=row_size, stroke_x=Sb @ Phi, stroke_d=Sb @ Psi, s_lim=s_lim,
@@ -379,7 +392,8 @@ class MpcSolution:
     rate_slack: float = 0.0
 
 
-def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None, bounds=None):
+def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None, bounds=None,
+             u_prev: np.ndarray | None = None):
     """(f, upper, lower) of the QP for the state ``x0`` and lower-frame sequence ``D``.
 
     The first entries of the bounds are the variables' (DAQP's convention): U free, the
@@ -394,6 +408,8 @@ def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None, bounds
         (d_1 .. d_N) flattened; default the model's prediction from d_0 (no preview).
     bounds : tuple of ndarray, optional
         (row_lo, row_hi), :meth:`MpcDesign.bounds`; default the design's (at rest).
+    u_prev : ndarray, optional
+        The last move U_{-1} (for the force rates' cost); default zero.
     """
     if D is None:
         D = des.disturbance_prediction(x0[des.model["d"]])
@@ -401,6 +417,8 @@ def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None, bounds
     n_u = 3 * des.horizon
     f = np.zeros(n_u + 2)
     f[:n_u] = des.F_x @ x0 + des.F_d @ D
+    if u_prev is not None:
+        f[:n_u] += des.F_u @ u_prev
     f[n_u:] = des.slack_weight
     free = des.row_x @ x0 + des.row_d @ D
     big = 1e30
@@ -412,7 +430,7 @@ def qp_terms(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None, bounds
 
 def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
           time_limit_s: float = 0.0, max_iterations: int = 1000,
-          bounds=None) -> MpcSolution:
+          bounds=None, u_prev: np.ndarray | None = None) -> MpcSolution:
     """Solve the QP with DAQP; the LQ law's move if it fails.
 
     Parameters
@@ -428,6 +446,8 @@ def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
         the solve has failed.
     bounds : tuple of ndarray, optional
         (row_lo, row_hi), :meth:`MpcDesign.bounds`; default the design's (at rest).
+    u_prev : ndarray, optional
+        The last move (N, three), for the force rates' cost; default zero.
     """
     import daqp
 
@@ -440,6 +460,8 @@ def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
     # every row (the slacks' bounds are then active with positive multipliers, their
     # linear weights), which it does while the strokes, rates and forces are inside
     u = des.G_x @ x0 + des.G_d @ D
+    if u_prev is not None:
+        u = u + des.G_u @ u_prev
     row_lo, row_hi = (des.row_lo, des.row_hi) if bounds is None else bounds
     free = des.row_x @ x0 + des.row_d @ D
     values = des.A_c[:, :n_u] @ u + free
@@ -447,7 +469,7 @@ def solve(des: MpcDesign, x0: np.ndarray, D: np.ndarray | None = None,
         z = np.concatenate([u, [0.0, 0.0]]) * des.scale
         return MpcSolution(z[:3], z[:n_u].reshape(-1, 3), 0.0, True, 0,
                            time.perf_counter() - t0, False, 1)
-    f, upper, lower = qp_terms(des, x0, D, (row_lo, row_hi))
+    f, upper, lower = qp_terms(des, x0, D, (row_lo, row_hi), u_prev)
     # constraint screening: the QP with the rows the unconstrained move violates or comes
     # near, then with those its solution violates too, until none is; its optimum then
     # meets every row with the left-out ones inactive, so it is the whole QP's
@@ -642,7 +664,7 @@ class MpcController:
                          np.ascontiguousarray(measurements["estimate"]["stroke_rates"],
                                               dtype=float), up, down)
         bounds = des.bounds(pa * hy.A_A - pb * hy.A_B, up, down)
-        sol = solve(des, nxt, D, self.time_limit_s, bounds=bounds)
+        sol = solve(des, nxt, D, self.time_limit_s, bounds=bounds, u_prev=self.u_prev)
         st = self.stats
         st["solves"] += 1
         st["fallbacks"] += int(sol.fallback)

@@ -475,6 +475,11 @@ class Control(_Section):
     mpc_stroke_margin_mm: float = quantity(10.0, "mm", "estimate", "the MPC's stroke "
                                            "constraint lies this far inside the end stops",
                                            ge=0)
+    mpc_force_rate_weight: float = quantity(0.0, "1", "estimate", "weight of the force "
+                                            "references' change per outer sample in the "
+                                            "MPC cost, relative to the LQ cost's force "
+                                            "weight (0: the LQ law's cost, whose first move "
+                                            "the unconstrained MPC equals)", ge=0)
     mpc_slack_weight: float = quantity(1e8, "1/m", "estimate", "linear and quadratic weight "
                                        "of the stroke constraints' slack (m) in the MPC cost, "
                                        "against the LQ cost's unit scale", gt=0)
