@@ -95,3 +95,12 @@ def test_sweep_report_in_a_browser(tmp_path):
 
     from activecab.sweep.report import write_sweep_report
     _check(write_sweep_report(tmp_path / "sweep.html", spec(), rows()), tmp_path)
+
+
+def test_comparison_report_in_a_browser(tmp_path):
+    from activecab.cli import main
+
+    out = tmp_path / "cmp"
+    assert main(["compare-controllers", "--laws", "thesis", "--duration", "2",
+                 "--out", str(out)]) == 0
+    _check(out / "report.html", tmp_path)
