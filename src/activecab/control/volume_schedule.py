@@ -22,7 +22,8 @@ linearly at the estimate's stroke, :func:`schedule_step`), so that the loop's ga
 the one it was designed on wherever the piston is: its margins are then at least those
 at mid-stroke over the whole stroke (tested). The IMC's internal model is fed with the
 unscheduled command, consistent with the plant the schedule makes. The price: near the
-ends the loops are slower (sigma 0.3 at 20 mm, 0.015 at the stop), so a law that lets
+ends the loops are slower (sigma 0.31 at 20 mm from the retracted stop and 0.015 at it,
+0.53 and 0.13 at the extended end), so a law that lets
 the strokes run there holds its forces less well. Measured on the forest track (60 s,
 seeds 0-2): with ``examples/lqg_tuned.toml`` (40.3 Hz loops) the MPC with perfect
 preview runs 2 m/s without a strike only with the schedule; the lqg and thesis laws,
