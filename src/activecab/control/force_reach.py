@@ -133,11 +133,10 @@ def reach(force, up, down, ts: float, n: int, lo: float, hi: float
         lower <= upper everywhere (a force beyond the static limits is bounded at the
         limit it passed).
     """
-    t = ts * np.arange(1, n + 1)[:, None]
-    f = np.asarray(force, float)[None, :]
-    upper = np.clip(f + np.asarray(up, float)[None, :] * t, lo, hi)
-    lower = np.clip(f - np.asarray(down, float)[None, :] * t, lo, hi)
-    return np.minimum(lower, upper), upper
+    lower, upper = np.empty(8 * n - 4), np.empty(8 * n - 4)
+    reach_into(*(np.ascontiguousarray(v, dtype=float) for v in (force, up, down)), float(ts),
+               int(n), float(lo), float(hi), np.zeros(4), 0, lower, upper)
+    return lower[:4 * n].reshape(n, 4), upper[:4 * n].reshape(n, 4)
 
 
 @njit(cache=True)
