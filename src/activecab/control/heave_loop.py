@@ -189,18 +189,13 @@ def force_loop_gain(params: ParameterSet, mode: str = "heave",
         Piston position of the cylinder's linearisation (m from retracted; default
         mid-stroke, where the IMC is designed): the loop as it is near an end.
     """
-    from activecab.control.heave_plant import _sample
-    from activecab.control.modal import modal_designs
+    from activecab.control.heave_plant import force_loop_blocks
 
     ts = params.control.inner_ts
-    plant = _sample(heave_plant(params, True, mode, x), ts)
+    plant, C, sensor = force_loop_blocks(params, mode, True, x)
     P = control.ss(plant.A, plant.B[:, [0]], plant.C[[0], :], plant.D[[0], [0]], ts)
-    imc = modal_designs(params)[("heave", "roll", "pitch").index(mode)]
-    C = control.feedback(imc.gc_d, imc.gp_d, sign=+1)
-    sens = params.sensors
-    L = control.series(P, _sensor(sens.pressure_bandwidth_hz if sens.enabled else math.inf,
-                                  ts, "pressure_sensor"), C)
-    delay = int(sens.compute_delay_steps)
+    L = control.series(P, sensor, C)
+    delay = int(params.sensors.compute_delay_steps)
     if delay:
         L = control.series(L, control.tf([1.0], [1.0] + [0.0] * delay, ts))
     return control.ss(L)

@@ -19,7 +19,7 @@ from activecab.control.modal import modal_designs
 from activecab.hydraulics.linear import linearize, operating_point
 from activecab.params.schema import ParameterSet
 
-__all__ = ["heave_plant", "inner_loop", "upsample", "phase_average_hold", "ss_response",
+__all__ = ["heave_plant", "inner_loop", "force_loop_blocks", "upsample", "phase_average_hold", "ss_response",
            "lifted_plant", "mode_mount"]
 
 
@@ -154,21 +154,52 @@ def inner_loop(params: ParameterSet, force_loop: str = "imc",
         return _sample(sysc, ts)
     if force_loop != "imc":
         raise ValueError(f"force_loop must be 'imc' or 'ideal', not {force_loop!r}")
-    plant = _sample(heave_plant(params, friction, mode), ts)
-    imc = modal_designs(params)[("heave", "roll", "pitch").index(mode)]
-    c_eq = control.feedback(imc.gc_d, imc.gp_d, sign=+1)   # U = Gc/(1 - Gc Gp) e
-    c_eq = control.ss(c_eq)
+    plant, c_eq, p_sensor = force_loop_blocks(params, mode, friction)
     c_eq = control.ss(c_eq.A, c_eq.B, c_eq.C, c_eq.D, ts, inputs="e", outputs="U",
                       name="imc")
-    sens = params.sensors
-    p_sensor = _sensor(sens.pressure_bandwidth_hz if sens.enabled else math.inf, ts,
-                       "pressure_sensor")
     p_sensor = control.tf(p_sensor.num, p_sensor.den, ts, inputs="F", outputs="F_m",
                           name="pressure_sensor")
     err = control.summing_junction(inputs=["F_ref", "-F_m"], output="e", dt=ts,
                                    name="error")
     return control.interconnect([plant, c_eq, p_sensor, err], inplist=["F_ref", "a_l"],
                                 outlist=["F", "z_r", "a_u"], dt=ts, name="inner_loop")
+
+def force_loop_blocks(params: ParameterSet, mode: str = "heave", friction: bool = True,
+                      x: float | None = None):
+    """The 500 Hz force loop's three blocks: sampled cylinder, IMC, pressure sensor.
+
+    The cylinder of :func:`heave_plant` (``mode``, ``friction``, linearised at ``x``)
+    sampled at ``control.inner_ts`` (:func:`_sample`); the IMC of that mode
+    (:func:`activecab.control.modal.modal_designs`) as one controller, U = Gc / (1 - Gc
+    Gp) e; the pressure sensors' discrete low-pass. :func:`inner_loop` closes them,
+    :func:`activecab.control.heave_loop.force_loop_gain` breaks them at the valve.
+
+    Parameters
+    ----------
+    params : ParameterSet
+    mode : {"heave", "roll", "pitch"}
+    friction : bool
+    x : float, optional
+        Piston position of the linearisation (m from retracted); default mid-stroke.
+
+    Returns
+    -------
+    plant : control.StateSpace
+        (U, a_l) -> (F, z_r, a_u).
+    imc : control.StateSpace
+        e -> U.
+    sensor : control.TransferFunction
+        F -> F_m.
+    """
+    ts = params.control.inner_ts
+    plant = _sample(heave_plant(params, friction, mode, x), ts)
+    imc = modal_designs(params)[("heave", "roll", "pitch").index(mode)]
+    c_eq = control.ss(control.feedback(imc.gc_d, imc.gp_d, sign=+1))
+    sens = params.sensors
+    sensor = _sensor(sens.pressure_bandwidth_hz if sens.enabled else math.inf, ts,
+                     "pressure_sensor")
+    return plant, c_eq, sensor
+
 
 def upsample(sys: control.TransferFunction, n: int) -> control.TransferFunction:
     """G(z) at ``dt`` as G(z^n) at ``dt / n``: a block run at the slow rate, seen by the
