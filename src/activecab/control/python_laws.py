@@ -18,7 +18,7 @@ from typing import Any
 from activecab.errors import InputError
 from activecab.params.schema import ParameterSet
 
-__all__ = ["resolve_law", "is_python_law"]
+__all__ = ["resolve_law", "is_python_law", "names_python_law"]
 
 
 def law_names() -> tuple[str, ...]:
@@ -26,6 +26,16 @@ def law_names() -> tuple[str, ...]:
     from activecab.control.laws import law_names as names
 
     return names()
+
+
+def names_python_law(law) -> bool:
+    """Whether ``law`` names a Python controller to build: ``"module:Class"`` or a class.
+
+    Parameters
+    ----------
+    law : str, class or object
+    """
+    return isinstance(law, type) or (isinstance(law, str) and ":" in law)
 
 
 def is_python_law(obj) -> bool:

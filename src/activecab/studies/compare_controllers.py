@@ -19,6 +19,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from activecab.comfort import directive
+from activecab.control.python_laws import names_python_law, resolve_law
 from activecab.errors import InputError
 from activecab.params.schema import ParameterSet
 from activecab.simulation.scenario import Scenario, load_scenario
@@ -72,8 +73,7 @@ def check_options(params: ParameterSet, laws: Sequence[str] | None,
         raise InputError(opt["laws"], typed["laws"] or "", f"one or more of "
                          f"{', '.join(names)}, separated by commas")
     for law in laws:
-        if isinstance(law, str) and ":" in law:     # a Python controller, module:Class
-            from activecab.control.python_laws import resolve_law
+        if names_python_law(law):                   # a Python controller, module:Class
 
             resolve_law(law, params, opt["laws"])
             continue
@@ -346,9 +346,7 @@ def compare_controllers(params: ParameterSet, laws: Sequence[str] | None = None,
                 for ctrl in variants:
                     t0 = time.perf_counter()
                     run_law = law
-                    if ":" in law:   # a Python controller: a fresh one for each drive
-                        from activecab.control.python_laws import resolve_law
-
+                    if names_python_law(law):   # a fresh controller for each drive
                         run_law = resolve_law(law, params, "laws")[1]
                     job = run_main_job(params, motion, (ctrl,), seed=seed, settings=settings,
                                        params_source=params_source, law=run_law,

@@ -106,7 +106,9 @@ def sine_transmissibility(params: ParameterSet, axis: str, freqs: Sequence[float
     from activecab.simulation.cascade import Cascade, run_with_controller
 
     law = DEFAULT_LAW if law is None else law
-    python_law = isinstance(law, type) or (isinstance(law, str) and ":" in law)
+    from activecab.control.python_laws import names_python_law
+
+    python_law = names_python_law(law)
 
     if axis not in SERIES:
         raise InputError("axis", axis, f"one of {', '.join(SERIES)}")

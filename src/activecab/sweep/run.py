@@ -179,7 +179,9 @@ def run_point(task: Task) -> dict:
         settings = Settings(settle_s=task.settle_s)
         motion = point_motion(params, scenario)
         summaries = {}
-        python_law = ":" in task.law   # module:Class, a fresh controller per point
+        from activecab.control.python_laws import names_python_law
+
+        python_law = names_python_law(task.law)   # a fresh controller per point
         for ctrl in task.controllers:
             if python_law and ctrl == "active":
                 from activecab.control.python_laws import resolve_law

@@ -270,8 +270,9 @@ def parse_spec(data: dict, origin: str = "<mapping>", base_dir: str | Path = "."
     for key in spec.sweep.outputs:
         _check_output(origin, key, spec.sweep.controllers)
     from activecab.control.laws import LAWS
-    if ":" in spec.sweep.law:          # a Python controller: importable, with update()
-        from activecab.control.python_laws import resolve_law
+    from activecab.control.python_laws import names_python_law, resolve_law
+
+    if names_python_law(spec.sweep.law):   # a Python controller: importable, with update()
 
         resolve_law(spec.sweep.law, None, f"{origin}: sweep.law")
     elif spec.sweep.law not in LAWS:
