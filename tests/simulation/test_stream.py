@@ -82,15 +82,25 @@ def test_the_streamed_summary_equals_the_whole_record_one(runs, ctrl):
 @settings(max_examples=10, deadline=None)
 def test_run_statistics_do_not_depend_on_the_chunks(runs, borders):
     _, job = runs
-    ts = job.runs["active"]
+    ts = _copy(job.runs["active"], np.arange(job.runs["active"].t.size))
+    u = ts.series["u_valve"].values
+    u[: u.shape[0] // 3, 1] = PARAMS.hydraulics.U_max  # one valve saturated a third of the time
     stats = RunStatistics(PARAMS, "active")
     for idx in _split(np.arange(ts.t.size), borders):
-        part = type(ts)(ts.t[idx])
-        for name, s in ts.series.items():
-            part.series[name] = type(s)(s.values[idx], s.unit, s.description)
-        stats.feed(part)
+        stats.feed(_copy(ts, idx))
     whole = summarize(ts, PARAMS, "active")
     _close({k: whole[k] for k in stats.summary()}, stats.summary())
+    # a fraction of valve-samples, as the whole-record summary counts it (1/3 of one of 4)
+    assert stats.summary()["force"]["valve_saturated_fraction"] == pytest.approx(1 / 12,
+                                                                                   abs=2e-3)
+
+
+def _copy(ts, idx):
+    """The samples ``idx`` of ``ts``, copied."""
+    part = type(ts)(ts.t[idx])
+    for name, s in ts.series.items():
+        part.series[name] = type(s)(s.values[idx].copy(), s.unit, s.description)
+    return part
 
 
 def test_the_digest_spectra_are_scipys_on_the_whole_record(runs):
