@@ -15,7 +15,9 @@ parameter (``control.imc_lambda_default = 0.00679`` s, rounded); it is now deriv
 value through ``control.force_loop_lambda``. (With the derived value the default active
 run's A(8) moves from 0.41734 to 0.41758 m/s^2.) The stroke guard
 (:mod:`activecab.control.stroke_guard`, which came later and is on by default) is
-turned off for the same reason: with it the default active run's A(8) is 0.425 m/s^2.
+turned off for the same reason: with it the default active run's A(8) is 0.425 m/s^2;
+and so is the thesis law's softening (``control.thesis_soften``, later still: with it and
+the guard, 0.407).
 
 It was rewritten by the generator when the synthetic drive came to be made segment by
 segment (issue 15: the roughness through a coarse grid, :mod:`activecab.excitation.terrain`,
@@ -67,7 +69,8 @@ def default_summary() -> dict:
     """``summary.json`` of the default scenario with the pinned parameters, as plain JSON
     values: its sections :data:`KEYS`, without the wall times."""
     params = from_mapping({"name": "cabin", "control": {"force_loop_lambda": 0.00679,
-                                                      "stroke_guard": False}})
+                                                      "stroke_guard": False,
+                                                      "thesis_soften": 0.0}})
     scenario = load_scenario(None)
     job = run_main_job(params, build_excitation(params, scenario),
                        ("locked", "passive", "active"), seed=scenario.seed)

@@ -35,13 +35,63 @@ from activecab.control.estimate import Est
 from activecab.numerics.layout import layout
 from activecab.params.schema import ParameterSet
 
-__all__ = ["Guard", "guard_coefficients", "guard_forces"]
+__all__ = ["Guard", "usage_coefficients", "stroke_usage", "guard_coefficients",
+           "guard_forces"]
 
 Guard = layout("Guard", [("ON", 1), ("S_A", 1), ("S_B", 1), ("DECAY", 1), ("K", 1),
                          ("C", 1), ("ENV", 1), ("BETA", 1)],
                "The stroke guard: on (1), onset and full usage (m from mid-stroke), the "
                "envelope's decay per outer sample, centring spring (N/m) and damper "
                "(N s/m) per cylinder; its state: the envelope (m) and beta.")
+
+
+def usage_coefficients(params: ParameterSet) -> tuple[float, float, float]:
+    """The stroke usage's onset s_a and full usage s_b (m) and its decay per outer sample.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        ``control.stroke_guard_mm``, ``stroke_guard_full_mm`` and ``stroke_guard_hold_s``.
+
+    Returns
+    -------
+    s_a, s_b, decay : float
+    """
+    from activecab.errors import InputError
+
+    c = params.control
+    if c.stroke_guard_full_mm <= c.stroke_guard_mm:
+        raise InputError("control.stroke_guard_full_mm", c.stroke_guard_full_mm,
+                         f"a stroke above control.stroke_guard_mm = {c.stroke_guard_mm} mm")
+    ts = c.inner_ts * round(c.outer_ts / c.inner_ts)
+    return 1e-3 * c.stroke_guard_mm, 1e-3 * c.stroke_guard_full_mm, math.exp(
+        -ts / c.stroke_guard_hold_s)
+
+
+@njit(cache=True, inline="always")
+def stroke_usage(est, env, decay, s_a, s_b):
+    """The envelope E of max_i |s_i| and the usage beta of the module docstring.
+
+    Parameters
+    ----------
+    est : ndarray
+        State estimate (strokes S1..S4).
+    env : float
+        The envelope at the previous outer sample (m).
+    decay, s_a, s_b : float
+        :func:`usage_coefficients`.
+
+    Returns
+    -------
+    env, beta : float
+        The envelope now (m) and beta in [0, 1].
+    """
+    peak = 0.0
+    for i in range(4):
+        peak = max(peak, abs(est[Est.S1 + i]))
+    env = max(peak, env * decay)
+    beta = min(max((env - s_a) / (s_b - s_a), 0.0), 1.0)
+    return env, beta
 
 
 def guard_coefficients(params: ParameterSet) -> np.ndarray:
@@ -56,22 +106,14 @@ def guard_coefficients(params: ParameterSet) -> np.ndarray:
     ndarray, shape (Guard.SIZE,)
         All zero (off) when ``control.stroke_guard`` is false.
     """
-    from activecab.errors import InputError
-
     c = params.control
     g = np.zeros(Guard.SIZE)
     if not c.stroke_guard:
         return g
-    if c.stroke_guard_full_mm <= c.stroke_guard_mm:
-        raise InputError("control.stroke_guard_full_mm", c.stroke_guard_full_mm,
-                         f"a stroke above control.stroke_guard_mm = {c.stroke_guard_mm} mm")
     w = 2.0 * math.pi * c.stroke_guard_hz
     m_q = 0.25 * params.mass
-    ts = c.inner_ts * round(c.outer_ts / c.inner_ts)
     g[Guard.ON] = 1.0
-    g[Guard.S_A] = 1e-3 * c.stroke_guard_mm
-    g[Guard.S_B] = 1e-3 * c.stroke_guard_full_mm
-    g[Guard.DECAY] = math.exp(-ts / c.stroke_guard_hold_s)
+    g[Guard.S_A], g[Guard.S_B], g[Guard.DECAY] = usage_coefficients(params)
     g[Guard.K] = m_q * w * w
     g[Guard.C] = 2.0 * c.stroke_guard_zeta * w * m_q
     return g
@@ -92,14 +134,9 @@ def guard_forces(guard, est, forces):
     """
     if guard[Guard.ON] < 0.5:
         return
-    peak = 0.0
-    for i in range(4):
-        peak = max(peak, abs(est[Est.S1 + i]))
-    env = max(peak, guard[Guard.ENV] * guard[Guard.DECAY])
-    guard[Guard.ENV] = env
-    beta = (env - guard[Guard.S_A]) / (guard[Guard.S_B] - guard[Guard.S_A])
-    beta = min(max(beta, 0.0), 1.0)
-    guard[Guard.BETA] = beta
+    env, beta = stroke_usage(est, guard[Guard.ENV], guard[Guard.DECAY], guard[Guard.S_A],
+                             guard[Guard.S_B])
+    guard[Guard.ENV], guard[Guard.BETA] = env, beta
     if beta > 0.0:
         k, c = beta * guard[Guard.K], beta * guard[Guard.C]
         for i in range(4):

@@ -454,6 +454,12 @@ class Control(_Section):
     stroke_guard_hold_s: float = quantity(5.0, "s", "estimate", "decay time of the "
                                           "guard's stroke envelope (how long it keeps "
                                           "centring after the strokes came back)", gt=0)
+    thesis_soften: float = quantity(0.8, "1", "estimate", "fraction of the thesis law's "
+                                    "forces beyond the static ones withdrawn at full stroke "
+                                    "usage (the guard's beta = 1; activecab.control.laws."
+                                    "thesis): beyond the thesis, it keeps the law out of the "
+                                    "end-stop limit cycle at 2 m/s; 0 = the law as printed",
+                                    ge=0, le=1)
     # ---- LQG law (activecab.control.laws.lqg, on activecab.control.axis_model) -------
     lqg_accel_rms: float = quantity(0.1, "m/s^2", "estimate", "Bryson scale of the ISO "
                                     "2631-1 weighted seat accelerations in the LQ cost "
