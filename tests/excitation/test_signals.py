@@ -61,7 +61,32 @@ def test_superpose_and_errors():
     np.testing.assert_array_equal(m.position[:, 2], b.position[:, 2])
     with pytest.raises(InputError, match="the same time grid"):
         superpose(a, sine("roll", 0.01, 1.0, 4.0))
-    with pytest.raises(InputError, match="axis = 'yaw'"):
-        chirp("yaw", 0.01, 1.0, 2.0, 5.0)
+    with pytest.raises(InputError, match="axis = 'surge'"):
+        chirp("surge", 0.01, 1.0, 2.0, 5.0)
     with pytest.raises(InputError, match="f1_hz"):
         chirp("roll", 0.01, 1.0, 0.0, 5.0)
+
+
+def test_horizontal_axes_signals_and_superpose():
+    """A lateral sine lands in the horizontal arrays only, with its exact derivatives; a
+    signal of the heave, roll, pitch axes has none (zeros); superpose adds both kinds."""
+    lat = sine("lateral", 0.05, 1.5, 4.0)
+    w = 2 * np.pi * 1.5
+    np.testing.assert_array_equal(lat.horizontal_position[:, 1], 0.05 * np.sin(w * lat.t))
+    np.testing.assert_array_equal(lat.horizontal_acceleration[:, 1],
+                                  -0.05 * w**2 * np.sin(w * lat.t))
+    assert np.all(lat.position == 0) and np.all(lat.horizontal_position[:, [0, 2]] == 0)
+    assert lat.has_horizontal and lat.label == "synthetic sine lateral 0.05 m 1.5 Hz"
+    yaw = bump("yaw", 0.01, 4.0)
+    assert yaw.label == "synthetic bump yaw 0.01 rad at 1 s"
+    heave = sine("heave", 0.01, 2.0, 4.0)
+    assert not heave.has_horizontal and np.all(heave.horizontal_velocity == 0)
+    m = superpose(heave, lat, yaw)
+    np.testing.assert_array_equal(m.position[:, 0], heave.position[:, 0])
+    np.testing.assert_array_equal(m.horizontal_position[:, 1], lat.horizontal_position[:, 1])
+    np.testing.assert_array_equal(m.horizontal_velocity[:, 2], yaw.horizontal_velocity[:, 2])
+    p6, v6, a6 = m.six_axis()
+    np.testing.assert_array_equal(p6[:, 1], lat.horizontal_position[:, 1])
+    np.testing.assert_array_equal(p6[:, 2], heave.position[:, 0])
+    np.testing.assert_array_equal(v6[:, 5], yaw.horizontal_velocity[:, 2])
+    assert not superpose(heave, sine("roll", 0.01, 1.0, 4.0)).has_horizontal

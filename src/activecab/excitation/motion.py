@@ -3,7 +3,18 @@
 A :class:`LowerFrameMotion` is a sampled time series of the lower frame's heave, roll and
 pitch in the earth frame with their first and second derivatives, plus a label saying
 where it came from (measured file, or synthetic generator with its seed), so that every
-result made from it can say so.
+result made from it can say so. Beside them it carries the horizontal motion of the cabin
+mount point: its longitudinal and lateral displacement and the yaw angle
+(:data:`HORIZONTAL_AXES`), zero where a source has none; :meth:`~LowerFrameMotion.six_axis`
+gives all six axes as one array.
+
+Axes (those of :mod:`activecab.params.schema` and :mod:`activecab.mechanics.kinematics`):
+x backward (opposite to the driving direction), y to the machine's right, z up, a
+right-handed frame; roll phi about x (positive lifts the right side), pitch theta about
+y (positive lifts the front), yaw psi about z (positive turns the front to the left: a
+point at (x, y) moves by (-psi y, psi x)). The longitudinal and lateral displacements are
+measured from the mount's nominal path: for a machine driving straight at constant speed,
+in the frame that moves with it (a frame at constant velocity adds no acceleration).
 
 A simulation reads its drive through :class:`MotionSource`: the sample time, the number of
 samples, label and meta, and :meth:`~MotionSource.segment` for any range of samples, so
@@ -22,10 +33,35 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numba import njit
 
+from activecab.errors import InputError
 from activecab.mechanics.frame import Dist
 from activecab.names import AXES
 
-__all__ = ["LowerFrameMotion", "MotionSource", "AXES", "lower_frame_at"]
+__all__ = ["LowerFrameMotion", "MotionSource", "AXES", "HORIZONTAL_AXES", "SIX_AXES",
+           "lower_frame_at"]
+
+HORIZONTAL_AXES: tuple[str, ...] = ("longitudinal", "lateral", "yaw")
+"""Columns of the horizontal arrays: x (m, backward), y (m, right), yaw psi (rad)."""
+SIX_AXES: tuple[str, ...] = ("longitudinal", "lateral", "heave", "roll", "pitch", "yaw")
+"""Columns of :meth:`LowerFrameMotion.six_axis`: x, y, z (m), roll, pitch, yaw (rad)."""
+
+_FIELDS = ("position", "velocity", "acceleration", "horizontal_position",
+           "horizontal_velocity", "horizontal_acceleration")
+
+
+_ZERO_ROW = np.zeros((1, 3))
+_ZERO_ROW.flags.writeable = False
+
+
+def _zeros(n: int) -> np.ndarray:
+    """An (n, 3) array of zeros that holds no memory: a read-only broadcast view of one
+    row (its slices are views of the same row)."""
+    return np.broadcast_to(_ZERO_ROW, (n, 3))
+
+
+def _absent(a: np.ndarray) -> bool:
+    """Whether ``a`` is (a slice of) the zeros of :func:`_zeros`."""
+    return a.base is _ZERO_ROW
 
 
 @dataclass(frozen=True)
@@ -44,6 +80,18 @@ class LowerFrameMotion:
         track.csv"``.
     meta : dict
         Machine-readable provenance (kind, seed, file, speed, ...).
+    horizontal_position, horizontal_velocity, horizontal_acceleration : ndarray, shape (N, 3)
+        The mount point's longitudinal displacement x (m, backward), lateral displacement
+        y (m, to the right) and yaw angle psi (rad) in the earth frame (axes of the module
+        doc), and their first and second time derivatives, columns in the order of
+        :data:`HORIZONTAL_AXES`. Optional: a source without horizontal motion leaves
+        them out and gets zeros (a read-only array that holds no memory).
+
+    Raises
+    ------
+    InputError
+        If ``t`` is not one-dimensional, an array is not of shape (N, 3) with N the
+        number of times, or an array holds a NaN or infinite value.
     """
 
     t: np.ndarray
@@ -52,6 +100,37 @@ class LowerFrameMotion:
     acceleration: np.ndarray
     label: str
     meta: dict = field(default_factory=dict)
+    horizontal_position: np.ndarray | None = None
+    horizontal_velocity: np.ndarray | None = None
+    horizontal_acceleration: np.ndarray | None = None
+
+    def __post_init__(self):
+        if np.ndim(self.t) != 1:
+            raise InputError("LowerFrameMotion.t", np.shape(self.t), "a one-dimensional "
+                             "array of times")
+        n = self.t.shape[0]
+        for name in _FIELDS:
+            a = getattr(self, name)
+            if a is None:
+                object.__setattr__(self, name, a := _zeros(n))
+            if np.shape(a) != (n, 3):
+                raise InputError(f"LowerFrameMotion.{name}", np.shape(a), f"an array of "
+                                 f"shape ({n}, 3): a row per time, a column per axis")
+            if not _absent(a) and not np.isfinite(a).all():
+                i, j = np.argwhere(~np.isfinite(a))[0]
+                raise InputError(f"LowerFrameMotion.{name}[{i}, {j}]", float(a[i, j]),
+                                 "a finite number")
+
+    def six_axis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity and acceleration of all six axes, each (N, 6).
+
+        Columns in the order of :data:`SIX_AXES`: longitudinal x, lateral y, heave z (m),
+        roll, pitch, yaw (rad) and their derivatives (new arrays).
+        """
+        h = (self.horizontal_position, self.horizontal_velocity,
+             self.horizontal_acceleration)
+        return tuple(np.column_stack([b[:, 0], b[:, 1], a[:, 0], a[:, 1], a[:, 2], b[:, 2]])
+                     for a, b in zip((self.position, self.velocity, self.acceleration), h))
 
     @property
     def dt(self) -> float:
@@ -78,8 +157,28 @@ class LowerFrameMotion:
         """
         i0 = min(max(0, int(i0)), self.t.size)
         i1 = min(max(i0, int(i1)), self.t.size)
-        return LowerFrameMotion(self.t[i0:i1], self.position[i0:i1], self.velocity[i0:i1],
-                                self.acceleration[i0:i1], label=self.label, meta=self.meta)
+        return self.rows(slice(i0, i1))
+
+    def rows(self, keep) -> LowerFrameMotion:
+        """The samples ``keep`` selects (a slice, indices or a boolean mask), every array.
+
+        Absent horizontal motion stays absent (zeros that hold no memory).
+
+        Parameters
+        ----------
+        keep : slice or ndarray
+            Any index of the time axis.
+        """
+        a = [getattr(self, f) for f in _FIELDS]
+        return LowerFrameMotion(self.t[keep], a[0][keep], a[1][keep], a[2][keep],
+                                label=self.label, meta=self.meta,
+                                **{f: None if _absent(x) else x[keep]
+                                   for f, x in zip(_FIELDS[3:], a[3:])})
+
+    @property
+    def has_horizontal(self) -> bool:
+        """Whether the source gave horizontal motion (else its arrays are zeros)."""
+        return not all(_absent(getattr(self, f)) for f in _FIELDS[3:])
 
     def whole(self) -> LowerFrameMotion:
         """The motion itself (see :class:`MotionSource`)."""

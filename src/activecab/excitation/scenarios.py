@@ -13,13 +13,13 @@ whole (a :class:`~activecab.excitation.motion.LowerFrameMotion` is a source too)
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
-
 
 from activecab.errors import InputError
 from activecab.excitation.machine import ForwarderDrive, wheel_x
 from activecab.excitation.measured import load_csv
-from activecab.excitation.motion import LowerFrameMotion, MotionSource
+from activecab.excitation.motion import MotionSource
 from activecab.excitation.terrain import tracks
 from activecab.params.schema import ParameterSet
 
@@ -121,5 +121,4 @@ def build(params: ParameterSet | None = None, *, csv: str | Path | None = None,
                          f"{motion.t[-1]:g} s")
     keep = motion.t <= duration + 1e-9
     meta = dict(motion.meta, duration_s=float(motion.t[keep][-1]))
-    return LowerFrameMotion(motion.t[keep], motion.position[keep], motion.velocity[keep],
-                            motion.acceleration[keep], label=motion.label, meta=meta)
+    return replace(motion.rows(keep), meta=meta)

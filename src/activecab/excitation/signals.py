@@ -2,9 +2,12 @@
 
 Every signal is given in closed form with its exact first and second derivatives, and is
 twice continuously differentiable where it starts and stops (chirps fade in and out,
-steps and bumps use C2 shapes), so the acceleration has no jumps. Units: m for heave, rad
-for roll and pitch. :func:`superpose` adds signals of different axes (or the same) on one
-time grid.
+steps and bumps use C2 shapes), so the acceleration has no jumps. An axis is one of
+:data:`~activecab.excitation.motion.AXES` (heave, roll, pitch) or of
+:data:`~activecab.excitation.motion.HORIZONTAL_AXES` (the mount's longitudinal and
+lateral displacement, yaw), the others at rest. Units: m for heave, longitudinal and
+lateral, rad for roll, pitch and yaw. :func:`superpose` adds signals of different axes
+(or the same) on one time grid.
 """
 
 from __future__ import annotations
@@ -12,14 +15,14 @@ from __future__ import annotations
 import numpy as np
 
 from activecab.errors import InputError
-from activecab.excitation.motion import AXES, LowerFrameMotion
+from activecab.excitation.motion import AXES, HORIZONTAL_AXES, LowerFrameMotion
 
 __all__ = ["sine", "chirp", "step", "bump", "superpose"]
 
 
 def _check(axis: str, duration: float, dt: float) -> np.ndarray:
-    if axis not in AXES:
-        raise InputError("axis", axis, f"one of {', '.join(AXES)}")
+    if axis not in AXES + HORIZONTAL_AXES:
+        raise InputError("axis", axis, f"one of {', '.join(AXES + HORIZONTAL_AXES)}")
     if not duration > 0:
         raise InputError("duration", duration, "a duration > 0 s")
     if not 0 < dt < duration:
@@ -29,16 +32,24 @@ def _check(axis: str, duration: float, dt: float) -> np.ndarray:
 
 def _motion(axis: str, t: np.ndarray, p: np.ndarray, v: np.ndarray, a: np.ndarray,
             label: str, meta: dict) -> LowerFrameMotion:
-    pos, vel, acc = (np.zeros((t.size, 3)) for _ in range(3))
-    j = AXES.index(axis)
-    pos[:, j], vel[:, j], acc[:, j] = p, v, a
+    arrays = [np.zeros((t.size, 3)) for _ in range(3)]
+    horizontal = axis in HORIZONTAL_AXES
+    j = (HORIZONTAL_AXES if horizontal else AXES).index(axis)
+    for out, x in zip(arrays, (p, v, a)):
+        out[:, j] = x
     meta = {"kind": "synthetic", "axis": axis, "duration_s": float(t[-1]), "seed": None,
             **meta}
-    return LowerFrameMotion(t, pos, vel, acc, label=label, meta=meta)
+    if horizontal:
+        still = [np.zeros((t.size, 3)) for _ in range(3)]
+        return LowerFrameMotion(t, *still, label=label, meta=meta,
+                                horizontal_position=arrays[0],
+                                horizontal_velocity=arrays[1],
+                                horizontal_acceleration=arrays[2])
+    return LowerFrameMotion(t, *arrays, label=label, meta=meta)
 
 
 def _unit(axis: str) -> str:
-    return "m" if axis == "heave" else "rad"
+    return "m" if axis in ("heave", "longitudinal", "lateral") else "rad"
 
 
 def sine(axis: str, amplitude: float, freq_hz: float, duration: float,
@@ -47,9 +58,9 @@ def sine(axis: str, amplitude: float, freq_hz: float, duration: float,
 
     Parameters
     ----------
-    axis : {"heave", "roll", "pitch"}
+    axis : {"heave", "roll", "pitch", "longitudinal", "lateral", "yaw"}
     amplitude : float
-        m for heave, rad for roll and pitch.
+        m for heave, longitudinal and lateral, rad for roll, pitch and yaw.
     freq_hz : float
         Frequency (Hz), > 0.
     duration : float
@@ -92,9 +103,9 @@ def chirp(axis: str, amplitude: float, f0_hz: float, f1_hz: float, duration: flo
 
     Parameters
     ----------
-    axis : {"heave", "roll", "pitch"}
+    axis : {"heave", "roll", "pitch", "longitudinal", "lateral", "yaw"}
     amplitude : float
-        m for heave, rad for roll and pitch.
+        m for heave, longitudinal and lateral, rad for roll, pitch and yaw.
     f0_hz, f1_hz : float
         Start and end frequency (Hz).
     duration : float
@@ -157,9 +168,9 @@ def step(axis: str, height: float, duration: float, t_start: float = 1.0,
 
     Parameters
     ----------
-    axis : {"heave", "roll", "pitch"}
+    axis : {"heave", "roll", "pitch", "longitudinal", "lateral", "yaw"}
     height : float
-        m for heave, rad for roll and pitch.
+        m for heave, longitudinal and lateral, rad for roll, pitch and yaw.
     duration : float
         Length of the record (s).
     t_start : float
@@ -191,9 +202,9 @@ def bump(axis: str, height: float, duration: float, t_start: float = 1.0,
 
     Parameters
     ----------
-    axis : {"heave", "roll", "pitch"}
+    axis : {"heave", "roll", "pitch", "longitudinal", "lateral", "yaw"}
     height : float
-        m for heave, rad for roll and pitch.
+        m for heave, longitudinal and lateral, rad for roll, pitch and yaw.
     duration : float
         Length of the record (s).
     t_start : float
@@ -232,10 +243,18 @@ def superpose(*motions: LowerFrameMotion) -> LowerFrameMotion:
             raise InputError("motions", m.label, f"the same time grid as {motions[0].label!r}")
     if len(motions) == 1:
         return motions[0]
-    return LowerFrameMotion(t, sum(m.position for m in motions),
-                            sum(m.velocity for m in motions),
-                            sum(m.acceleration for m in motions),
+
+    def total(name):
+        parts = [getattr(m, name) for m in motions]
+        if name.startswith("horizontal") and not any(m.has_horizontal for m in motions):
+            return None
+        return sum(parts[1:], np.array(parts[0]))
+
+    return LowerFrameMotion(t, total("position"), total("velocity"), total("acceleration"),
                             label=" + ".join(m.label for m in motions),
                             meta={"kind": "synthetic", "generator": "superpose",
                                   "parts": [m.meta for m in motions], "seed": None,
-                                  "duration_s": float(t[-1])})
+                                  "duration_s": float(t[-1])},
+                            horizontal_position=total("horizontal_position"),
+                            horizontal_velocity=total("horizontal_velocity"),
+                            horizontal_acceleration=total("horizontal_acceleration"))
