@@ -1,12 +1,13 @@
-"""The forwarder chassis model: statics, rigid following, natural frequency, scenario."""
+"""The forwarder chassis model: statics, rigid following, natural frequency, scenario, and
+the cabin mount's six-axis motion."""
 
 import numpy as np
 import pytest
 
 from activecab.errors import InputError
 from activecab.excitation import build
-from activecab.excitation.machine import (Chassis, footprint_filter, respond, wheel_forces,
-                                          wheel_x)
+from activecab.excitation.machine import (Chassis, footprint_filter, mount_motion, respond,
+                                          wheel_forces, wheel_x)
 from activecab.params import default, from_mapping
 from activecab.params.flat import forwarder_array
 
@@ -192,3 +193,108 @@ def test_parameters_overridable_from_toml(tmp_path):
     assert m.label == "synthetic forwarder 16 t class E track 1.5 m/s seed 1"
     assert m.meta["speed_m_s"] == 1.5 and m.meta["stumps"] == 0
     assert m.meta["params"] == "machine"
+
+
+def _derivative_error(x, dx, dt):
+    """Largest gap between ``dx`` and the central difference of ``x``, per max |dx|."""
+    num = np.gradient(x, dt)[1:-1]
+    return np.max(np.abs(num - dx[1:-1])) / np.max(np.abs(dx))
+
+
+def test_mount_horizontal_motion_is_the_hand_formula_and_its_derivatives():
+    """One wheel on a 1.5 Hz sine rolls and pitches the chassis: the mount at height h_m
+    moves by x = h_m theta, y = -h_m phi (yaw 0), its heave z + y_c phi - x_c theta; the
+    velocities and accelerations are the central differences of the positions and
+    velocities (within 1e-3 of their peaks at a 1 ms step)."""
+    p = from_mapping({"forwarder": {"cabin_y": 0.4, "cabin_height": 2.5}})
+    f = p.forwarder
+    u, ud = _sine_inputs(0.02, 1.5, 8.0, 0.001, [0])
+    r = respond(p, u, ud, 0.001)
+    m = mount_motion(p, r)
+    s, d = r.states, r.rates
+    hand = {"position": (s[:, Chassis.THETA], s[:, Chassis.PHI], s[:, Chassis.Z]),
+            "velocity": (s[:, Chassis.THETA_DOT], s[:, Chassis.PHI_DOT], s[:, Chassis.Z_DOT]),
+            "acceleration": (d[:, Chassis.THETA_DOT], d[:, Chassis.PHI_DOT],
+                             d[:, Chassis.Z_DOT])}
+    for kind, (theta, phi, z) in hand.items():
+        horizontal = getattr(m, "horizontal_" + kind)
+        np.testing.assert_allclose(horizontal[:, 0], f.cabin_height * theta, rtol=1e-14)
+        np.testing.assert_allclose(horizontal[:, 1], -f.cabin_height * phi, rtol=1e-14)
+        assert np.all(horizontal[:, 2] == 0.0)
+        np.testing.assert_allclose(getattr(m, kind)[:, 0],
+                                   z + f.cabin_y * phi - f.cabin_x * theta, rtol=1e-12,
+                                   atol=1e-15)
+    assert np.max(np.abs(m.horizontal_position[:, 1])) > 1e-3  # sways by millimetres
+    for j in (0, 1):
+        assert _derivative_error(m.horizontal_position[:, j], m.horizontal_velocity[:, j],
+                                 m.dt) < 1e-3
+        assert _derivative_error(m.horizontal_velocity[:, j],
+                                 m.horizontal_acceleration[:, j], m.dt) < 1e-3
+
+
+def test_forest_drive_carries_the_mount_sway():
+    """The default drive's horizontal motion: h_m times its pitch and minus h_m times its
+    roll, consistent derivatives, no yaw; the lateral acceleration of the 2.2 m high
+    mount is of the heave's order (issue 17)."""
+    m = build(seed=4, duration=10.0, settle=2.0)
+    h = F.cabin_height
+    assert m.has_horizontal and m.meta["cabin_height_m"] == h == 2.2
+    np.testing.assert_array_equal(m.horizontal_position[:, 0], h * m.position[:, 2])
+    np.testing.assert_array_equal(m.horizontal_position[:, 1], -h * m.position[:, 1])
+    np.testing.assert_array_equal(m.horizontal_acceleration[:, 1], -h * m.acceleration[:, 1])
+    assert not np.any(m.horizontal_position[:, 2]) and not np.any(
+        m.horizontal_acceleration[:, 2])
+    for j in (0, 1):
+        assert _derivative_error(m.horizontal_position[:, j], m.horizontal_velocity[:, j],
+                                 m.dt) < 2e-3
+    lateral, heave = np.std(m.horizontal_acceleration[:, 1]), np.std(m.acceleration[:, 0])
+    assert 0.3 < lateral / heave < 3.0
+
+
+@pytest.mark.parametrize("axis", ["roll", "pitch"])
+def test_pure_roll_or_pitch_sways_the_mount_as_the_rigid_rotation(axis):
+    """Left wheels up and right ones down (roll), or front up and rear down (pitch), with
+    the bogies symmetric: a pure rotation about the ground axis. The mount (y_c = 0.5 m,
+    h_m = 2.2 m) moves as the exact rotation R r - r of r = (x_c, y_c, h_m) to second
+    order in the angle: y = -h_m phi (positive roll, right side up, sways it left),
+    x = +h_m theta (positive pitch, front up, moves it backward)."""
+    p = from_mapping({"forwarder": {"front_bogie_x": -2.4, "rear_bogie_x": 2.4,
+                                    "cabin_y": 0.5}})
+    f = p.forwarder
+    u = np.zeros((8, 2 * 3000 + 1))
+    if axis == "roll":
+        u[[0, 1, 4, 5]], u[[2, 3, 6, 7]] = 0.01, -0.01
+    else:
+        u[[0, 1, 2, 3]], u[[4, 5, 6, 7]] = 0.01, -0.01
+    r = respond(p, u, np.zeros_like(u), 0.001)
+    m = mount_motion(p, r)
+    phi, theta = r.states[:, Chassis.PHI], r.states[:, Chassis.THETA]
+    assert np.max(np.abs(r.states[:, Chassis.Z])) < 1e-12
+    angle = phi if axis == "roll" else theta
+    assert np.max(np.abs(theta if axis == "roll" else phi)) < 1e-12
+    assert 3e-3 < np.max(np.abs(angle)) < 0.05
+    c, s = np.cos(angle), np.sin(angle)
+    one, zero = np.ones_like(angle), np.zeros_like(angle)
+    if axis == "roll":   # about x: lifts y > 0
+        rot = np.array([[one, zero, zero], [zero, c, -s], [zero, s, c]])
+    else:                # about y: lifts x < 0 (the front)
+        rot = np.array([[c, zero, s], [zero, one, zero], [-s, zero, c]])
+    rot = np.moveaxis(rot, -1, 0)
+    lifted = [0, 1, 0] if axis == "roll" else [-1, 0, 0]  # the right side, the front
+    assert np.all(np.einsum("kij,j->ki", rot, lifted)[:, 2] * angle >= 0)  # the convention
+    r_mount = np.array([f.cabin_x, f.cabin_y, f.cabin_height])
+    exact = np.einsum("kij,j->ki", rot, r_mount) - r_mount
+    second_order = np.max(angle**2) * np.linalg.norm(r_mount)
+    np.testing.assert_allclose(m.horizontal_position[:, 0], exact[:, 0], atol=second_order)
+    np.testing.assert_allclose(m.horizontal_position[:, 1], exact[:, 1], atol=second_order)
+    np.testing.assert_allclose(m.position[:, 0], exact[:, 2], atol=second_order)
+    if axis == "roll":
+        np.testing.assert_array_equal(m.horizontal_position[:, 1], -f.cabin_height * phi)
+        assert np.max(np.abs(m.horizontal_position[:, 0])) < 1e-12
+    else:
+        np.testing.assert_array_equal(m.horizontal_position[:, 0], f.cabin_height * theta)
+        assert np.max(np.abs(m.horizontal_position[:, 1])) < 1e-12
+    moving = np.abs(angle) > 1e-4
+    sway = m.horizontal_position[:, 1 if axis == "roll" else 0]
+    sign = -1.0 if axis == "roll" else 1.0
+    assert np.all(np.sign(sway[moving]) == sign * np.sign(angle[moving]))

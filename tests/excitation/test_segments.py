@@ -3,7 +3,8 @@
 - The roughness of :class:`~activecab.excitation.terrain.Roughness` against the inverse FFT
   of the whole record at the drive's fine step (the synthesis before segments): within
   1e-12 of the track's r.m.s.
-- Tracks, drive and a run on the drive: bit for bit the same whatever the segments.
+- Tracks, drive (its horizontal motion too) and a run on the drive: bit for bit the same
+  whatever the segments.
 - What the drive holds does not grow with the duration (array sizes, not timings).
 """
 
@@ -118,10 +119,13 @@ def test_drive_is_the_same_bit_for_bit_whatever_the_blocks_and_segments():
     assert whole.n_samples == a.n_samples == 30001 and whole.duration == a.duration == 30.0
     for drive, step in ((a, 777), (b, 5000), (b, 30001)):
         segs = [drive.segment(i, i + step) for i in range(0, drive.n_samples, step)]
-        for attr in ("t", "position", "velocity", "acceleration"):
+        for attr in ("t", "position", "velocity", "acceleration", "horizontal_position",
+                     "horizontal_velocity", "horizontal_acceleration"):
             got = np.concatenate([getattr(s, attr) for s in segs])
             assert np.array_equal(got, getattr(whole, attr)), (step, attr)
     assert np.array_equal(b.whole().acceleration, whole.acceleration)
+    assert np.array_equal(b.whole().horizontal_acceleration, whole.horizontal_acceleration)
+    assert whole.has_horizontal and np.std(whole.horizontal_acceleration[:, 1]) > 0.1
     assert a.liftoff_fraction == b.liftoff_fraction == whole.meta["liftoff_fraction"]
     built = build(P, duration=30.0, seed=2)
     assert isinstance(built, LowerFrameMotion)
@@ -130,6 +134,9 @@ def test_drive_is_the_same_bit_for_bit_whatever_the_blocks_and_segments():
     assert isinstance(source, ForwarderDrive)
     assert np.array_equal(source.segment(12345, 12400).velocity,
                           whole.velocity[12345:12400])
+    assert np.array_equal(source.segment(12345, 12400).horizontal_velocity,
+                          whole.horizontal_velocity[12345:12400])
+    assert np.array_equal(built.horizontal_position, whole.horizontal_position)
     # asked again from the start (a second variant), the drive is made again, the same
     assert np.array_equal(a.segment(0, 10).position, whole.position[:10])
 

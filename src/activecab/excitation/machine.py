@@ -15,8 +15,9 @@ Model (seven degrees of freedom, small angles):
   rotation about the CG). This puts the roll and pitch modes near 2 and 2.6 Hz, where the
   thesis aims its attenuation (1-3 Hz), instead of 3.3 and 3 Hz about the CG. The articulation joint of a real forwarder (and its frame
   steering) is ignored: front and rear frames are taken as one rigid body driving straight.
-  Surge, sway and yaw are not modelled (the lower-frame motion carries heave, roll and
-  pitch only).
+  The chassis' own surge, sway and yaw are not modelled (the ground point under the CG
+  moves only vertically): the mount's horizontal motion is that of its height over the
+  roll and pitch axes (below).
 - Four balanced tandem bogies (front-left, front-right, rear-left, rear-right), each a
   beam pivoting freely about a pin on the chassis at (x_i, +/-B/2) with pitch angle beta_i
   (earth frame, positive lifts its front wheel) and inertia J_b about the pin; the wheels sit
@@ -39,8 +40,22 @@ Model (seven degrees of freedom, small angles):
   moving-average footprint filter, :func:`footprint_filter`): it attenuates wavelengths
   near and below the footprint (first zero at wavelength = contact length) and rounds
   stones and stump edges, as a tyre's envelope does.
-- The lower frame of the cabin suspension is fixed to the chassis at (x_c, y_c): its heave
-  is z + y_c phi - x_c theta, its roll and pitch the chassis' phi and theta.
+- The lower frame of the cabin suspension is fixed to the chassis at (x_c, y_c) from the
+  CG and h_m = ``cabin_height`` above the ground, i.e. above the roll and pitch axes. A
+  small rotation (phi, theta, psi) about those axes moves it by omega x r, r = (x_c, y_c,
+  h_m) (axes x backward, y right, z up, :mod:`~activecab.excitation.motion`); with the
+  heave z (:func:`mount_rows`):
+
+      longitudinal  x_m = h_m theta - y_c psi  =  h_m theta
+      lateral       y_m = x_c psi - h_m phi    = -h_m phi
+      heave         z_m = z + y_c phi - x_c theta
+
+  its roll and pitch the chassis' phi and theta, its yaw psi = 0 (the machine drives
+  straight); velocities and accelerations are the same sums of the states' rates and
+  their derivatives (h_m theta', -h_m phi', h_m theta'', -h_m phi''). Positive pitch
+  (front up) moves the mount backward, positive roll (right side up) to the left. The
+  offsets x_c, y_c enter the horizontal motion only through yaw (or at second order in
+  the angles).
 
 Integration: classical Runge-Kutta 4 with a fixed step dt in a compiled loop
 (:func:`integrate`). The wheel-path inputs are arrays in time at half steps, made from the
@@ -80,6 +95,8 @@ __all__ = [
     "chassis_rhs",
     "integrate",
     "respond",
+    "mount_rows",
+    "mount_motion",
     "ForwarderDrive",
     "forwarder_motion",
 ]
@@ -368,6 +385,67 @@ def respond(params: ParameterSet, u_half: np.ndarray, ud_half: np.ndarray,
     return ChassisResponse(np.arange(n + 1) * dt, states, rates, lifted / (8.0 * (n + 1)))
 
 
+_ROWS = 18
+"""Columns of :func:`mount_rows`: the six arrays of a LowerFrameMotion, three each."""
+
+
+def mount_rows(states: np.ndarray, rates: np.ndarray, x_c: float, y_c: float,
+               h_m: float) -> np.ndarray:
+    """The cabin mount's motion from the chassis states (kinematics of the module doc).
+
+    Parameters
+    ----------
+    states, rates : ndarray (r, 14)
+        Chassis state (:class:`Chassis`) and its time derivative.
+    x_c, y_c : float
+        The mount's offsets from the CG (m), x backward, y to the right.
+    h_m : float
+        The mount's height above the ground, the plane of the roll and pitch axes (m).
+
+    Returns
+    -------
+    ndarray (r, 18)
+        Columns 0-8: heave z + y_c phi - x_c theta (m), roll phi, pitch theta (rad), then
+        their rates, then their accelerations (the rows of
+        :attr:`~activecab.excitation.motion.LowerFrameMotion.position`, ``velocity``,
+        ``acceleration``); columns 9-17: longitudinal h_m theta, lateral -h_m phi (m),
+        yaw 0 (rad), then their rates and accelerations (``horizontal_position``, ...).
+    """
+    out = np.zeros((states.shape[0], _ROWS))
+    for col, src in ((0, states), (3, states[:, 7:]), (6, rates[:, 7:])):
+        out[:, col] = src[:, 0] + y_c * src[:, 1] + (-x_c) * src[:, 2]
+        out[:, col + 1] = src[:, Chassis.PHI]
+        out[:, col + 2] = src[:, Chassis.THETA]
+        out[:, 9 + col] = h_m * src[:, Chassis.THETA]
+        out[:, 9 + col + 1] = (-h_m) * src[:, Chassis.PHI]
+    return out
+
+
+def _motion(t: np.ndarray, rows: np.ndarray, label: str, meta: dict) -> LowerFrameMotion:
+    """A LowerFrameMotion of :func:`mount_rows` (views of ``rows``)."""
+    return LowerFrameMotion(t, rows[:, 0:3], rows[:, 3:6], rows[:, 6:9], label=label,
+                            meta=meta, horizontal_position=rows[:, 9:12],
+                            horizontal_velocity=rows[:, 12:15],
+                            horizontal_acceleration=rows[:, 15:18])
+
+
+def mount_motion(params: ParameterSet, response: ChassisResponse,
+                 label: str = "forwarder chassis response") -> LowerFrameMotion:
+    """The cabin mount's six-axis motion of a chassis response (:func:`mount_rows`).
+
+    Parameters
+    ----------
+    params : ParameterSet
+        ``params.forwarder``: the mount's ``cabin_x``, ``cabin_y`` and ``cabin_height``.
+    response : ChassisResponse
+        From :func:`respond`.
+    label : str
+        Provenance.
+    """
+    f = params.forwarder
+    rows = mount_rows(response.states, response.rates, f.cabin_x, f.cabin_y, f.cabin_height)
+    return _motion(response.t, rows, label, {"kind": "synthetic", "generator": "chassis",
+                                             "seed": None})
 
 
 def _slope(env: np.ndarray, a: int, e0: int, e1: int, n: int, ds: float) -> np.ndarray:
@@ -467,7 +545,7 @@ class ForwarderDrive:
         self.block = max(1, int(block))
         self._retain = int(round(retain_s / dt))
         self._p = forwarder_array(params)
-        self._mount = (f.cabin_x, f.cabin_y)
+        self._mount = (f.cabin_x, f.cabin_y, f.cabin_height)
         meta = dict(tracks.meta)
         seed = meta.get("seed")
         meta.update({"kind": "synthetic", "generator": "forwarder", "seed": seed,
@@ -475,7 +553,7 @@ class ForwarderDrive:
                      "settle_s": self.n_settle * dt, "dt_s": dt,
                      "terrain_class": meta.get("terrain_class"), "terrain": tracks.label,
                      "machine_mass_kg": f.mass, "cabin_x_m": f.cabin_x,
-                     "cabin_y_m": f.cabin_y,
+                     "cabin_y_m": f.cabin_y, "cabin_height_m": f.cabin_height,
                      "model": "rigid chassis on 4 balanced tandem bogies, 8 tyres with "
                               "footprint enveloping, RK4; articulation ignored"})
         self.meta = meta
@@ -484,7 +562,7 @@ class ForwarderDrive:
                       f"seed {seed}")
         self.liftoff_fraction: float | None = None
         self._pass: _Pass | None = None
-        self._kept: list[tuple[int, np.ndarray]] = []  # (first sample, (r, 9) rows)
+        self._kept: list[tuple[int, np.ndarray]] = []  # (first sample, (r, 18) rows)
         self._kept_from = 0   # the first sample still kept
         self._furthest = 0    # the furthest first sample asked for
 
@@ -504,8 +582,8 @@ class ForwarderDrive:
         return float(self.n_out * self._dt)
 
     def _step_block(self, run: _Pass) -> np.ndarray:
-        """Integrate the next block of ``run``; its output rows (r, 9): heave, roll, pitch,
-        their rates and accelerations, from output sample ``k0 - n_settle`` on."""
+        """Integrate the next block of ``run``; its output rows (r, 18) of
+        :func:`mount_rows`, from output sample ``k0 - n_settle`` on."""
         k0 = run.k
         k1 = min(k0 + self.block, self.n_steps)
         n = k1 - k0
@@ -539,13 +617,7 @@ class ForwarderDrive:
         r0 = max(0, self.n_settle - k0)
         st = states[r0:n + 1 if last else n]
         dr = rates[r0:n + 1 if last else n]
-        xc, yc = self._mount
-        out = np.empty((st.shape[0], 9))
-        for col, src in ((0, st), (3, st[:, 7:]), (6, dr[:, 7:])):
-            out[:, col] = src[:, 0] + yc * src[:, 1] + (-xc) * src[:, 2]
-            out[:, col + 1] = src[:, Chassis.PHI]
-            out[:, col + 2] = src[:, Chassis.THETA]
-        return out
+        return mount_rows(st, dr, *self._mount)
 
     def _made(self, run: _Pass) -> int:
         """Output samples ``run`` has made (those before the next block's first row)."""
@@ -576,22 +648,20 @@ class ForwarderDrive:
             self._kept_from = self._kept[0][0]
         parts = [rows[max(i0 - f0, 0):max(i1 - f0, 0)] for f0, rows in self._kept
                  if f0 < i1 and f0 + rows.shape[0] > i0]
-        rows = np.concatenate(parts) if parts else np.empty((0, 9))
-        return LowerFrameMotion(np.arange(i0, i0 + rows.shape[0]) * self._dt, rows[:, 0:3],
-                                rows[:, 3:6], rows[:, 6:9], label=self.label,
-                                meta=self.meta)
+        rows = np.concatenate(parts) if parts else np.empty((0, _ROWS))
+        return _motion(np.arange(i0, i0 + rows.shape[0]) * self._dt, rows, self.label,
+                       self.meta)
 
     def whole(self) -> LowerFrameMotion:
         """All samples, as one :class:`LowerFrameMotion` (a pass of its own)."""
         run = _Pass(self)
-        out = np.empty((self.n_samples, 9))
+        out = np.empty((self.n_samples, _ROWS))
         while run.k < self.n_steps:
             first = self._made(run)
             rows = self._step_block(run)
             out[first:first + rows.shape[0]] = rows
         meta = dict(self.meta, liftoff_fraction=self.liftoff_fraction)
-        return LowerFrameMotion(np.arange(self.n_samples) * self._dt, out[:, 0:3],
-                                out[:, 3:6], out[:, 6:9], label=self.label, meta=meta)
+        return _motion(np.arange(self.n_samples) * self._dt, out, self.label, meta)
 
 
 def forwarder_motion(params: ParameterSet, profiles, speed: float | None = None,
@@ -621,7 +691,8 @@ def forwarder_motion(params: ParameterSet, profiles, speed: float | None = None,
     Returns
     -------
     LowerFrameMotion
-        Heave (m), roll, pitch (rad) of the lower frame with their derivatives, labelled
+        Heave (m), roll, pitch (rad) of the lower frame and the mount's longitudinal and
+        lateral displacement (m) and yaw (zero), with their derivatives, labelled
         ``"synthetic forwarder ... seed N"``; ``meta`` has kind, seed, speed, duration,
         terrain class, and the lift-off share.
     """

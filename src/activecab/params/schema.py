@@ -617,6 +617,14 @@ class Forwarder(_Section):
                               "on the front frame, behind the front bogie pivot")
     cabin_y: float = quantity(0.0, "m", "estimate", "lower frame on the centre line",
         plausible=(-5.0, 5.0, 'on a machine a few metres wide'))
+    cabin_height: float = quantity(2.2, "m", "estimate", "the cabin suspension's lower "
+                                   "frame above the ground (the plane of the chassis' "
+                                   "roll and pitch axes), under the cabin floor on the "
+                                   "front frame: ~2-2.5 m on a mid-size forwarder on "
+                                   "1.3 m tyres (issue 17: 2-3 m); its lever turns "
+                                   "chassis roll and pitch into sway and surge", gt=0,
+        plausible=(0.5, 5.0, 'a cabin mount between the axles and the cab roof of a '
+                             'forest machine'))
     speed: float = quantity(1.0, "m/s", "estimate", "typical terrain driving speed of a "
                             "loaded forwarder", gt=0, le=10.0)
 
