@@ -35,6 +35,25 @@ def good_csv(n: int = 3000, fs: float = 100.0) -> str:
     return HEADER + "\n" + "\n".join(rows) + "\n"
 
 
+SIX_HEADER = HEADER + ",longitudinal_acc_m_s2,lateral_acc_m_s2,yaw_rate_rad_s"
+
+
+def good_six_csv(n: int = 3000, fs: float = 100.0, bad: tuple[int, int, str] | None = None
+                 ) -> str:
+    """A good CSV with the optional horizontal columns; ``bad`` = (row, column, field)."""
+    rows = []
+    for i in range(n):
+        ti = i / fs
+        fields = [f"{ti:.4f}", f"{9.81 + 0.5 * math.sin(6 * ti):.5f}",
+                  f"{0.01 * math.sin(3 * ti):.5f}", f"{0.01 * math.cos(3 * ti):.5f}",
+                  f"{0.2 * math.sin(5 * ti):.5f}", f"{0.4 * math.cos(7 * ti):.5f}",
+                  f"{0.002 * math.sin(2 * ti):.5f}"]
+        if bad is not None and bad[0] == i:
+            fields[bad[1]] = bad[2]
+        rows.append(",".join(fields))
+    return SIX_HEADER + "\n" + "\n".join(rows) + "\n"
+
+
 SWEEP = ('[sweep]\ncontrollers = ["active"]\noutputs = ["active.comfort.a8"]\n'
          '[fixed]\n"scenario.duration" = 2.0\n[parameters]\n"cabin.mass" = [1500.0, 1900.0]\n')
 
@@ -190,6 +209,14 @@ _csv_case("heave-huge", lambda: good_csv(n=3000).replace("\n1.0000,", "\n1.0000,
 _csv_case("rate-too-slow", lambda: good_csv(n=500, fs=5.0))
 _csv_case("duplicate-header", lambda: "time_s,time_s,roll_rad,pitch_rad,heave_m\n")
 _csv_case("bom-then-binary", lambda: "\ufeff" + HEADER + "\n\x00\x01\n")
+_csv_case("lateral-nan", lambda: good_six_csv(bad=(500, 5, "nan")))
+_csv_case("longitudinal-inf", lambda: good_six_csv(bad=(20, 4, "-inf")))
+_csv_case("lateral-huge", lambda: good_six_csv(bad=(1500, 5, "981.0")))
+_csv_case("yaw-rate-huge", lambda: good_six_csv(bad=(7, 6, "57.3")))
+_csv_case("yaw-rate-text", lambda: good_six_csv(bad=(99, 6, "fast")))
+case("CSV content", "columns-optional-missing-in-file")(
+    lambda tmp: ["simulate", "--excitation", write(tmp, "m.csv", good_csv()),
+                 "--columns", "lateral_acc_m_s2=ay", "--out", "out"])
 case("CSV content", "duration-longer-than-file")(
     lambda tmp: ["simulate", "--excitation", write(tmp, "m.csv", good_csv()),
                  "--duration", "100", "--out", "out"])

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from activecab.errors import InputError
 from activecab.excitation import build
 from activecab.excitation.measured import DEFAULT_HEADER, load_csv
+from activecab.excitation.signals import sine, superpose
 
 FS = 100.0
 T = 60.0
@@ -45,6 +46,7 @@ def test_round_trip_known_sines(tmp_path, rate):
     f = _write(tmp_path / "run.csv", DEFAULT_HEADER, rows)
     m = load_csv(f, rate_hz=rate)
     assert m.label == "measured run.csv" and m.meta["kind"] == "measured"
+    assert not m.has_horizontal and not np.any(m.horizontal_acceleration)  # no columns
     assert m.dt == pytest.approx(1 / (rate or FS))
     inner = (m.t > 10) & (m.t < m.t[-1] - 10)
     for j, spec in enumerate((HEAVE, ROLL, PITCH)):
@@ -204,3 +206,90 @@ def test_round_trip_property(tmp_path_factory, f, phase, rate):
     inner = (m.t > 8) & (m.t < m.t[-1] - 8)
     ref = _sine(spec, m.t)
     assert np.max(np.abs(m.position[inner, 1] - ref[inner])) < 0.01 * spec[0]
+
+
+SIX_HEADER = DEFAULT_HEADER + ("longitudinal_acc_m_s2", "lateral_acc_m_s2", "yaw_rate_rad_s")
+
+
+def _six_axis_motion():
+    """A known motion on all six axes, each a sine in the band H passes (> 10 f_c)."""
+    return superpose(sine("heave", 0.02, 1.3, T, 1 / FS), sine("roll", 0.03, 1.1, T, 1 / FS),
+                     sine("pitch", 0.02, 2.1, T, 1 / FS),
+                     sine("longitudinal", 0.01, 1.2, T, 1 / FS),
+                     sine("lateral", 0.03, 1.7, T, 1 / FS), sine("yaw", 0.005, 1.4, T, 1 / FS))
+
+
+def _six_rows(motion):
+    """The file's columns of ``motion``: accelerations and rates, with gravity and biases."""
+    a, v = motion.acceleration, motion.velocity
+    ha, hv = motion.horizontal_acceleration, motion.horizontal_velocity
+    return np.column_stack([motion.t, a[:, 0] + 9.81, v[:, 1] + 0.002, v[:, 2] - 0.001,
+                            ha[:, 0] + 0.3, ha[:, 1] - 0.2, hv[:, 2] + 0.001])
+
+
+@pytest.mark.parametrize("rate", [None, 200.0])
+def test_six_axis_round_trip(tmp_path, rate):
+    """All six columns from a known six-axis motion: every axis's position, velocity and
+    acceleration come back within 0.5 % of its peak in the interior (the band 1-2.1 Hz
+    lies above 10 f_c, where H is within 1e-4 of 1); the biases go with the drift."""
+    motion = _six_axis_motion()
+    f = _write(tmp_path / "six.csv", SIX_HEADER, _six_rows(motion))
+    m = load_csv(f, rate_hz=rate)
+    assert m.has_horizontal
+    assert m.meta["columns"] == {"heave": "heave_acc_m_s2", "roll": "roll_rate_rad_s",
+                                 "pitch": "pitch_rate_rad_s",
+                                 "longitudinal": "longitudinal_acc_m_s2",
+                                 "lateral": "lateral_acc_m_s2", "yaw": "yaw_rate_rad_s"}
+    inner = (m.t > 10) & (m.t < m.t[-1] - 10)
+    for got, ref in zip(m.six_axis(), motion.six_axis()):
+        for j in range(6):
+            expected = np.interp(m.t, motion.t, ref[:, j])
+            scale = np.max(np.abs(ref[:, j]))
+            assert np.max(np.abs(got[inner, j] - expected[inner])) < 5e-3 * scale, j
+
+
+def test_optional_columns_alone_and_mapped(tmp_path):
+    """Only the lateral acceleration, under another name: that axis moves, the others of
+    the horizontal motion stay at rest."""
+    motion = _six_axis_motion()
+    rows = _six_rows(motion)[:, [0, 1, 2, 3, 5]]
+    f = _write(tmp_path / "lat.csv", list(DEFAULT_HEADER) + ["ay"], rows)
+    m = load_csv(f, columns={"lateral_acc_m_s2": "ay"})
+    assert m.meta["columns"]["lateral"] == "ay" and "yaw" not in m.meta["columns"]
+    inner = (m.t > 10) & (m.t < m.t[-1] - 10)
+    ref = motion.horizontal_position[:, 1]
+    assert np.max(np.abs(m.horizontal_position[inner, 1] - ref[inner])) < 5e-3 * 0.03
+    assert not np.any(m.horizontal_position[:, [0, 2]])
+    cropped = build(csv=f, duration=30.0, dt=0.01, columns={"lateral_acc_m_s2": "ay"})
+    np.testing.assert_array_equal(cropped.horizontal_position,
+                                  m.horizontal_position[:cropped.n_samples])
+
+
+def test_refuses_bad_optional_columns(tmp_path):
+    """NaN, a lateral acceleration in cm/s^2 and a yaw rate in deg/s: one line each, the
+    file, column and line, the value and what is allowed; a mapped column not in the file."""
+    rows = _six_rows(_six_axis_motion()).astype(object)
+    rows[200, 5] = "nan"
+    f = _write(tmp_path / "nan.csv", SIX_HEADER, rows)
+    with pytest.raises(InputError) as err:
+        load_csv(f)
+    assert _one_line(err) == (f"{f}: column 'lateral_acc_m_s2' line 202 = 'nan': a finite "
+                              f"number (NaN values are not allowed)")
+    rows = _six_rows(_six_axis_motion())
+    rows[3000, 4] = 981.0   # cm/s^2 by mistake
+    f = _write(tmp_path / "units.csv", SIX_HEADER, rows)
+    with pytest.raises(InputError) as err:
+        load_csv(f)
+    assert _one_line(err) == (f"{f}: column 'longitudinal_acc_m_s2' line 3002 = 981.0: "
+                              f"|value| <= 50 m/s^2; larger is a unit mistake or a sensor "
+                              f"fault")
+    rows = _six_rows(_six_axis_motion())
+    rows[10, 6] = 57.3      # deg/s
+    with pytest.raises(InputError, match=r"'yaw_rate_rad_s' line 12 = 57.3: \|value\| <= 5 "
+                                         r"rad/s"):
+        load_csv(_write(tmp_path / "deg.csv", SIX_HEADER, rows))
+    _, rows = _good_rows()
+    f = _write(tmp_path / "three.csv", DEFAULT_HEADER, rows)
+    with pytest.raises(InputError) as err:
+        load_csv(f, columns={"yaw_rate_rad_s": "gz"})
+    assert "no column 'gz', which columns= names as yaw_rate_rad_s" in _one_line(err)

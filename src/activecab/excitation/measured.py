@@ -14,12 +14,24 @@ then one row of numbers per sample. Columns (SI units):
 - ``time_s`` (s), strictly increasing;
 - heave: ``heave_acc_m_s2`` (m/s^2, preferred) or ``heave_m`` (m);
 - roll: ``roll_rate_rad_s`` (rad/s, preferred) or ``roll_rad`` (rad);
-- pitch: ``pitch_rate_rad_s`` (rad/s, preferred) or ``pitch_rad`` (rad).
+- pitch: ``pitch_rate_rad_s`` (rad/s, preferred) or ``pitch_rad`` (rad);
+- optional, the horizontal motion of the mount
+  (:data:`~activecab.excitation.motion.HORIZONTAL_AXES`): ``longitudinal_acc_m_s2``
+  (m/s^2), ``lateral_acc_m_s2`` (m/s^2) and ``yaw_rate_rad_s`` (rad/s). An absent one
+  leaves its axis at rest (zeros).
 
-Other columns are ignored. A file with other names is read with ``columns``, a mapping
-from these names to the file's, e.g. ``columns={"time_s": "t", "roll_rate_rad_s":
-"gyro_x"}``. Rates are taken as the rates of the roll and pitch angles (for the few degrees
-of a lower frame, body rates and Euler-angle rates agree to second order).
+Signs are those of the repository (:mod:`~activecab.excitation.motion`): x backward, y to
+the right, z up; positive roll lifts the right side, positive pitch the front, positive
+yaw turns the front to the left (a sensor with x forward and y left, z up, gives the
+longitudinal and lateral accelerations and the roll and pitch rates negated). The
+horizontal accelerations are the mount's translational accelerations in the earth frame:
+an accelerometer fixed to the tilting frame reads a_x - g theta and a_y + g phi (gravity
+through the pitch and roll), which the import does not remove. Other columns are ignored.
+A file with other names is read with ``columns``, a mapping from these names to the
+file's, e.g. ``columns={"time_s": "t", "roll_rate_rad_s": "gyro_x"}`` (an optional column
+named there must be in the file). Rates are taken as the rates of the roll, pitch and yaw
+angles (for the few degrees of a lower frame, body rates and Euler-angle rates agree to
+second order).
 
 Checks (each refusal is one :class:`~activecab.errors.InputError` line naming the file,
 the column and line, the value and what is allowed):
@@ -31,9 +43,10 @@ the column and line, the value and what is allowed):
   :data:`MIN_RATE_HZ` and :data:`MAX_RATE_HZ`; no gap: no interval longer than
   :data:`GAP_FACTOR` median intervals (missing samples are not invented);
 - magnitudes (:data:`LIMITS`): |heave acceleration| <= 50 m/s^2 (5 g, gravity included
-  or not), |roll or pitch rate| <= 5 rad/s (286 deg/s), |roll or pitch angle| <= 0.8 rad
-  (46 deg: past a forwarder's tipping angle), |heave - its median| <= 2 m; anything larger
-  is a unit mistake or a sensor fault;
+  or not), |longitudinal or lateral acceleration| <= 50 m/s^2, |roll, pitch or yaw rate|
+  <= 5 rad/s (286 deg/s), |roll or pitch angle| <= 0.8 rad (46 deg: past a forwarder's
+  tipping angle), |heave - its median| <= 2 m; anything larger is a unit mistake or a
+  sensor fault;
 - long enough: at least :data:`MIN_SAMPLES` samples and ``max(10 s, 2 / highpass_hz)``.
 
 Intervals that vary by more than :data:`UNIFORM_TOL` (relative) of the median, but make no
@@ -46,8 +59,8 @@ Integration and drift removal
 Integrating measured acceleration and rates drifts: the unknown initial velocity and a
 sensor bias integrate to a ramp (angle) or a parabola (heave), sensor noise to a random
 walk. As the thesis integrates them (6.2; the method is not printed), we remove the mean,
-integrate exactly on the cubic spline through the samples, subtract the least-squares polynomial the unknown
-initial values and the bias leave (linear after one integration, quadratic after two; the
+integrate exactly on the cubic spline through the samples, subtract the least-squares
+polynomial the unknown initial values and the bias leave (linear after one integration, quadratic after two; the
 same polynomial's derivatives from the velocity and acceleration, so the three stay
 consistent), and apply to every output the zero-phase high-pass
 
@@ -58,7 +71,10 @@ backward pass, so without phase shift) on its even (mirror) extension, whose end
 without a jump. H is 1/2 at the corner f_c = ``highpass_hz`` (default 0.1 Hz), within 1e-4
 of 1 above 10 f_c, and falls as (f / f_c)^4 below it: the mean (gravity, bias), the drift
 and any motion slower than about f_c (a slope's static tilt, a hill's heave) are removed
-from integrated quantities. Columns given as positions (``heave_m``, ``roll_rad``,
+from integrated quantities. The longitudinal and lateral accelerations are integrated as
+the heave acceleration, the yaw rate as the roll and pitch rates (the mean of a
+horizontal acceleration, e.g. gravity through a slope's tilt, goes with the drift).
+Columns given as positions (``heave_m``, ``roll_rad``,
 ``pitch_rad``) are not high-passed (only the heave's mean is removed); their derivatives,
 and the angular acceleration from a rate, are taken spectrally. f_c = 0.1 Hz lies a factor
 5 below the thesis' 0.5 Hz "follow the ground" band and under ISO 2631's weighting bands,
@@ -79,7 +95,7 @@ from scipy.interpolate import CubicSpline
 
 from activecab.errors import InputError
 from activecab.files import MAX_CSV_BYTES, csv_rows, read_text
-from activecab.excitation.motion import AXES, LowerFrameMotion
+from activecab.excitation.motion import AXES, HORIZONTAL_AXES, LowerFrameMotion
 
 __all__ = ["load_csv", "integrate_spectral", "DEFAULT_HEADER", "LIMITS", "MIN_RATE_HZ",
            "MAX_RATE_HZ", "GAP_FACTOR", "UNIFORM_TOL", "MIN_SAMPLES", "MIN_DURATION_S"]
@@ -92,11 +108,19 @@ _CHOICES = {  # axis -> (name, derivative order) in order of preference
     "roll": (("roll_rate_rad_s", 1), ("roll_rad", 0)),
     "pitch": (("pitch_rate_rad_s", 1), ("pitch_rad", 0)),
 }
-_KNOWN = ("time_s",) + tuple(name for axis in AXES for name, _ in _CHOICES[axis])
+_OPTIONAL = {  # horizontal axis -> (name, derivative order); absent: at rest
+    "longitudinal": ("longitudinal_acc_m_s2", 2),
+    "lateral": ("lateral_acc_m_s2", 2),
+    "yaw": ("yaw_rate_rad_s", 1),
+}
+_KNOWN = ("time_s",) + tuple(name for axis in AXES for name, _ in _CHOICES[axis]) \
+    + tuple(_OPTIONAL[axis][0] for axis in HORIZONTAL_AXES)
 
 LIMITS = {"heave_acc_m_s2": (50.0, "m/s^2"), "roll_rate_rad_s": (5.0, "rad/s"),
           "pitch_rate_rad_s": (5.0, "rad/s"), "roll_rad": (0.8, "rad"),
-          "pitch_rad": (0.8, "rad"), "heave_m": (2.0, "m from its median")}
+          "pitch_rad": (0.8, "rad"), "heave_m": (2.0, "m from its median"),
+          "longitudinal_acc_m_s2": (50.0, "m/s^2"), "lateral_acc_m_s2": (50.0, "m/s^2"),
+          "yaw_rate_rad_s": (5.0, "rad/s")}
 """Largest magnitude accepted per column, with its unit."""
 
 MIN_RATE_HZ = 20.0
@@ -153,6 +177,14 @@ def _read_table(path: Path, columns: dict[str, str] | None) -> tuple[dict, dict,
             names = " or ".join(repr(mapping[n]) for n, _ in _CHOICES[axis])
             raise InputError(f"{path}: header", ",".join(header)[:200],
                              f"no {axis} column ({names}); needs {required}")
+    for axis in HORIZONTAL_AXES:
+        name = _OPTIONAL[axis][0]
+        if mapping[name] in header:
+            chosen[name] = mapping[name]
+        elif name in (columns or {}):
+            raise InputError(f"{path}: header", ",".join(header)[:200],
+                             f"no column {mapping[name]!r}, which columns= names as "
+                             f"{name}; name a column of the file or leave {name} out")
     index = {name: header.index(col) for name, col in chosen.items()}
     data = {name: [] for name in chosen}
     lines = []
@@ -282,7 +314,8 @@ def load_csv(path: str | Path, rate_hz: float | None = None,
         Output sampling rate (Hz); default: the file's (median) rate.
     columns : dict, optional
         Map from the standard column names (``time_s``, ``heave_acc_m_s2``, ``heave_m``,
-        ``roll_rate_rad_s``, ``roll_rad``, ``pitch_rate_rad_s``, ``pitch_rad``) to the
+        ``roll_rate_rad_s``, ``roll_rad``, ``pitch_rate_rad_s``, ``pitch_rad``,
+        ``longitudinal_acc_m_s2``, ``lateral_acc_m_s2``, ``yaw_rate_rad_s``) to the
         file's names.
     highpass_hz : float
         Drift-removal corner f_c (Hz) for integrated quantities, > 0.
@@ -290,9 +323,10 @@ def load_csv(path: str | Path, rate_hz: float | None = None,
     Returns
     -------
     LowerFrameMotion
-        Labelled ``"measured <file name>"``; ``meta`` has kind ``"measured"``, the file,
-        the columns used, the file's and the output rate, the corner, and whether the file
-        was uniformised.
+        Labelled ``"measured <file name>"``; the horizontal motion from the optional
+        columns (zeros without them); ``meta`` has kind ``"measured"``, the file, the
+        columns used (per axis), the file's and the output rate, the corner, and whether
+        the file was uniformised.
 
     Raises
     ------
@@ -357,11 +391,8 @@ def load_csv(path: str | Path, rate_hz: float | None = None,
     lowpass = 0.45 * min(rate_out, fs_file) if new_rate else None
     out_t = (np.arange(int(np.floor(duration * rate_out + 1e-6)) + 1) / rate_out
              if resample else grid - t[0])
-    pos, vel, acc = (np.empty((out_t.size, 3)) for _ in range(3))
-    used = {}
-    for j, axis in enumerate(AXES):
-        name, order = next((n, o) for n, o in _CHOICES[axis] if n in data)
-        used[axis] = chosen[name]
+    def motion_of(name: str, order: int, axis: str) -> np.ndarray:
+        """Position, velocity, acceleration (3, N_out) of column ``name``."""
         x = data[name]
         if uniformised:
             x = np.interp(grid, t, x)
@@ -372,9 +403,28 @@ def load_csv(path: str | Path, rate_hz: float | None = None,
         if resample:
             base = grid - t[0]
             pva = np.vstack([CubicSpline(base, row)(out_t) for row in pva])
-        pos[:, j], vel[:, j], acc[:, j] = pva
+        return pva
+
+    pos, vel, acc = (np.empty((out_t.size, 3)) for _ in range(3))
+    used = {}
+    for j, axis in enumerate(AXES):
+        name, order = next((n, o) for n, o in _CHOICES[axis] if n in data)
+        used[axis] = chosen[name]
+        pos[:, j], vel[:, j], acc[:, j] = motion_of(name, order, axis)
+    horizontal = None
+    if any(_OPTIONAL[axis][0] in data for axis in HORIZONTAL_AXES):
+        horizontal = [np.zeros((out_t.size, 3)) for _ in range(3)]
+        for j, axis in enumerate(HORIZONTAL_AXES):
+            name, order = _OPTIONAL[axis]
+            if name in data:
+                used[axis] = chosen[name]
+                for out, row in zip(horizontal, motion_of(name, order, axis)):
+                    out[:, j] = row
     meta = {"kind": "measured", "file": str(path), "seed": None, "speed_m_s": None,
             "duration_s": float(out_t[-1]), "columns": used, "ignored": ignored,
             "file_rate_hz": fs_file, "rate_hz": rate_out, "highpass_hz": highpass_hz,
             "uniformised": uniformised, "t0_file_s": float(t[0])}
-    return LowerFrameMotion(out_t, pos, vel, acc, label=f"measured {path.name}", meta=meta)
+    hpos, hvel, hacc = horizontal or (None, None, None)
+    return LowerFrameMotion(out_t, pos, vel, acc, label=f"measured {path.name}", meta=meta,
+                            horizontal_position=hpos, horizontal_velocity=hvel,
+                            horizontal_acceleration=hacc)
