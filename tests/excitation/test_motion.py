@@ -81,3 +81,16 @@ def test_shapes_and_finite_values_are_checked():
     inf[0, 0] = np.inf
     with pytest.raises(InputError, match=r"position\[0, 0\] = inf"):
         LowerFrameMotion(m.t, inf, m.velocity, m.acceleration, "x")
+
+
+def test_segments_skip_the_finite_check_but_not_the_shapes():
+    """A segment of a checked motion is not checked again (a preview asks one per outer
+    step); a motion built with check_finite=False still has its shapes checked."""
+    m = _motion(20)
+    bad = m.position.copy()
+    bad[3, 0] = np.nan
+    unchecked = LowerFrameMotion(m.t, bad, m.velocity, m.acceleration, "x",
+                                 check_finite=False)
+    assert np.isnan(unchecked.segment(0, 5).position[3, 0])
+    with pytest.raises(InputError, match="shape"):
+        LowerFrameMotion(m.t, bad[1:], m.velocity, m.acceleration, "x", check_finite=False)

@@ -421,12 +421,14 @@ def mount_rows(states: np.ndarray, rates: np.ndarray, x_c: float, y_c: float,
     return out
 
 
-def _motion(t: np.ndarray, rows: np.ndarray, label: str, meta: dict) -> LowerFrameMotion:
+def _motion(t: np.ndarray, rows: np.ndarray, label: str, meta: dict,
+            check_finite: bool = True) -> LowerFrameMotion:
     """A LowerFrameMotion of :func:`mount_rows` (views of ``rows``)."""
     return LowerFrameMotion(t, rows[:, 0:3], rows[:, 3:6], rows[:, 6:9], label=label,
                             meta=meta, horizontal_position=rows[:, 9:12],
                             horizontal_velocity=rows[:, 12:15],
-                            horizontal_acceleration=rows[:, 15:18])
+                            horizontal_acceleration=rows[:, 15:18],
+                            check_finite=check_finite)
 
 
 def mount_motion(params: ParameterSet, response: ChassisResponse,
@@ -649,8 +651,10 @@ class ForwarderDrive:
         parts = [rows[max(i0 - f0, 0):max(i1 - f0, 0)] for f0, rows in self._kept
                  if f0 < i1 and f0 + rows.shape[0] > i0]
         rows = np.concatenate(parts) if parts else np.empty((0, _ROWS))
+        # made by the model, not read from a user: unchecked (a preview asks a segment per
+        # outer step); whole() checks every value
         return _motion(np.arange(i0, i0 + rows.shape[0]) * self._dt, rows, self.label,
-                       self.meta)
+                       self.meta, check_finite=False)
 
     def whole(self) -> LowerFrameMotion:
         """All samples, as one :class:`LowerFrameMotion` (a pass of its own)."""

@@ -27,7 +27,7 @@ segment as they are asked for; :meth:`~MotionSource.whole` of either is the whol
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -87,6 +87,12 @@ class LowerFrameMotion:
         :data:`HORIZONTAL_AXES`. Optional: a source without horizontal motion leaves
         them out and gets zeros (a read-only array that holds no memory).
 
+    Other Parameters
+    ----------------
+    check_finite : bool
+        Check every value is finite (default); ``False`` for arrays known to be (slices of
+        a checked motion, :meth:`segment`): the shapes are checked either way.
+
     Raises
     ------
     InputError
@@ -103,8 +109,9 @@ class LowerFrameMotion:
     horizontal_position: np.ndarray | None = None
     horizontal_velocity: np.ndarray | None = None
     horizontal_acceleration: np.ndarray | None = None
+    check_finite: InitVar[bool] = True
 
-    def __post_init__(self):
+    def __post_init__(self, check_finite: bool):
         if np.ndim(self.t) != 1:
             raise InputError("LowerFrameMotion.t", np.shape(self.t), "a one-dimensional "
                              "array of times")
@@ -116,7 +123,7 @@ class LowerFrameMotion:
             if np.shape(a) != (n, 3):
                 raise InputError(f"LowerFrameMotion.{name}", np.shape(a), f"an array of "
                                  f"shape ({n}, 3): a row per time, a column per axis")
-            if not _absent(a) and not np.isfinite(a).all():
+            if check_finite and not _absent(a) and not np.isfinite(a).all():
                 i, j = np.argwhere(~np.isfinite(a))[0]
                 raise InputError(f"LowerFrameMotion.{name}[{i}, {j}]", float(a[i, j]),
                                  "a finite number")
@@ -162,7 +169,8 @@ class LowerFrameMotion:
     def rows(self, keep) -> LowerFrameMotion:
         """The samples ``keep`` selects (a slice, indices or a boolean mask), every array.
 
-        Absent horizontal motion stays absent (zeros that hold no memory).
+        Absent horizontal motion stays absent (zeros that hold no memory); the values,
+        checked when this motion was made, are not checked again.
 
         Parameters
         ----------
@@ -173,7 +181,7 @@ class LowerFrameMotion:
         return LowerFrameMotion(self.t[keep], a[0][keep], a[1][keep], a[2][keep],
                                 label=self.label, meta=self.meta,
                                 **{f: None if _absent(x) else x[keep]
-                                   for f, x in zip(_FIELDS[3:], a[3:])})
+                                   for f, x in zip(_FIELDS[3:], a[3:])}, check_finite=False)
 
     @property
     def has_horizontal(self) -> bool:
