@@ -28,6 +28,12 @@ discrete events (sensor quantisation, end-stop refinement, the saturating valves
 A(8) moved from 0.417338 to 0.417298 m/s^2 (-0.010 %), aw_x by +0.11 %, the crest
 factors by up to 0.37 %; a random perturbation of 1e-12 of the r.m.s. of the old tracks
 moves them as much (A(8) +0.012 %, the pitch crest factor 0.7 %).
+
+Rewritten again when the Rosenbrock stages came to multiply by the iteration matrix's
+inverse instead of solving with its LU factors (:mod:`activecab.numerics.ros2`, the same
+step to about 1e-12): the locked and passive variants agree with the earlier file to
+2.5e-10, the active one's A(8) moved from 0.417298 to 0.417338 m/s^2 (+0.010 %), its
+pitch crest factor by 0.37 %, as the last bits of its drive moved it before.
 """
 
 from __future__ import annotations

@@ -10,10 +10,12 @@ system),
     y(t + h) = y + h (3 k1 + k2) / 2.
 
 L-stable and second order with *any* J, so a Jacobian can be kept over many steps. A
-step is :func:`iteration_matrix` (when J or h changes), :func:`ros2_first` (gives the
-second stage's argument), the caller's evaluation of f there, then :func:`ros2_second`.
-The caller owns the right-hand side, the Jacobian and every scratch array: nothing is
-allocated. The two stages are inlined into their callers (a call would count the
+step is :func:`iteration_matrix` (when J or h changes: it inverts W, once), :func:`ros2_first`
+(gives the second stage's argument), the caller's evaluation of f there, then
+:func:`ros2_second`; each stage's solve is then the product with W^-1 (on the cascade's
+16 states 0.10 instead of 0.31 us per solve; W is refreshed every 50 steps, and every step
+near the end stops, where the inversion's 1.8 us replace the factorisation's 1.2 us). The caller owns the right-hand side, the Jacobian and every
+scratch array: nothing is allocated. The two stages are inlined into their callers (a call would count the
 references of its eight arrays, which costs the compiled loop about a tenth of its speed).
 """
 
@@ -23,7 +25,7 @@ import math
 
 from numba import njit
 
-from activecab.numerics.linalg import lu_factor, lu_solve
+from activecab.numerics.linalg import invert, matvec
 
 __all__ = ["GAMMA", "iteration_matrix", "ros2_first", "ros2_second"]
 
@@ -32,7 +34,7 @@ GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
 
 @njit(cache=True)
 def iteration_matrix(jac, h, mat, piv, n):
-    """Factor W = I - gamma h J in place into ``mat`` and ``piv``.
+    """W^-1 for W = I - gamma h J, into ``mat`` (``piv`` is scratch).
 
     Parameters
     ----------
@@ -41,9 +43,9 @@ def iteration_matrix(jac, h, mat, piv, n):
     h : float
         Step (s).
     mat : ndarray, shape (n, n)
-        Receives the LU factors of W.
+        Receives W^-1.
     piv : ndarray, shape (n,)
-        Receives the pivots.
+        Scratch (the pivots of the inversion).
     n : int
         Size.
     """
@@ -52,17 +54,17 @@ def iteration_matrix(jac, h, mat, piv, n):
         for c in range(n):
             mat[r, c] = -g * jac[r, c]
         mat[r, r] += 1.0
-    lu_factor(mat, piv, n)
+    invert(mat, piv, n)
 
 
 @njit(cache=True, inline="always")
 def ros2_first(mat, piv, f0, d, h, y, k1, yt, n):
-    """First stage: ``k1`` from W k1 = f0 + d, and ``yt`` = y + h k1.
+    """First stage: ``k1`` = W^-1 (f0 + d), and ``yt`` = y + h k1.
 
     Parameters
     ----------
     mat, piv : ndarray
-        W factored by :func:`iteration_matrix`.
+        W^-1 from :func:`iteration_matrix`, and its scratch (unused here).
     f0 : ndarray, shape (n,)
         f(t, y).
     d : ndarray, shape (n,)
@@ -77,8 +79,8 @@ def ros2_first(mat, piv, f0, d, h, y, k1, yt, n):
         Size.
     """
     for i in range(n):
-        k1[i] = f0[i] + d[i]
-    lu_solve(mat, piv, k1, n)
+        yt[i] = f0[i] + d[i]
+    matvec(mat, yt, k1, n)
     for i in range(n):
         yt[i] = y[i] + h * k1[i]
 
@@ -90,9 +92,9 @@ def ros2_second(mat, piv, f1, k1, d, h, y, k2, n):
     Parameters
     ----------
     mat, piv : ndarray
-        W as in :func:`ros2_first`.
+        W^-1 as in :func:`ros2_first`.
     f1 : ndarray, shape (n,)
-        f at the second stage's argument.
+        f at the second stage's argument; overwritten (scratch).
     k1 : ndarray, shape (n,)
         The first stage.
     d : ndarray, shape (n,)
@@ -107,7 +109,7 @@ def ros2_second(mat, piv, f1, k1, d, h, y, k2, n):
         Size.
     """
     for i in range(n):
-        k2[i] = f1[i] - 2.0 * k1[i] - d[i]
-    lu_solve(mat, piv, k2, n)
+        f1[i] = f1[i] - 2.0 * k1[i] - d[i]
+    matvec(mat, f1, k2, n)
     for i in range(n):
         y[i] += h * (1.5 * k1[i] + 0.5 * k2[i])
