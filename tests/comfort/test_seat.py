@@ -122,6 +122,45 @@ def test_against_finite_differences_of_the_seat_position(amps, freqs, phases, po
                                    [-alpha[0], -alpha[1], alpha[2]], atol=2e-4)
 
 
+@given(roll=st.floats(-0.2, 0.2), pitch=st.floats(-0.1, 0.1),
+       base=st.tuples(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3)),
+       freq=st.floats(0.3, 4.0), point=st.tuples(st.floats(-1, 1), st.floats(-1, 1),
+                                                 st.floats(0, 1.5)))
+def test_the_mounts_translation_reaches_the_seat_as_its_second_difference(
+        roll, pitch, base, freq, point):
+    """The lower frame swaying and surging, x_h(t) = b sin(w t), the cab rolling and pitching:
+    the seat's reading is R^T (p'' + g e_z) - g e_z of p = x_h + z e_z + R r, its second
+    difference (a pure lateral base acceleration on a level cab reads as the base's)."""
+    om = 2 * np.pi * freq
+    b, r = np.array(base), np.array(point)
+    amps = np.array([0.0, roll, pitch])
+
+    def q(t):
+        return amps * np.sin(om * t + 0.4)
+
+    def x_h(t):
+        return np.array([b[0] * np.sin(om * t), b[1] * np.sin(om * t + 1.0), 0.0])
+
+    t = np.linspace(0.0, 2.0, 5)
+    qs = np.array([q(ti) for ti in t])
+    qd = np.array([amps * om * np.cos(om * ti + 0.4) for ti in t])
+    a_h = np.array([-(om**2) * x_h(ti)[:2] for ti in t])
+    s = seat_motion(t, qs, qd, -(om**2) * qs, point=r, g=G, base=a_h)
+    h = 1e-4
+    for i, ti in enumerate(t):
+        def p(tt):
+            z, phi, theta = q(tt)
+            return x_h(tt) + np.array([0.0, 0.0, z]) + _rot(phi, theta) @ r
+        a_earth = (p(ti + h) - 2 * p(ti) + p(ti - h)) / h**2
+        f = _rot(*qs[i][1:]).T @ (a_earth + [0, 0, G]) - [0, 0, G]
+        np.testing.assert_allclose([s.x[i], s.y[i], s.z[i]], [-f[0], -f[1], f[2]],
+                                   atol=5e-5)
+    level = seat_motion(T, *_const(T.size), point=(0.2, 0.3, 0.9), g=G,
+                        base=np.tile([0.0, 1.5], (T.size, 1)))
+    np.testing.assert_allclose(level.y, -1.5, atol=1e-15)  # ISO y is to the left
+    np.testing.assert_allclose([level.x, level.z], 0.0, atol=1e-15)
+
+
 def test_seat_point_from_parameters():
     p = default("cabin")
     np.testing.assert_allclose(seat_point(p), [p.cabin.seat_x, p.cabin.seat_y,

@@ -6,7 +6,7 @@ import pytest
 from activecab.control.allocation import force_bounds
 from activecab.control.outer import controller_array, simulate
 from activecab.excitation.signals import sine
-from activecab.mechanics.frame import State, frame_rhs, static_forces
+from activecab.mechanics.frame import Dist, State, frame_rhs, static_forces
 from activecab.params import default
 from activecab.params.flat import mechanics_array
 from activecab.mechanics.frame import rk4_frame_step
@@ -26,7 +26,7 @@ def ctl_cabin():
 def test_rk4_step_is_fourth_order():
     p = mechanics_array(CABIN)
     F = static_forces(CABIN) + np.array([300.0, -200.0, 100.0, 50.0])
-    w = np.zeros(6)
+    w = np.zeros(Dist.SIZE)
     x0 = np.array([0.0, 0.0, 0.02, 0.1, -0.01, 0.05, 0.02, -0.01])
 
     def run(h, n):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from activecab.mechanics.frame import State, frame_rhs, input_matrix, static_forces
+from activecab.mechanics.frame import Dist, State, frame_rhs, input_matrix, static_forces
 from activecab.mechanics.linear import (AXES, axis_plant, linear_model, linearisation_error,
                                         linearize)
 from activecab.params import default
@@ -86,7 +86,7 @@ def test_linear_and_nonlinear_responses_agree_at_small_amplitude():
 
     G = axis_plant(p, "roll", "with_bushings")
     lin = control.forced_response(G, t, torque(t)).outputs
-    sol = solve_ivp(lambda tt, x: frame_rhs(x, f0 + alloc @ [0, torque(tt), 0], np.zeros(6), pm),
+    sol = solve_ivp(lambda tt, x: frame_rhs(x, f0 + alloc @ [0, torque(tt), 0], np.zeros(Dist.SIZE), pm),
                     (0, 4), np.zeros(8), t_eval=t, rtol=1e-10, atol=1e-12)
     nonlin = sol.y[State.PHI]
     assert np.abs(nonlin - lin).max() < 2e-3 * np.abs(lin).max()

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from activecab.errors import InputError
-from activecab.mechanics.frame import (State, cylinder_displacements, cylinder_velocities,
+from activecab.mechanics.frame import (Dist, State, cylinder_displacements, cylinder_velocities,
                                        frame_rhs)
 from activecab.mechanics.passive import passive_elements, passive_forces
 from activecab.params import default, from_mapping
@@ -18,7 +18,7 @@ def test_heave_mode_has_the_stated_frequency_and_damping(config):
     p = default(config)
     pm = mechanics_array(p)
     k, c, f0 = passive_elements(p)
-    w = np.zeros(6)
+    w = np.zeros(Dist.SIZE)
     z, zd, F = np.empty(4), np.empty(4), np.empty(4)
 
     def rhs(x):

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from activecab.mechanics.frame import Dist
 from activecab.params import default
 from activecab.params.flat import cylinder_array, hydraulics_array, mechanics_array
 from activecab.simulation.kernel import _jacobian
@@ -18,15 +19,15 @@ def test_grouped_jacobian_equals_the_full_one():
     y[:8] = rng.normal(scale=[0.01, 0.05, 0.02, 0.1, 0.02, 0.1, 0.02, 0.02])
     y[Plant.CYL:] = rng.uniform(20e5, 200e5, 8)
     xv = rng.uniform(-4e-3, 4e-3, 4)
-    w = rng.normal(scale=0.01, size=6)
+    w = rng.normal(scale=0.01, size=Dist.SIZE)
     f0, aux = np.empty(Plant.SIZE), np.empty((Aux.SIZE, 4))
     plant_derivatives(y, xv, w, 0, pm, pc, ph, pb, f0, aux)
     forces = aux[Aux.FORCE].copy()
     jac = np.empty((Plant.SIZE, Plant.SIZE))
-    jw = np.empty((Plant.SIZE, 6))
+    jw = np.empty((Plant.SIZE, Dist.SIZE))
     _jacobian(y, xv, w, 0, pm, pc, ph, pb, f0, forces, np.empty(Plant.SIZE),
               np.empty(Plant.SIZE), np.empty((Aux.SIZE, 4)), np.empty(4), np.empty(8), jac,
-              np.empty(6), jw)
+              np.empty(Dist.SIZE), jw)
     full = np.empty_like(jac)
     ft = np.empty(Plant.SIZE)
     for j in range(Plant.SIZE):
@@ -40,7 +41,7 @@ def test_grouped_jacobian_equals_the_full_one():
     # the disturbance columns against central differences
     full_w = np.empty_like(jw)
     fp, fm = np.empty(Plant.SIZE), np.empty(Plant.SIZE)
-    for j in range(6):
+    for j in range(Dist.SIZE):
         wp, wm = w.copy(), w.copy()
         wp[j] += 1e-6
         wm[j] -= 1e-6
@@ -53,25 +54,29 @@ def test_grouped_jacobian_equals_the_full_one():
 
 def test_settling_ramps_the_lower_frame_into_its_first_motion():
     """At rest at the start of settling, then rates ramping linearly to the motion's first
-    rates; positions are the integral of the rates and meet the first sample at t = 0."""
+    rates; positions are the integral of the rates and meet the first sample at t = 0; the
+    horizontal accelerations ramp likewise."""
     from activecab.excitation.motion import lower_frame_at
 
-    w_grid = np.array([[0.01, 0.15, 0.002, -0.03, -0.001, 0.02],
-                       [0.01015, 0.16, 0.00197, -0.031, -0.00098, 0.021]])
+    w_grid = np.array([[0.01, 0.15, 0.002, -0.03, -0.001, 0.02, 0.4, -0.7],
+                       [0.01015, 0.16, 0.00197, -0.031, -0.00098, 0.021, 0.41, -0.69]])
     a_grid = np.array([0.5, 0.6])
     t_settle, dt = 2.0, 1e-3
     t = np.linspace(-t_settle, 0.0, 20001)
-    w = np.empty((t.size, 6))
+    w = np.empty((t.size, Dist.SIZE))
     a = np.empty(t.size)
     for i, ti in enumerate(t):
         a[i] = lower_frame_at(ti, t_settle, w_grid, a_grid, dt, 0, w[i])
-    assert np.all(w[t <= -1.0][:, 1::2] == 0.0) and np.all(a[t < -1.0] == 0.0)
+    assert np.all(w[t <= -1.0][:, 1:Dist.A_X:2] == 0.0) and np.all(a[t < -1.0] == 0.0)
+    assert np.all(w[t <= -1.0][:, Dist.A_X:] == 0.0)
+    ramp = np.clip(1.0 + t / 1.0, 0.0, 1.0)[:, None]
+    assert np.allclose(w[:, Dist.A_X:], ramp * w_grid[0, Dist.A_X:], rtol=0, atol=1e-15)
     assert np.allclose(w[-1], w_grid[0], rtol=0, atol=1e-15)
     for j in range(0, 6, 2):  # position = integral of rate
         integral = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:, j + 1] + w[:-1, j + 1])
                                                     * np.diff(t))])
         assert np.allclose(w[:, j] - w[0, j], integral, atol=1e-9)
     assert np.allclose(a[t > -1.0], 0.15 / 1.0)  # the heave rate's ramp
-    after = np.empty(6)
+    after = np.empty(Dist.SIZE)
     lower_frame_at(1e-9, t_settle, w_grid, a_grid, dt, 0, after)
     assert np.allclose(after, w_grid[0], atol=1e-6)

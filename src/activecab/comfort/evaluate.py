@@ -199,7 +199,8 @@ def evaluate_seat(seat: SeatMotion, exposure_s: float = _EXPOSURE,
 
 def evaluate(t, position, velocity, acceleration, params=None, *, point=None,
              g: float | None = None, exposure_s: float | None = None,
-             method: str = "matched", segment_s: float | None = None) -> ComfortResult:
+             method: str = "matched", segment_s: float | None = None,
+             base=None) -> ComfortResult:
     """Comfort metrics from the upper frame's heave, roll and pitch time series.
 
     Parameters
@@ -219,6 +220,9 @@ def evaluate(t, position, velocity, acceleration, params=None, *, point=None,
         :class:`~activecab.params.schema.Comfort`.
     method : {"matched", "bilinear"}
         Digital weighting design.
+    base : array_like, shape (N, 2), optional
+        The lower frame's horizontal acceleration at the mount (a_x, a_y; earth frame,
+        m/s^2), carried to O by the rods (:func:`~activecab.comfort.seat.seat_motion`).
 
     Returns
     -------
@@ -231,7 +235,8 @@ def evaluate(t, position, velocity, acceleration, params=None, *, point=None,
         segment_s = params.comfort.psd_segment if segment_s is None else segment_s
     if point is None:
         raise InputError("point", None, "the seat point (m, body axes) or a parameter set")
-    seat = seat_motion(t, position, velocity, acceleration, point, _G if g is None else g)
+    seat = seat_motion(t, position, velocity, acceleration, point, _G if g is None else g,
+                       base)
     return evaluate_seat(seat, _EXPOSURE if exposure_s is None else exposure_s, method,
                          _SEGMENT if segment_s is None else segment_s)
 

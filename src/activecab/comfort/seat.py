@@ -21,7 +21,12 @@ An accelerometer measures the specific force, the acceleration minus gravity
     u = R^T e_z = (-sin(theta), sin(phi) cos(theta), cos(phi) cos(theta))
 
 the heave's acceleration and gravity along the tilted axes, the tangential term alpha x r
-and the centripetal term omega x (omega x r). The reported translational accelerations
+and the centripetal term omega x (omega x r). Where the lower frame also moves
+horizontally (issue 17: the forwarder's sway and surge at the mount), the rods carry O
+with it, p'' gains its acceleration a_h = (a_x, a_y, 0) (earth frame), and f gains
+
+    R^T a_h = a_x (cos(theta), sin(theta) sin(phi), sin(theta) cos(phi))
+              + a_y (0, cos(phi), -sin(phi)). The reported translational accelerations
 are f - g e_z: the static 1 g on the z axis is removed, so a level cabin at rest reads
 zero; the **gravity component of the tilt stays in**, g sin(phi) cos(theta) on y and
 -g sin(theta) on x (and g (cos phi cos theta - 1) on z), as a real accelerometer on a
@@ -106,8 +111,8 @@ def _uniform_time(t: np.ndarray) -> None:
         raise InputError("t", None, "uniformly sampled, increasing time (s)")
 
 
-def seat_motion(t, position, velocity, acceleration, point, g: float = Environment().g
-                ) -> SeatMotion:
+def seat_motion(t, position, velocity, acceleration, point, g: float = Environment().g,
+                base=None) -> SeatMotion:
     """Seat accelerations from the upper frame's heave, roll and pitch (see module doc).
 
     Parameters
@@ -121,6 +126,9 @@ def seat_motion(t, position, velocity, acceleration, point, g: float = Environme
         Seat point from O in body axes (m): :func:`seat_point` of a parameter set.
     g : float
         Gravity (m/s^2), ``params.environment.g``.
+    base : array_like, shape (N, 2), optional
+        The lower frame's horizontal acceleration at the mount, (a_x, a_y) in the earth
+        frame (m/s^2, x backward, y right), which the rods impose on O; none by default.
 
     Returns
     -------
@@ -134,7 +142,12 @@ def seat_motion(t, position, velocity, acceleration, point, g: float = Environme
             raise InputError(name, a.shape, f"shape ({t.size}, 3): heave, roll, pitch")
         if not np.all(np.isfinite(a)):
             raise InputError(name, None, "finite values")
-    acc = seat_accelerations(q, qd, qdd, point, g)
+    if base is not None:
+        base = np.asarray(base, dtype=float)
+        if base.shape != (t.size, 2) or not np.all(np.isfinite(base)):
+            raise InputError("base", base.shape, f"finite values of shape ({t.size}, 2): "
+                             "a_x, a_y")
+    acc = seat_accelerations(q, qd, qdd, point, g, base)
     r = np.asarray(point, dtype=float).reshape(3)
     x, y, z, rx, ry, rz = (np.ascontiguousarray(acc[:, j]) for j in range(6))
     return SeatMotion(t=t, x=x, y=y, z=z, rx=rx, ry=ry, rz=rz,
@@ -142,7 +155,7 @@ def seat_motion(t, position, velocity, acceleration, point, g: float = Environme
 
 
 def seat_accelerations(position, velocity, acceleration, point,
-                       g: float = Environment().g) -> np.ndarray:
+                       g: float = Environment().g, base=None) -> np.ndarray:
     """The seat's six accelerations, columns :data:`SEAT_AXES`, pointwise (no checks).
 
     The arithmetic of :func:`seat_motion` without its checks of the time vector, for a
@@ -157,6 +170,9 @@ def seat_accelerations(position, velocity, acceleration, point,
         Seat point from O in body axes (m).
     g : float
         Gravity (m/s^2).
+    base : ndarray, shape (N, 2), optional
+        The mount's horizontal acceleration (a_x, a_y), earth frame (see
+        :func:`seat_motion`).
 
     Returns
     -------
@@ -177,5 +193,10 @@ def seat_accelerations(position, velocity, acceleration, point,
     f = ((zdd + g)[:, None] * u + np.cross(alpha, rr)
          + np.cross(omega, np.cross(omega, rr)))
     f[:, 2] -= g
+    if base is not None:
+        a_x, a_y = base[:, 0], base[:, 1]
+        f[:, 0] += a_x * ct
+        f[:, 1] += a_x * st * sp + a_y * cp
+        f[:, 2] += a_x * st * cp - a_y * sp
     return np.column_stack([-f[:, 0], -f[:, 1], f[:, 2], -alpha[:, 0], -alpha[:, 1],
                             alpha[:, 2]])

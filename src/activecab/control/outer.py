@@ -164,7 +164,7 @@ def controller_reset(ctl, cs, x, w, p, z):
         Coefficients (:func:`controller_array`) and state, reset in place.
     x : ndarray, shape (8,)
         Plant state (:class:`~activecab.mechanics.frame.State`).
-    w : ndarray, shape (6,)
+    w : ndarray, shape (8,)
         Disturbance (only the lower frame's heave is read).
     p : ndarray
         Mechanical parameters.
@@ -226,7 +226,7 @@ def controller_step(ctl, cs, x, w, a_l, z, p, F):
         Coefficients (:func:`controller_array`) and state (:class:`CState`).
     x : ndarray, shape (8,)
         Plant state; ``w`` the disturbance (only the relative heave z_e - z_l is read).
-    w : ndarray, shape (6,)
+    w : ndarray, shape (8,)
         Lower-frame disturbance (:class:`activecab.mechanics.frame.Dist`) at this sample;
         only its heave z_l is read.
     a_l : float

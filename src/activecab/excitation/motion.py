@@ -193,10 +193,13 @@ class LowerFrameMotion:
         return self
 
     def disturbance(self) -> np.ndarray:
-        """The (N, 6) disturbance array of :class:`~activecab.mechanics.frame.Dist`."""
+        """The (N, 8) disturbance array of :class:`~activecab.mechanics.frame.Dist`: heave,
+        roll and pitch with their rates, the longitudinal and lateral acceleration."""
         w = np.empty((self.t.size, Dist.SIZE))
         w[:, Dist.Z_L], w[:, Dist.PHI_L], w[:, Dist.THETA_L] = self.position.T
         w[:, Dist.Z_L_DOT], w[:, Dist.PHI_L_DOT], w[:, Dist.THETA_L_DOT] = self.velocity.T
+        w[:, Dist.A_X] = self.horizontal_acceleration[:, 0]
+        w[:, Dist.A_Y] = self.horizontal_acceleration[:, 1]
         return w
 
     def disturbance_at(self, t: float) -> np.ndarray:
@@ -256,7 +259,8 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
     settles (t < 0) the lower frame rests until -t_settle / 2, then its heave, roll and
     pitch rates ramp linearly from zero to the motion's first rates, arriving at its first
     pose at t = 0: a run starts without a velocity step (which would strike the cabin
-    with an impulse no terrain makes).
+    with an impulse no terrain makes). Its horizontal accelerations ramp the same way from
+    zero to the first ones.
 
     The grids hold a segment of the motion, its samples ``i0`` .. ``i0 + M - 1``
     (:meth:`MotionSource.segment`): it must hold the two samples about ``t`` (and the
@@ -277,17 +281,19 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
         Sample time of the grid (s).
     i0 : int
         The motion's sample at the grids' first row.
-    w : ndarray, shape (6,)
+    w : ndarray, shape (8,)
         Receives the disturbance.
     """
     n = w_grid.shape[0]
     if t <= 0.0:
         ramp = 0.5 * t_settle
         s = 1.0 if ramp <= 0.0 else max(0.0, 1.0 + t / ramp)  # 0 until -ramp, 1 at t = 0
-        for j in range(0, Dist.SIZE, 2):  # (position, rate) pairs
+        for j in range(0, Dist.A_X, 2):  # (position, rate) pairs
             v0 = w_grid[0, j + 1]
             w[j] = w_grid[0, j] - 0.5 * v0 * ramp * (1.0 - s * s)
             w[j + 1] = v0 * s
+        w[Dist.A_X] = s * w_grid[0, Dist.A_X]
+        w[Dist.A_Y] = s * w_grid[0, Dist.A_Y]
         return w_grid[0, Dist.Z_L_DOT] / ramp if ramp > 0.0 and s > 0.0 else 0.0
     s = t / dt_w
     i = int(s)

@@ -8,7 +8,8 @@ frame. The thesis lists the body heave z_b as the first state; we integrate the 
 can be computed from; the two agree at rest and to first order.
 
 The lower frame's motion is the disturbance (3.7, :class:`Dist`): its heave, roll and pitch
-in the earth frame and their rates.
+in the earth frame and their rates, and (beyond the thesis, issue 17) its longitudinal and
+lateral acceleration a_x, a_y at the mount, which the rods impose on O.
 
 Equations of motion about O (3.16-3.17), with the CG of the cabin h_cab above O:
 
@@ -34,6 +35,32 @@ torques (3.33-3.36). M is the 2x2 inertia about O. Notes on the print:
 - Beyond the print: the moments about O carry the transport term -m_cab h_cab v_bz (r, p)
   (m c x a_O with a_O = v_bz' e_z + omega x v_bz e_z). It is the counterpart of the
   centrifugal force 3.32 (same order); without it the model would create energy.
+
+The base's horizontal acceleration (beyond the thesis, whose measured drive had none). The
+rods hold O on the lower frame in x and y (3.1), so O shares its horizontal acceleration
+a_h = (a_x, a_y, 0) (earth frame); in the frame translating with O every mass element
+feels the inertial field -a_h beside gravity's (0, 0, -g). Its potential is that of the
+cabin's CG, h_cab along the body's z axis R e_z = (s_th c_phi, -s_phi, c_th c_phi)
+(R = R_y(theta) R_x(phi), yaw held by the rods):
+
+    V_h = m_cab h_cab (a_x s_th c_phi - a_y s_phi)
+
+(the frame's own CG lies in the joint plane; O moves only vertically, z_e' of 3.9, so the
+field does no work on the heave: no heave force). Its generalised forces Q = -dV_h/d(phi,
+theta) act on the body rates through 3.9's phi' = r + s_phi t_th p, theta' = c_phi p
+(power Q . (phi', theta') = M . (r, p)), as gravity's do (3.33-3.34 follow from m_cab g
+h_cab c_th c_phi the same way):
+
+    roll moment    M_phi   = m_cab h_cab (a_x s_th s_phi + a_y c_phi)
+    pitch moment   M_theta = M_phi s_phi t_th - m_cab h_cab a_x c_th c_phi^2
+
+At rest, m_cab h_cab a_y and -m_cab h_cab a_x: a lateral acceleration to the right
+(a_y > 0) rolls the cab to the left (phi > 0 lifts the right side), a longitudinal one
+backward (a_x > 0, x points backward) pitches it forward. (The moment h_cab e_z x (-m_cab
+R^T a_h) of the d'Alembert force at the CG has the same roll moment and differs in pitch
+at second order in the angles, by the body's yaw rate that 3.9 leaves out; that form would
+create energy.) The rods carry the horizontal force m a_h, and, in the joint plane, no
+moment about O.
 
 Every function here is a numba kernel over flat arrays (:mod:`activecab.params.flat`).
 """
@@ -86,7 +113,8 @@ class State(IntEnum):
 
 
 class Dist(IntEnum):
-    """Indices of the lower-frame disturbance vector (earth frame)."""
+    """Indices of the lower-frame disturbance vector (earth frame): heave, roll and pitch
+    with their rates (position, rate pairs), then the horizontal accelerations."""
 
     Z_L = 0
     Z_L_DOT = 1
@@ -94,7 +122,9 @@ class Dist(IntEnum):
     PHI_L_DOT = 3
     THETA_L = 4
     THETA_L_DOT = 5
-    SIZE = 6
+    A_X = 6           # longitudinal acceleration of the mount (m/s^2, x backward)
+    A_Y = 7           # lateral acceleration of the mount (m/s^2, y right)
+    SIZE = 8
 
 
 @njit(cache=True)
@@ -185,7 +215,7 @@ def frame_derivatives(x, F, w, p, dx):
         whole state, the chamber pressures after the frame's).
     F : ndarray, shape (4,)
         Cylinder forces (N).
-    w : ndarray, shape (6,)
+    w : ndarray, shape (8,)
         Lower-frame disturbance (:class:`Dist`).
     p : ndarray
         Mechanical parameters (:class:`activecab.params.flat.Mech`).
@@ -206,7 +236,7 @@ def frame_derivatives_of(x, F, w, p, dx, trig):
         whole state, the chamber pressures after the frame's).
     F : ndarray, shape (4,)
         Cylinder forces (N).
-    w : ndarray, shape (6,)
+    w : ndarray, shape (8,)
         Lower-frame disturbance (:class:`Dist`).
     p : ndarray
         Mechanical parameters (:class:`activecab.params.flat.Mech`).
@@ -235,9 +265,13 @@ def frame_derivatives_of(x, F, w, p, dx, trig):
     tip_phi = (g * s * c_th + p[Mech.COEFF_ROD]) * s_phi                    # 3.33, 3.35
     tip_theta = (g * s + p[Mech.COEFF_ROD]) * s_th                          # 3.34, 3.36
 
+    a_x, a_y = w[Dist.A_X], w[Dist.A_Y]           # the rods' horizontal acceleration of O
+    base_phi = s * (a_x * s_th * s_phi + a_y * c_phi)
+    base_theta = base_phi * s_phi * t_th - s * a_x * c_th * c_phi * c_phi
+
     v = x[State.V_BZ]
-    m_phi = u_phi + t_phi + tip_phi - s * v * r          # transport moment of 3.32's pair
-    m_theta = u_theta + t_theta + tip_theta - s * v * q
+    m_phi = u_phi + t_phi + tip_phi + base_phi - s * v * r   # transport moment of 3.32's pair
+    m_theta = u_theta + t_theta + tip_theta + base_theta - s * v * q
     ixx = p[Mech.I_XX]
     ixy = p[Mech.I_XY]
     iyy = p[Mech.I_YY]
@@ -269,9 +303,11 @@ def frame_rhs(x, F, w, p) -> np.ndarray:
     ndarray, shape (8,)
         The time derivative of the state.
     """
+    w = np.asarray(w, float)
+    if w.shape != (Dist.SIZE,):  # the compiled kernel does not check its bounds
+        raise ValueError(f"disturbance of shape {w.shape}, not ({Dist.SIZE},) (Dist)")
     dx = np.empty(State.SIZE)
-    return frame_derivatives(np.asarray(x, float), np.asarray(F, float),
-                             np.asarray(w, float), p, dx)
+    return frame_derivatives(np.asarray(x, float), np.asarray(F, float), w, p, dx)
 
 
 @njit(cache=True)
@@ -390,7 +426,7 @@ def rk4_frame_step(x, F, w0, wm, w1, p, h, work, out):
         State at t (:class:`State`).
     F : ndarray, shape (4,)
         Cylinder forces (N), held over the step.
-    w0, wm, w1 : ndarray, shape (6,)
+    w0, wm, w1 : ndarray, shape (8,)
         Lower-frame disturbance at t, t + h/2 and t + h.
     p : ndarray
         Mechanical parameters (:func:`activecab.params.flat.mechanics_array`).

@@ -50,7 +50,8 @@ __all__ = [
 PLANT_KINDS = ("design", "with_bushings", "open_loop")
 STATE_NAMES = ("z_e", "v_bz", "phi", "r", "theta", "p", "phi_delta", "theta_delta")
 INPUT_NAMES = ("U_z", "U_phi", "U_theta")
-DIST_NAMES = ("z_l", "z_l_dot", "phi_l", "phi_l_dot", "theta_l", "theta_l_dot")
+DIST_NAMES = ("z_l", "z_l_dot", "phi_l", "phi_l_dot", "theta_l", "theta_l_dot", "x_l_ddot",
+              "y_l_ddot")
 
 
 @dataclass(frozen=True)
@@ -95,6 +96,8 @@ def linearize(params: ParameterSet) -> LinearModel:
     mu[0, 1] = mu[1, 2] = 1.0
     mw[0, Dist.PHI_L_DOT] = b.d_roll
     mw[1, Dist.THETA_L_DOT] = b.d_pitch
+    mw[0, Dist.A_Y] = params.static_moment          # the base's horizontal acceleration
+    mw[1, Dist.A_X] = -params.static_moment         # (mechanics.frame), at rest
     A[[S.R, S.P], :] = minv @ mx
     B[[S.R, S.P], :] = minv @ mu
     E[[S.R, S.P], :] = minv @ mw
@@ -104,7 +107,7 @@ def linearize(params: ParameterSet) -> LinearModel:
 def linear_model(params: ParameterSet) -> control.StateSpace:
     """The coupled linear model as a named python-control state space.
 
-    Inputs are ``U_z, U_phi, U_theta`` then the disturbance ``z_l ... theta_l_dot``;
+    Inputs are ``U_z, U_phi, U_theta`` then the disturbance ``z_l ... y_l_ddot``;
     outputs are the eight states.
     """
     lin = linearize(params)

@@ -56,11 +56,12 @@ def _weighted_seat(runs: dict, params: ParameterSet) -> dict:
     """Each run's frequency-weighted seat accelerations x, y, z (Wd, Wd, Wk; m/s^2)."""
     from activecab.comfort import iso2631
     from activecab.comfort.seat import seat_motion, seat_point
-    from activecab.simulation.summary import upper_motion
+    from activecab.simulation.summary import base_horizontal, upper_motion
 
     out = {}
     for name, ts in runs.items():
-        seat = seat_motion(ts.t, *upper_motion(ts), seat_point(params), params.environment.g)
+        seat = seat_motion(ts.t, *upper_motion(ts), seat_point(params), params.environment.g,
+                           base_horizontal(ts))
         out[name] = {a: iso2631.weight(getattr(seat, a), seat.fs, w)
                      for a, w in (("x", "Wd"), ("y", "Wd"), ("z", "Wk"))}
     return out

@@ -118,6 +118,14 @@ class Settings:
         The state estimator (:mod:`activecab.control.estimators`).
     log_estimate : bool
         Log the state estimate beside the true states (series ``est_*``).
+    horizontal_base : bool
+        Whether the 3-DOF plant takes the lower frame's horizontal acceleration at the
+        mount (:class:`~activecab.mechanics.frame.Dist` ``A_X``, ``A_Y``: the cabin's
+        inertial moments m_cab h_cab a, :mod:`activecab.mechanics.frame`) from drives that
+        carry it (the forwarder's sway and surge, a measured file's lateral and
+        longitudinal columns). Off by default for now: the thesis' drive was heave, roll
+        and pitch, and the laws do not yet feed the horizontal acceleration forward
+        (issue 17); the logged ``x_l_ddot``, ``y_l_ddot`` are then zero.
     """
 
     n_sub: int = 1
@@ -131,6 +139,7 @@ class Settings:
     stroke_rate_hz: float = 20.0
     estimator: str = "complementary"
     log_estimate: bool = False
+    horizontal_base: bool = False
 
 
 class Cascade:
@@ -318,7 +327,10 @@ class Cascade:
         i_a = 0 if t_a <= 0.0 else max(0, int(t_a / dt_w) - 2)
         i_b = max(int(max(t_b, 0.0) / dt_w) + 3, i_a + 2)
         self.window = seg = self.motion.segment(i_a, i_b)
-        self.drive = Drive(w=np.ascontiguousarray(seg.disturbance()),
+        w = seg.disturbance()
+        if not self.settings.horizontal_base:
+            w[:, Dist.A_X:] = 0.0
+        self.drive = Drive(w=w,
                            a=np.ascontiguousarray(seg.acceleration[:, 0]), dt=dt_w,
                            t_settle=float(self.n_settle * self.ts), i0=int(i_a))
 

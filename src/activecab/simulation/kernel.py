@@ -125,7 +125,7 @@ class PlantArrays(NamedTuple):
 class Drive(NamedTuple):
     """The segment of the lower frame's motion a call is driven by (:func:`lower_frame_at`)."""
 
-    w: np.ndarray           # (M, 6) disturbance (mechanics.frame.Dist) at t = (i0 + i) dt
+    w: np.ndarray           # (M, 8) disturbance (mechanics.frame.Dist) at t = (i0 + i) dt
     a: np.ndarray           # (M,) heave acceleration (m/s^2) on the same grid
     dt: float               # its sample time (s)
     t_settle: float         # settling before t = 0 (s)
@@ -176,7 +176,7 @@ class Integration(NamedTuple):
     spool: np.ndarray       # (8,) spool displacement and velocity of the four valves
     mat: np.ndarray         # (16, 16) factored iteration matrix
     piv: np.ndarray         # (16,) its pivots
-    jw: np.ndarray          # (16, 6) derivative of the plant with respect to the disturbance
+    jw: np.ndarray          # (16, 8) derivative of the plant with respect to the disturbance
     mat_h: np.ndarray       # (1,) the step the iteration matrix was factored for (s)
 
 
@@ -281,8 +281,8 @@ def _jacobian(y, xv, w, mode, pm, pc, ph, pb, f0, forces, yt, ft, aux, fw, df, j
     cylinder's pressure rates depend on its own pressures only, so all four P_A (then all
     four P_B) are perturbed at once; the frame rows of those columns follow from the
     force each pressure makes (dF/dP_A = A_A, dF/dP_B = -A_B) through the frame's
-    response to the cylinder forces. Ten plant evaluations instead of sixteen; six more
-    give ``jw``, the derivative with respect to the disturbance (16, 6), for the
+    response to the cylinder forces. Ten plant evaluations instead of sixteen; eight more
+    give ``jw``, the derivative with respect to the disturbance (16, 8), for the
     time-derivative term of the Rosenbrock steps.
     """
     for j in range(_NW):

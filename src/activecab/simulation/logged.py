@@ -52,6 +52,10 @@ def log_series(L: np.ndarray, attrs: dict | None = None) -> TimeSeries:
     ts.add("theta_l", w[:, Dist.THETA_L], "rad", "lower-frame pitch")
     ts.add("theta_l_dot", w[:, Dist.THETA_L_DOT], "rad/s", "lower-frame pitch rate")
     ts.add("z_l_ddot", L[:, Log.A_L], "m/s^2", "lower-frame heave acceleration")
+    ts.add("x_l_ddot", w[:, Dist.A_X], "m/s^2",
+           "lower-frame longitudinal acceleration at the mount (x backward)")
+    ts.add("y_l_ddot", w[:, Dist.A_Y], "m/s^2",
+           "lower-frame lateral acceleration at the mount (y right)")
     four = "cylinders 1 FL, 2 FR, 3 RL, 4 RR"
     ts.add("x_cyl", L[:, Log.X:Log.X + 4], "m", f"cylinder positions from retracted; {four}")
     ts.add("force", L[:, Log.F:Log.F + 4], "N", f"cylinder forces on the frame; {four}")

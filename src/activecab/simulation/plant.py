@@ -107,7 +107,7 @@ def plant_derivatives(y, xv, w, mode, pm, pc, ph, pb, dy, aux):
         Plant state (:class:`Plant`).
     xv : ndarray, shape (4,)
         Spool displacements (m).
-    w : ndarray, shape (6,)
+    w : ndarray, shape (8,)
         Lower-frame disturbance (:class:`~activecab.mechanics.frame.Dist`).
     mode : int
         :class:`Mode`.

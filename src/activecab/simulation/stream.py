@@ -31,7 +31,7 @@ from activecab.params.schema import ParameterSet
 from activecab.simulation.digest import RunDigest
 from activecab.simulation.results import Series, TimeSeries
 from activecab.simulation.statistics import RunStatistics
-from activecab.simulation.summary import _nested, upper_motion
+from activecab.simulation.summary import _nested, base_horizontal, upper_motion
 
 __all__ = ["RunStream", "SEAT_SERIES"]
 
@@ -105,7 +105,8 @@ class RunStream:
                                               segment_s=c.psd_segment)
         self.stats.feed(chunk)
         pos, vel, acc = upper_motion(chunk)
-        seat = seat_accelerations(pos, vel, acc, self.point, self.params.environment.g)
+        seat = seat_accelerations(pos, vel, acc, self.point, self.params.environment.g,
+                                  base_horizontal(chunk))
         weighted = self.comfort.weighted(seat)
         if self.digest is not None:
             self.digest.feed(chunk)

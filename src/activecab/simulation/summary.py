@@ -19,7 +19,8 @@ from activecab.params.schema import ParameterSet
 from activecab.simulation.results import TimeSeries
 from activecab.simulation.units import summary_units
 
-__all__ = ["upper_motion", "lower_motion", "lower_accelerations", "comfort_of", "summarize",
+__all__ = ["upper_motion", "lower_motion", "lower_accelerations", "base_horizontal",
+           "comfort_of", "summarize",
            "run_warnings", "summary_units", "LPM"]
 
 LPM = 60000.0  # (l/min) per (m^3/s)
@@ -70,6 +71,19 @@ def lower_accelerations(ts: TimeSeries) -> np.ndarray:
                             np.gradient(ts["theta_l_dot"], ts.t)])
 
 
+def base_horizontal(ts: TimeSeries) -> np.ndarray | None:
+    """The lower frame's horizontal acceleration at the mount (a_x, a_y), (N, 2), the seat
+    comfort's share of the base's translation; ``None`` for records without it.
+
+    Parameters
+    ----------
+    ts : TimeSeries
+    """
+    if "x_l_ddot" not in ts.series:
+        return None
+    return np.column_stack([ts["x_l_ddot"], ts["y_l_ddot"]])
+
+
 def comfort_of(ts: TimeSeries, params: ParameterSet) -> ComfortResult:
     """ISO 2631-1 / 2002/44/EC metrics at the seat of one run.
 
@@ -80,7 +94,7 @@ def comfort_of(ts: TimeSeries, params: ParameterSet) -> ComfortResult:
         Supplies the seat point, gravity and the daily exposure.
     """
     pos, vel, acc = upper_motion(ts)
-    return evaluate(ts.t, pos, vel, acc, params)
+    return evaluate(ts.t, pos, vel, acc, params, base=base_horizontal(ts))
 
 
 SATURATION_WARNING = 0.01  # fraction of the time with a valve saturated worth a warning

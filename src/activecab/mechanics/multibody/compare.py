@@ -156,7 +156,7 @@ def simulate_simplified(params: ParameterSet, F: np.ndarray, h: float, every: in
     n_out = (F.shape[0] + every - 1) // every
     out = np.empty((n_out, State.SIZE))
     return _rk4_zoh(np.zeros(State.SIZE), np.ascontiguousarray(F, float),
-                    static_forces(params), np.zeros(6), mechanics_array(params), h, every,
+                    static_forces(params), np.zeros(Dist.SIZE), mechanics_array(params), h, every,
                     out)
 
 

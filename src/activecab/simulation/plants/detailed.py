@@ -145,7 +145,7 @@ class DetailedPlant:
         self._w = np.empty(Dist.SIZE)
         d = run.drive
         lower_frame_at(-self._settle, self._settle, d.w, d.a, d.dt, d.i0, self._w)
-        self._rest = self._w[0::2].copy()
+        self._rest = self._w[0:Dist.A_X:2].copy()
         self._prev = None  # the frame's rates at the last sample, for the accelerometer
 
     def _lower(self, run, t: float):
@@ -163,7 +163,8 @@ class DetailedPlant:
                 return r * s, r * ds / half, r * dds / half**2, 0.0
             w = self._w
             a_l = lower_frame_at(t, self._settle, d.w, d.a, d.dt, d.i0, w)
-            return w[0::2].copy(), w[1::2].copy(), m.velocity[0] / half, float(a_l)
+            return (w[0:Dist.A_X:2].copy(), w[1:Dist.A_X:2].copy(), m.velocity[0] / half,
+                    float(a_l))
         i = min(int(t / d.dt), run.motion.n_samples - 2)
         f = t / d.dt - i
         i -= d.i0
@@ -246,7 +247,8 @@ class DetailedPlant:
         ctl = run.ctl
         row[Log.T] = t
         row[Log.FRAME:Log.FRAME + State.SIZE] = x
-        row[Log.W:Log.W + 6] = (pos[0], vel[0], pos[1], vel[1], pos[2], vel[2])
+        row[Log.W:Log.W + Dist.A_X] = (pos[0], vel[0], pos[1], vel[1], pos[2], vel[2])
+        row[Log.W + Dist.A_X:Log.W + Dist.SIZE] = 0.0  # driven in heave, roll, pitch only
         row[Log.A_L] = a_l
         row[Log.X:Log.X + 4] = xs
         row[Log.F:Log.F + 4] = F

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from activecab.mechanics.frame import Dist
 from activecab.simulation.kernel import Integration, run_segment
 from activecab.simulation.plant import Plant
 
@@ -35,7 +36,7 @@ class SimplifiedPlant:
     def __init__(self, run):
         self.integ = Integration(y=run.y0.copy(), spool=run.spool0.copy(),
                                  mat=np.zeros((Plant.SIZE, Plant.SIZE)),
-                                 piv=np.zeros(Plant.SIZE), jw=np.zeros((Plant.SIZE, 6)),
+                                 piv=np.zeros(Plant.SIZE), jw=np.zeros((Plant.SIZE, Dist.SIZE)),
                                  mat_h=np.zeros(1))
 
     @property
