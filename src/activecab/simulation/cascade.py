@@ -84,12 +84,14 @@ class Settings:
         1.7 % on the forest track, 1 ms steps within 0.8 %.
     locked_n_sub : int
         ROS2 steps per force-loop sample of the ``locked`` baseline (8: 0.25 ms). The
-        sealed cabin rings on its oil columns at about 20 Hz, damped only by the
-        cylinders' friction over the pattern's mass: 1.6 % of critical in heave (a
-        quarter of the mass per cylinder), 0.62 % on the 19.65 Hz roll mode (its 1320 kg
-        corner mass); ROS2's numerical damping ratio at omega h = 0.25 (2 ms) is 0.046,
-        three to seven times that, at 0.03 (0.25 ms) 1e-4: its a_w,z is then within
-        0.6 % of the converged value, against 13 % low at 2 ms.
+        sealed cabin rings on its oil columns at 20-37 Hz, damped only by the cylinders'
+        friction over the pattern's mass: 0.62 % of critical on the 19.65 Hz roll mode
+        (its 1320 kg corner mass), 1.0 % on the 31.96 Hz heave mode (a quarter of the
+        mass per cylinder), 1.2 % on the 36.85 Hz pitch mode (the eigenvalues of the
+        locked plant); ROS2's numerical damping ratio at 2 ms is 0.046 at the roll mode's
+        omega h = 0.25 and 0.12 at heave's 0.40, seven and twelve times theirs, at
+        0.25 ms 1e-4 and 5e-4: its a_w,z is then within 0.6 % of the converged value,
+        against 13 % low at 2 ms.
     jac_every : int
         Force-loop samples between Jacobian refreshes (50: every 0.1 s; near an end stop
         the kernel takes finer steps with a fresh Jacobian each). ROS2 is second order
