@@ -186,7 +186,7 @@ def test_table_shows_both_verdicts_and_the_worse(capsys):
     cells = lambda label: [c.strip() for c in lines[label] if c.strip()]  # noqa: E731
     assert cells("A(8) (m/s^2), axis")[2] == "0.4173 (z)"
     assert cells("A(8) verdict") == ["above action", "above action", "below action"]
-    assert cells("daily VDV (m/s^1.75), axis")[2] == "9.903 (z)"
+    assert cells("daily VDV (m/s^1.75), axis")[2] == "9.906 (z)"
     assert cells("daily VDV verdict") == ["above limit", "above action", "above action"]
     assert cells("directive (worse of the two)") == ["above limit", "above action",
                                                      "above action"]

@@ -26,6 +26,14 @@ discrete events (sensor quantisation, end-stop refinement, the saturating valves
 A(8) moved from 0.417338 to 0.417298 m/s^2 (-0.010 %), aw_x by +0.11 %, the crest
 factors by up to 0.37 %; a random perturbation of 1e-12 of the r.m.s. of the old tracks
 moves them as much (A(8) +0.012 %, the pitch crest factor 0.7 %).
+
+Rewritten when the lower frame between its samples became the cubic Hermite polynomial
+of their positions and rates (:func:`activecab.excitation.motion.lower_frame_at`; it was
+linear, with a kink at every 1 ms sample): the locked cabin's oil columns no longer ring
+with the kinks' force ripple, which is zero at the logged samples and of mean
+(omega dt)^2 / 12 = 0.34 % of the acceleration in between, so its a_w,z, A(8) and daily
+VDV rise by 0.32 % (1.00056 to 1.00373 m/s^2) and its strokes by 0.2-0.3 %; passive
+moves by less than 1e-6, active by 0.01 % in A(8) and up to -0.11 % in aw_x.
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
-"""The compiled loop's grouped Jacobian equals a plain finite-difference one."""
+"""The compiled loop: its grouped Jacobian, and the lower frame it is driven by."""
 
 import numpy as np
+import pytest
 
 from activecab.params import default
 from activecab.params.flat import cylinder_array, hydraulics_array, mechanics_array
@@ -75,3 +76,26 @@ def test_settling_ramps_the_lower_frame_into_its_first_motion():
     after = np.empty(6)
     lower_frame_at(1e-9, t_settle, w_grid, a_grid, dt, 0, after)
     assert np.allclose(after, w_grid[0], atol=1e-6)
+
+
+def test_the_lower_frame_between_samples_is_the_hermite_cubic_of_its_samples():
+    """From t = 0 on, each axis between two samples is the cubic through their positions
+    and rates: exact for a cubic motion, the rate the position's own derivative. (The
+    linear interpolation it replaced gave the position a kink at every sample, a base
+    acceleration of impulses; it is off here by up to x'' dt^2 / 8.)"""
+    from activecab.excitation.motion import lower_frame_at
+
+    dt = 1e-3
+    tg = np.arange(6) * dt
+    coef = [(0.01, 0.2, -3.0, 400.0), (0.002, -0.05, 8.0, -900.0), (-0.001, 0.03, 5.0, 700.0)]
+    w_grid = np.empty((tg.size, 6))
+    for j, (a, b, c, d) in enumerate(coef):
+        w_grid[:, 2 * j] = a + b * tg + c * tg**2 + d * tg**3
+        w_grid[:, 2 * j + 1] = b + 2 * c * tg + 3 * d * tg**2
+    a_grid = np.zeros(tg.size)
+    w = np.empty(6)
+    for t in np.linspace(0.0, tg[-1], 137)[1:-1]:
+        lower_frame_at(t, 1.0, w_grid, a_grid, dt, 0, w)
+        for j, (a, b, c, d) in enumerate(coef):
+            assert w[2 * j] == pytest.approx(a + b * t + c * t**2 + d * t**3, abs=1e-15)
+            assert w[2 * j + 1] == pytest.approx(b + 2 * c * t + 3 * d * t**2, abs=1e-12)

@@ -145,11 +145,21 @@ class MotionSource(Protocol):
 def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
     """Lower-frame disturbance at time ``t`` into ``w``; returns its heave acceleration.
 
-    From t = 0 on, the motion's samples, linearly interpolated. While the suspension
-    settles (t < 0) the lower frame rests until -t_settle / 2, then its heave, roll and
-    pitch rates ramp linearly from zero to the motion's first rates, arriving at its first
-    pose at t = 0: a run starts without a velocity step (which would strike the cabin
-    with an impulse no terrain makes).
+    From t = 0 on, the motion's samples, interpolated by the cubic Hermite polynomial of
+    each axis' position and rate at the two samples about ``t``: the rate is the
+    position's own derivative, continuous with it, and the error O(dt^4). (A linear
+    interpolation of the positions, the rates interpolated apart, gave the lower frame a
+    kink at every sample, a base acceleration of impulses x'' dt at the samples and none
+    in between: the stiff oil columns of the locked cabin (heave 32 Hz) answered the
+    position's bumps between samples, x'' s (dt - s) / 2, with a force ripple of mean
+    (omega dt)^2 / 12 of the acceleration and zero at the samples, where the log reads
+    it: the logged heave acceleration was 0.34 % low at 1 ms samples, and the strokes
+    0.2-0.3 %.) The heave acceleration returned is the samples', linearly interpolated.
+    While the
+    suspension settles (t < 0) the lower frame rests until -t_settle / 2, then its heave,
+    roll and pitch rates ramp linearly from zero to the motion's first rates, arriving at
+    its first pose at t = 0: a run starts without a velocity step (which would strike the
+    cabin with an impulse no terrain makes).
 
     The grids hold a segment of the motion, its samples ``i0`` .. ``i0 + M - 1``
     (:meth:`MotionSource.segment`): it must hold the two samples about ``t`` (and the
@@ -190,6 +200,18 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
         for j in range(Dist.SIZE):
             w[j] = w_grid[n - 1, j]
         return a_grid[n - 1]
-    for j in range(Dist.SIZE):
-        w[j] = w_grid[i, j] + f * (w_grid[i + 1, j] - w_grid[i, j])
+    # the Hermite basis on [0, 1] and its derivative (per unit f)
+    f2 = f * f
+    h00 = (2.0 * f - 3.0) * f2 + 1.0
+    h10 = ((f - 2.0) * f + 1.0) * f
+    h01 = 1.0 - h00
+    h11 = (f - 1.0) * f2
+    d00 = 6.0 * f * (f - 1.0)
+    d10 = (3.0 * f - 4.0) * f + 1.0
+    d11 = (3.0 * f - 2.0) * f
+    for j in range(0, Dist.SIZE, 2):  # (position, rate) pairs
+        x0, v0 = w_grid[i, j], w_grid[i, j + 1]
+        x1, v1 = w_grid[i + 1, j], w_grid[i + 1, j + 1]
+        w[j] = h00 * x0 + h01 * x1 + dt_w * (h10 * v0 + h11 * v1)
+        w[j + 1] = d00 * (x0 - x1) / dt_w + d10 * v0 + d11 * v1
     return a_grid[i] + f * (a_grid[i + 1] - a_grid[i])
