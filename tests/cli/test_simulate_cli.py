@@ -184,17 +184,17 @@ def test_table_shows_both_verdicts_and_the_worse(capsys):
     out = capsys.readouterr().out
     lines = {line[:30].strip(): line[30:].split("  ") for line in out.splitlines()}
     cells = lambda label: [c.strip() for c in lines[label] if c.strip()]  # noqa: E731
-    assert cells("A(8) (m/s^2), axis")[2] == "0.4173 (z)"
+    assert cells("A(8) (m/s^2), axis")[2] == "0.4187 (z)"
     assert cells("A(8) verdict") == ["above action", "above action", "below action"]
-    assert cells("daily VDV (m/s^1.75), axis")[2] == "9.906 (z)"
+    assert cells("daily VDV (m/s^1.75), axis")[2] == "9.96 (z)"
     assert cells("daily VDV verdict") == ["above limit", "above action", "above action"]
     assert cells("directive (worse of the two)") == ["above limit", "above action",
                                                      "above action"]
     for value in (directive.ACTION_A8, directive.LIMIT_A8, directive.ACTION_VDV,
                   directive.LIMIT_VDV):
         assert f"{value:g} m/s^" in out.splitlines()[-1]
-    # the active run's MTVV/a_w,z is 1.59/0.417 = 3.8 > 1.5: the additional methods apply
-    assert "ISO 2631-1 6.3 calls for the additional methods" in out and "active MTVV/a_w 3.8 (z)" in out
+    # the active run's MTVV/a_w,z is 1.60/0.419 = 3.81 > 1.5: the additional methods apply
+    assert "ISO 2631-1 6.3 calls for the additional methods" in out and "active MTVV/a_w 3.81 (z)" in out
     assert "6.3" not in out.splitlines()[-1]
 
 

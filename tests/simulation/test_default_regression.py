@@ -34,6 +34,15 @@ with the kinks' force ripple, which is zero at the logged samples and of mean
 (omega dt)^2 / 12 = 0.34 % of the acceleration in between, so its a_w,z, A(8) and daily
 VDV rise by 0.32 % (1.00056 to 1.00373 m/s^2) and its strokes by 0.2-0.3 %; passive
 moves by less than 1e-6, active by 0.01 % in A(8) and up to -0.11 % in aw_x.
+
+Rewritten when the logged accelerations became the trajectory's own (the derivative of
+the parabola through the states of the ROS2 steps either side,
+:func:`activecab.simulation.kernel.run_segment`) instead of f(t, y(t)), which the stiff oil
+columns put 0.36 % below the trajectory's at 0.25 ms steps: the trajectory, strokes,
+forces and flows are unchanged to 1e-6; the comfort moves, locked a_w,z, A(8) and VDV
++0.36 % (1.00373 to 1.00731 m/s^2), passive +0.01-0.03 %, active A(8) +0.34 %
+(0.41734 to 0.41875), VDV_z +0.55 %, aw_x -0.38 %, crest factors and MTVV by up to 3 %
+(peaks, read at the log rate).
 """
 
 from __future__ import annotations

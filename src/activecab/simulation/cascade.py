@@ -90,8 +90,11 @@ class Settings:
         mass per cylinder), 1.2 % on the 36.85 Hz pitch mode (the eigenvalues of the
         locked plant); ROS2's numerical damping ratio at 2 ms is 0.046 at the roll mode's
         omega h = 0.25 and 0.12 at heave's 0.40, seven and twelve times theirs, at
-        0.25 ms 1e-4 and 5e-4: its a_w,z is then within 0.6 % of the converged value,
-        against 13 % low at 2 ms.
+        0.25 ms 1e-4 and 5e-4. On the default track its a_w,z at 0.25 ms is within
+        0.02 % of the converged value (1/64 ms steps), at 2 ms 0.33 % low. (While the log
+        held f(t, y(t)) for the accelerations, 2 ms read 10-13 % low: f's own error at
+        the stiff oil columns, 1.45 (omega h)^2 of the heave mode, not the trajectory's;
+        :func:`~activecab.simulation.kernel.run_segment` logs the trajectory's rates.)
     jac_every : int
         Force-loop samples between Jacobian refreshes (50: every 0.1 s; near an end stop
         the kernel takes finer steps with a fresh Jacobian each). ROS2 is second order

@@ -90,7 +90,8 @@ Log = layout("Log", [("T", 1), ("FRAME", _NS), ("DFRAME", _NS), ("W", _NW), ("A_
                      ("X", 4), ("F", 4), ("F_REF", 4), ("U", 4), ("PA", 4), ("PB", 4),
                      ("Q_A", 4), ("Q_SUP", 4)],
              "Columns of the log, one row every ``log_every`` force-loop samples: time (s), "
-             "the frame's states and their derivatives, the lower frame's disturbance and "
+             "the frame's states and their derivatives (the trajectory's: central over the "
+             "ROS2 steps either side, see run_segment), the lower frame's disturbance and "
              "heave acceleration, per cylinder position, force, reference, command, "
              "pressures, flow into A and supply flow. A log with more columns than SIZE "
              "holds the state estimate (:data:`~activecab.control.estimate.Est`) after them.")
@@ -178,6 +179,9 @@ class Integration(NamedTuple):
     piv: np.ndarray         # (16,) its pivots
     jw: np.ndarray          # (16, 6) derivative of the plant with respect to the disturbance
     mat_h: np.ndarray       # (1,) the step the iteration matrix was factored for (s)
+    slope: np.ndarray       # (State.SIZE + 1,) the frame's mean rates over the last ROS2
+                            # step, (y(t) - y(t - h)) / h, then that step h (0: none yet):
+                            # the backward half of the logged rates (run_segment)
 
 
 _A2 = types.float64[:, ::1]
@@ -188,7 +192,7 @@ _DRIVE_T = types.NamedTuple([_A2, ARRAY, _F, _F, types.int64], Drive)
 _SENSING_T = types.NamedTuple([_A2, ARRAY, _A2, ARRAY, _A2, ARRAY, _A2, _A2, _A2], Sensing)
 _CONTROL_T = types.NamedTuple([ARRAY] * 7 + [_A2, _A2] + [ARRAY] * 4 + [_A2] + [ARRAY] * 4,
                               ControlArrays)
-_INTEG_T = types.NamedTuple([ARRAY, ARRAY, _A2, ARRAY, _A2, ARRAY], Integration)
+_INTEG_T = types.NamedTuple([ARRAY, ARRAY, _A2, ARRAY, _A2, ARRAY, ARRAY], Integration)
 _LAW_T = types.FunctionType(LAW_STEP)
 _EST_T = types.FunctionType(ESTIMATOR_STEP)
 
@@ -375,7 +379,17 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
     integ : Integration
         The plant's state, advanced in place, and the integrator's memory.
     log : ndarray, shape (R, Log.SIZE) or (R, Log.SIZE + Est.SIZE)
-        Receives the log rows, from row ``n_log`` on (with the estimate when wider).
+        Receives the log rows, from row ``n_log`` on (with the estimate when wider). The
+        frame's rates in a row (``Log.DFRAME``) are the trajectory's own at the row's
+        time t: the derivative of the parabola through the states at t - h0, t, t + h1
+        of the ROS2 steps either side, (h0 s1 + h1 s0) / (h0 + h1) with s0, s1 the mean
+        rates over the two steps; second order in the steps, so the seat's comfort is
+        that of the logged motion. Not f(t, y(t)): the stiff oil columns make the
+        plant's acceleration their deflection times omega^2, and ROS2's O(h^2) error of
+        that small deflection (about 1.45 (omega h)^2 relative, omega the 32 Hz heave
+        mode of the locked cabin) put f(t, y) 0.36 % below the trajectory's acceleration
+        at 0.25 ms steps, at every drive frequency. (A row without a step before it, a
+        run without settling, keeps f(t, y).)
     n_log : int
         Rows already in ``log``.
     est_step, law_step : function
@@ -452,6 +466,7 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
         n_loc = n_sub * STOP_REFINE if near_stop else n_sub
         h_loc = ts_inner / n_loc
         vst = plant.vstep_fine if near_stop else plant.vstep
+        row_i = -1  # the log row of this sample, its rates still to be set
         for j in range(n_loc):
             tj = t + j * h_loc  # w holds the disturbance at tj: the sample's, then w1's
             for i in range(4):
@@ -461,11 +476,12 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
             if j > 0:
                 plant_derivatives(y, xv0, w, mode, pm, pc, ph, pb, f0, aux)
             if j == 0 and logging and n_log < log.shape[0]:
+                row_i = n_log
                 row = log[n_log]
                 row[Log.T] = t
                 for i in range(State.SIZE):
                     row[Log.FRAME + i] = y[i]
-                    row[Log.DFRAME + i] = f0[i]
+                    row[Log.DFRAME + i] = f0[i]  # replaced by the trajectory's after the step
                 for i in range(Dist.SIZE):
                     row[Log.W + i] = w[i]
                 row[Log.A_L] = a_l if t > 0.0 else 0.0
@@ -514,6 +530,20 @@ def run_segment(k0, k1, t0, ts_inner, opt, plant, drive, sensing, ctl, integ, lo
             plant_derivatives(yt, xv1, w1, mode, pm, pc, ph, pb, f1, aux_log)
             ros2_second(mat, piv, f1, k1v, tdr, h_loc, y, k2v, _N)
             _project(y, pc)
+            # the logged rates of the frame are the trajectory's own: the derivative at t of
+            # the parabola through the states of the steps either side of it (second order
+            # in the steps, exact for a quadratic), not f(t, y(t)) (see ``log`` above)
+            h_prev = integ.slope[_NS]
+            if row_i >= 0 and h_prev > 0.0:
+                row = log[row_i]
+                for i in range(_NS):
+                    s_next = 1.5 * k1v[i] + 0.5 * k2v[i]  # (y(t + h) - y(t)) / h
+                    row[Log.DFRAME + i] = ((h_prev * s_next + h_loc * integ.slope[i])
+                                           / (h_prev + h_loc))
+            row_i = -1
+            for i in range(_NS):
+                integ.slope[i] = 1.5 * k1v[i] + 0.5 * k2v[i]
+            integ.slope[_NS] = h_loc
             for i in range(4):
                 spool[2 * i] = xv1[i]
                 spool[2 * i + 1] = xvd1[i]

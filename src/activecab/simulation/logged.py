@@ -41,9 +41,10 @@ def log_series(L: np.ndarray, attrs: dict | None = None) -> TimeSeries:
     ts.add("p", f(State.P), "rad/s", "upper-frame body pitch rate")
     ts.add("phi_delta", f(State.PHI_D), "rad", "roll of upper over lower frame")
     ts.add("theta_delta", f(State.THETA_D), "rad", "pitch of upper over lower frame")
-    ts.add("v_bz_dot", d(State.V_BZ), "m/s^2", "body heave acceleration")
-    ts.add("r_dot", d(State.R), "rad/s^2", "body roll acceleration")
-    ts.add("p_dot", d(State.P), "rad/s^2", "body pitch acceleration")
+    rate = "of the logged trajectory (a central difference, second order)"
+    ts.add("v_bz_dot", d(State.V_BZ), "m/s^2", f"body heave acceleration {rate}")
+    ts.add("r_dot", d(State.R), "rad/s^2", f"body roll acceleration {rate}")
+    ts.add("p_dot", d(State.P), "rad/s^2", f"body pitch acceleration {rate}")
     w = L[:, Log.W:Log.W + Dist.SIZE]
     ts.add("z_l", w[:, Dist.Z_L], "m", "lower-frame heave")
     ts.add("z_l_dot", w[:, Dist.Z_L_DOT], "m/s", "lower-frame heave velocity")

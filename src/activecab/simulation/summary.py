@@ -28,6 +28,10 @@ LPM = 60000.0  # (l/min) per (m^3/s)
 def upper_motion(ts: TimeSeries) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Earth-frame heave, roll, pitch of the upper frame and their first two derivatives.
 
+    The accelerations map the logged body rates' derivatives (``v_bz_dot``, ``r_dot``,
+    ``p_dot``: the logged trajectory's own, second order, :mod:`activecab.simulation.
+    logged`) through the time derivative of eq. 3.9.
+
     Parameters
     ----------
     ts : TimeSeries

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from activecab.mechanics.frame import State
 from activecab.simulation.kernel import Integration, run_segment
 from activecab.simulation.plant import Plant
 
@@ -36,7 +37,7 @@ class SimplifiedPlant:
         self.integ = Integration(y=run.y0.copy(), spool=run.spool0.copy(),
                                  mat=np.zeros((Plant.SIZE, Plant.SIZE)),
                                  piv=np.zeros(Plant.SIZE), jw=np.zeros((Plant.SIZE, 6)),
-                                 mat_h=np.zeros(1))
+                                 mat_h=np.zeros(1), slope=np.zeros(State.SIZE + 1))
 
     @property
     def y(self) -> np.ndarray:
@@ -63,5 +64,5 @@ class SimplifiedPlant:
         return bool(np.all(np.isfinite(self.integ.y)))
 
     def finish(self, log: np.ndarray) -> np.ndarray:
-        """The log as it is (the kernel logs the exact derivatives)."""
+        """The log as it is (the kernel logs the trajectory's derivatives, second order)."""
         return log
