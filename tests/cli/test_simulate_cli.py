@@ -184,9 +184,9 @@ def test_table_shows_both_verdicts_and_the_worse(capsys):
     out = capsys.readouterr().out
     lines = {line[:30].strip(): line[30:].split("  ") for line in out.splitlines()}
     cells = lambda label: [c.strip() for c in lines[label] if c.strip()]  # noqa: E731
-    assert cells("A(8) (m/s^2), axis")[2] == "0.4187 (z)"
+    assert cells("A(8) (m/s^2), axis")[2] == "0.4189 (z)"
     assert cells("A(8) verdict") == ["above action", "above action", "below action"]
-    assert cells("daily VDV (m/s^1.75), axis")[2] == "9.96 (z)"
+    assert cells("daily VDV (m/s^1.75), axis")[2] == "9.959 (z)"
     assert cells("daily VDV verdict") == ["above limit", "above action", "above action"]
     assert cells("directive (worse of the two)") == ["above limit", "above action",
                                                      "above action"]

@@ -88,7 +88,7 @@ def test_passivity_single_axis_large_amplitude(config, axis):
 @settings(max_examples=8)
 @given(st.lists(st.floats(-1.0, 1.0), min_size=6, max_size=6))
 def test_passivity_coupled_small_amplitude(u):
-    """Coupled roll, pitch and heave (eqs. 3.20-3.21 are conservative to second order)."""
+    """Coupled roll, pitch and heave, with the bushings' dampers."""
     p = _no_gravity("cabin")
     x0 = np.zeros(8)
     x0[State.V_BZ] = 0.1 * u[0]
@@ -108,6 +108,29 @@ def test_centrifugal_force_and_its_transport_moment_conserve_energy():
     E = mechanical_energy(sol.y.T, p)
     assert np.abs(E - E[0]).max() < 1e-8 * E[0]
     assert np.ptp(sol.y[State.V_BZ]) > 1e-3  # the exchange does happen
+
+
+@pytest.mark.parametrize("config", ["frame", "cabin"])
+def test_the_bushing_springs_conserve_energy_at_large_coupled_angles(config):
+    """No gravity, no dampers, no cylinders: kinetic plus bushing energy is constant.
+
+    0.1 rad of roll and pitch deflection with heave, roll and pitch rates: the springs'
+    torques are their potential's generalised forces mapped onto the body rates
+    (``bushing_torques``). Applied about the body axes as 3.20-3.21 print them, the energy
+    wandered by 3e-5 (cabin) and 3e-6 (frame) of itself here.
+    """
+    p = _no_gravity(config, d_roll=0.0, d_pitch=0.0)
+    pm = mechanics_array(p)
+    x0 = np.zeros(8)
+    x0[State.PHI] = x0[State.PHI_D] = 0.1
+    x0[State.THETA] = x0[State.THETA_D] = 0.1
+    x0[State.V_BZ], x0[State.R], x0[State.P] = 0.05, 0.2, -0.15
+    sol = solve_ivp(lambda t, x: frame_rhs(x, np.zeros(4), np.zeros(6), pm), (0, 5.0), x0,
+                    method="DOP853", rtol=1e-10, atol=1e-12, max_step=0.01)
+    E = mechanical_energy(sol.y.T, p)
+    assert np.abs(E - E[0]).max() < 1e-8 * E[0]
+    elastic = mechanical_energy(sol.y.T * np.r_[1, 0, 1, 0, 1, 0, 1, 1], p)
+    assert np.ptp(elastic) > 0.5 * E[0]  # the springs do exchange it with the motion
 
 
 def test_angle_differences_stay_consistent_with_the_angles():

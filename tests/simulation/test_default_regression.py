@@ -43,6 +43,12 @@ forces and flows are unchanged to 1e-6; the comfort moves, locked a_w,z, A(8) an
 +0.36 % (1.00373 to 1.00731 m/s^2), passive +0.01-0.03 %, active A(8) +0.34 %
 (0.41734 to 0.41875), VDV_z +0.55 %, aw_x -0.38 %, crest factors and MTVV by up to 3 %
 (peaks, read at the log rate).
+
+Rewritten when the bushings' spring torques became their potential's generalised forces
+mapped onto the body rates (:func:`activecab.mechanics.frame.bushing_torques`; they differ
+from 3.20-3.21 at third order in the angles): locked within 1.1e-9, passive within 5.3e-6;
+active A(8) +0.030 % (0.418745 to 0.418873), aw_y -0.055 %, crest factors by up to 0.7 %,
+the size a 1e-12 perturbation of the drive moves them (above).
 """
 
 from __future__ import annotations

@@ -20,9 +20,13 @@ Equations of motion about O (3.16-3.17), with the CG of the cabin h_cab above O:
     z_e', phi', theta' from eq. 3.9;  phi_d' = phi' - phi_l',  theta_d' = theta' - theta_l'
 
 with c = cos(phi_d) cos(theta_d), the cylinders pushing along the lower frame's normal
-(3.18), the bushing torques T_phi = -d_1 (r - r_l) - k_1 phi_d and T_theta = -d_2 (p - p_l)
-- k_2 theta_d (3.20-3.23), gravity (3.19), the centrifugal force (3.32) and the inclination
-torques (3.33-3.36). M is the 2x2 inertia about O. Notes on the print:
+(3.18), the bushing torques (3.20-3.23, in their conservative form below)
+
+    T_phi   = -d_1 (r - r_l) - k_1 phi_d
+    T_theta = -d_2 (p - p_l) - k_1 phi_d sin(phi) tan(theta) - k_2 theta_d cos(phi),
+
+gravity (3.19), the centrifugal force (3.32) and the inclination torques (3.33-3.36). M is
+the 2x2 inertia about O. Notes on the print:
 
 - 3.18's heave row lacks the factor c its torque rows carry; a force along the lower
   frame's normal has the body-z component F c, so the plant applies it to all three rows.
@@ -34,6 +38,16 @@ torques (3.33-3.36). M is the 2x2 inertia about O. Notes on the print:
 - Beyond the print: the moments about O carry the transport term -m_cab h_cab v_bz (r, p)
   (m c x a_O with a_O = v_bz' e_z + omega x v_bz e_z). It is the counterpart of the
   centrifugal force 3.32 (same order); without it the model would create energy.
+- 3.20-3.21 apply the bushings' elastic torques -k_1 phi_d, -k_2 theta_d about the body
+  axes, on the body rates r, p, while the deflections of 3.22-3.23 are differences of Euler
+  angles, which integrate the Euler rates of 3.9 (phi' = r + sin(phi) tan(theta) p,
+  theta' = cos(phi) p). The torques' power -k_1 phi_d r - k_2 theta_d p is then not the
+  potential's rate of change, V = (k_1 phi_d^2 + k_2 theta_d^2) / 2: the model exchanged
+  energy with nothing (3e-5 of it, at 0.1 rad of roll and pitch). The potential's
+  generalised forces Q = -dV/d(phi, theta) act on the Euler angles; on the body rates they
+  are the torques E^T Q, with E = [[1, sin(phi) tan(theta)], [0, cos(phi)]] the map of 3.9
+  from (r, p) to (phi', theta') (:func:`bushing_torques`): the same to first order, and
+  conservative. The dampers keep 3.20-3.21's body rates (they only dissipate).
 
 Every function here is a numba kernel over flat arrays (:mod:`activecab.params.flat`).
 """
@@ -60,6 +74,7 @@ __all__ = [
     "frame_derivatives_of",
     "frame_trig",
     "frame_rhs",
+    "bushing_torques",
     "generalized_forces",
     "input_matrix",
     "cylinder_displacements",
@@ -195,6 +210,45 @@ def frame_derivatives(x, F, w, p, dx):
     return frame_derivatives_of(x, F, w, p, dx, frame_trig(x))
 
 
+@njit(cache=True, inline="always")
+def bushing_torques(r_d, p_d, phi_d, theta_d, s_phi, c_phi, t_th, p):
+    """The bushings' torques about the upper frame's body x and y axes (eqs. 3.20-3.23).
+
+    The dampers act on the body rates' differences as 3.20-3.21 print them; the springs'
+    potential V = (k_1 phi_d^2 + k_2 theta_d^2) / 2 of the Euler-angle differences 3.22-3.23
+    gives the generalised forces Q = -(k_1 phi_d, k_2 theta_d) on (phi, theta), and they act
+    on the body rates as E^T Q, E the map (r, p) -> (phi', theta') of eq. 3.9:
+
+        T_phi   = -d_1 r_d - k_1 phi_d
+        T_theta = -d_2 p_d - k_1 phi_d sin(phi) tan(theta) - k_2 theta_d cos(phi)
+
+    so that T . (r, p) = Q . (phi', theta'): with the lower frame at rest the springs' work
+    is -dV exactly and the model conserves kinetic plus bushing energy
+    (:func:`mechanical_energy`). To first order this is 3.20-3.21.
+
+    Parameters
+    ----------
+    r_d, p_d : float
+        Body roll and pitch rates of the upper frame less the lower frame's (rad/s).
+    phi_d, theta_d : float
+        Roll and pitch of the upper frame less the lower frame's (rad).
+    s_phi, c_phi, t_th : float
+        sin(phi), cos(phi), tan(theta) of the upper frame.
+    p : ndarray
+        Mechanical parameters (:class:`activecab.params.flat.Mech`).
+
+    Returns
+    -------
+    T_phi, T_theta : float
+        N m.
+    """
+    q_phi = -p[Mech.K_ROLL] * phi_d
+    q_theta = -p[Mech.K_PITCH] * theta_d
+    t_phi = -p[Mech.D_ROLL] * r_d + q_phi
+    t_theta = -p[Mech.D_PITCH] * p_d + s_phi * t_th * q_phi + c_phi * q_theta
+    return t_phi, t_theta
+
+
 @njit(cache=True)
 def frame_derivatives_of(x, F, w, p, dx, trig):
     """Right-hand side of the nonlinear 3-DOF model, written into ``dx``.
@@ -224,8 +278,8 @@ def frame_derivatives_of(x, F, w, p, dx, trig):
     fz, u_phi, u_theta = _forces_of(F, c_phd * c_thd, p)                  # 3.18
     r_l, p_l = body_rates(w[Dist.PHI_L], w[Dist.THETA_L], w[Dist.PHI_L_DOT],
                           w[Dist.THETA_L_DOT])
-    t_phi = -p[Mech.D_ROLL] * (r - r_l) - p[Mech.K_ROLL] * phi_d            # 3.20
-    t_theta = -p[Mech.D_PITCH] * (q - p_l) - p[Mech.K_PITCH] * theta_d      # 3.21
+    t_phi, t_theta = bushing_torques(r - r_l, q - p_l, phi_d, theta_d, s_phi, c_phi, t_th,
+                                     p)                                     # 3.20-3.23
 
     m = p[Mech.MASS]
     g = p[Mech.G]
@@ -356,7 +410,9 @@ def mechanical_energy(x, params: ParameterSet) -> np.ndarray:
     """Kinetic plus bushing energy (J) of states ``x`` (..., 8), with gravity excluded.
 
     Used to check passivity: with gravity and cylinder forces absent, the bushings can only
-    dissipate. The gravity potential is left out on purpose: callers set g = 0.
+    dissipate, and without their dampers the model conserves it (the springs' torques are
+    the generalised forces of this potential, :func:`bushing_torques`). The gravity
+    potential is left out on purpose: callers set g = 0.
 
     Parameters
     ----------
