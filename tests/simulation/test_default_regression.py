@@ -29,11 +29,34 @@ A(8) moved from 0.417338 to 0.417298 m/s^2 (-0.010 %), aw_x by +0.11 %, the cres
 factors by up to 0.37 %; a random perturbation of 1e-12 of the r.m.s. of the old tracks
 moves them as much (A(8) +0.012 %, the pitch crest factor 0.7 %).
 
-Rewritten again when the Rosenbrock stages came to multiply by the iteration matrix's
+Rewritten when the lower frame between its samples became the cubic Hermite polynomial
+of their positions and rates (:func:`activecab.excitation.motion.lower_frame_at`; it was
+linear, with a kink at every 1 ms sample): the locked cabin's oil columns no longer ring
+with the kinks' force ripple, which is zero at the logged samples and of mean
+(omega dt)^2 / 12 = 0.34 % of the acceleration in between, so its a_w,z, A(8) and daily
+VDV rise by 0.32 % (1.00056 to 1.00373 m/s^2) and its strokes by 0.2-0.3 %; passive
+moves by less than 1e-6, active by 0.01 % in A(8) and up to -0.11 % in aw_x.
+
+Rewritten when the logged accelerations became the trajectory's own (the derivative of
+the parabola through the states of the ROS2 steps either side,
+:func:`activecab.simulation.kernel.run_segment`) instead of f(t, y(t)), which the stiff oil
+columns put 0.36 % below the trajectory's at 0.25 ms steps: the trajectory, strokes,
+forces and flows are unchanged to 1e-6; the comfort moves, locked a_w,z, A(8) and VDV
++0.36 % (1.00373 to 1.00731 m/s^2), passive +0.01-0.03 %, active A(8) +0.34 %
+(0.41734 to 0.41875), VDV_z +0.55 %, aw_x -0.38 %, crest factors and MTVV by up to 3 %
+(peaks, read at the log rate).
+
+Rewritten when the bushings' spring torques became their potential's generalised forces
+mapped onto the body rates (:func:`activecab.mechanics.frame.bushing_torques`; they differ
+from 3.20-3.21 at third order in the angles): locked within 1.1e-9, passive within 5.3e-6;
+active A(8) +0.030 % (0.418745 to 0.418873), aw_y -0.055 %, crest factors by up to 0.7 %,
+the size a 1e-12 perturbation of the drive moves them (above).
+
+Rewritten when the Rosenbrock stages came to multiply by the iteration matrix's
 inverse instead of solving with its LU factors (:mod:`activecab.numerics.ros2`, the same
 step to about 1e-12): the locked and passive variants agree with the earlier file to
-2.5e-10, the active one's A(8) moved from 0.417298 to 0.417338 m/s^2 (+0.010 %), its
-pitch crest factor by 0.37 %, as the last bits of its drive moved it before.
+2.3e-10, the active one's A(8) moved from 0.418873 to 0.418922 m/s^2 (+0.012 %), its band
+r.m.s. by up to 0.05 %, as the last bits of its drive moved it before.
 """
 
 from __future__ import annotations
