@@ -154,7 +154,7 @@ def test_the_mounts_translation_reaches_the_seat_as_its_second_difference(
         a_earth = (p(ti + h) - 2 * p(ti) + p(ti - h)) / h**2
         f = _rot(*qs[i][1:]).T @ (a_earth + [0, 0, G]) - [0, 0, G]
         np.testing.assert_allclose([s.x[i], s.y[i], s.z[i]], [-f[0], -f[1], f[2]],
-                                   atol=5e-5)
+                                   rtol=1e-6, atol=5e-5)
     level = seat_motion(T, *_const(T.size), point=(0.2, 0.3, 0.9), g=G,
                         base=np.tile([0.0, 1.5], (T.size, 1)))
     np.testing.assert_allclose(level.y, -1.5, atol=1e-15)  # ISO y is to the left

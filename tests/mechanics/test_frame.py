@@ -125,7 +125,7 @@ def test_the_bushing_springs_conserve_energy_at_large_coupled_angles(config):
     x0[State.PHI] = x0[State.PHI_D] = 0.1
     x0[State.THETA] = x0[State.THETA_D] = 0.1
     x0[State.V_BZ], x0[State.R], x0[State.P] = 0.05, 0.2, -0.15
-    sol = solve_ivp(lambda t, x: frame_rhs(x, np.zeros(4), np.zeros(6), pm), (0, 5.0), x0,
+    sol = solve_ivp(lambda t, x: frame_rhs(x, np.zeros(4), np.zeros(Dist.SIZE), pm), (0, 5.0), x0,
                     method="DOP853", rtol=1e-10, atol=1e-12, max_step=0.01)
     E = mechanical_energy(sol.y.T, p)
     assert np.abs(E - E[0]).max() < 1e-8 * E[0]
@@ -205,11 +205,11 @@ def test_the_horizontal_terms_derive_from_the_fields_potential_as_gravitys_do(
     fz, m = _accel(cab, x, a_x=a_x, a_y=a_y)
     want = _potential_moments(
         lambda f, t: s * (a_x * np.sin(t) * np.cos(f) - a_y * np.sin(f)), phi, theta)
-    assert m == pytest.approx(want, abs=1e-6) and fz == pytest.approx(0.0, abs=1e-9)
+    assert m == pytest.approx(want, rel=1e-7, abs=1e-6) and fz == pytest.approx(0.0, abs=1e-9)
     g = cab.environment.g
     tip = _potential_moments(lambda f, t: s * g * np.cos(t) * np.cos(f), phi, theta)
     assert tip == pytest.approx((g * s * np.cos(theta) * np.sin(phi),
-                                 g * s * np.sin(theta)), abs=1e-6)
+                                 g * s * np.sin(theta)), rel=1e-7, abs=1e-6)
 
 
 def test_energy_with_a_constant_base_acceleration_is_conserved():

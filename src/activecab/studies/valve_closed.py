@@ -30,6 +30,8 @@ MODEL = ("nonlinear 3-DOF upper frame (eqs. 3.15-3.36) on four sealed cylinders 
 
 _AXIS_STATE = (State.Z_E, State.PHI, State.THETA)
 
+_NW = int(Dist.SIZE)  # the disturbance's columns (numba takes no enum in np.empty)
+
 
 @dataclass(frozen=True)
 class ValveClosedResult:
@@ -89,7 +91,7 @@ def _integrate(x_init, w, n_sub, h, pm, pc, x0, pa0, pb0, xs, zs, fs):
     k3 = np.empty(8)
     k4 = np.empty(8)
     tmp = np.empty(8)
-    wa = np.empty(Dist.SIZE)
+    wa = np.empty(_NW)
     z = np.empty(4)
     zd = np.empty(4)
     F = np.empty(4)
@@ -104,16 +106,16 @@ def _integrate(x_init, w, n_sub, h, pm, pc, x0, pa0, pb0, xs, zs, fs):
             s0 = j / n_sub
             sm = (j + 0.5) / n_sub
             s1 = (j + 1.0) / n_sub
-            for i in range(Dist.SIZE):
+            for i in range(_NW):
                 wa[i] = w[k, i] + s0 * (w[k + 1, i] - w[k, i])
             _rhs(x, wa, pm, pc, x0, pa0, pb0, z, zd, F, k1)
-            for i in range(Dist.SIZE):
+            for i in range(_NW):
                 wa[i] = w[k, i] + sm * (w[k + 1, i] - w[k, i])
             rk4_point(x, k1, 0.5, h, tmp)
             _rhs(tmp, wa, pm, pc, x0, pa0, pb0, z, zd, F, k2)
             rk4_point(x, k2, 0.5, h, tmp)
             _rhs(tmp, wa, pm, pc, x0, pa0, pb0, z, zd, F, k3)
-            for i in range(Dist.SIZE):
+            for i in range(_NW):
                 wa[i] = w[k, i] + s1 * (w[k + 1, i] - w[k, i])
             rk4_point(x, k3, 1.0, h, tmp)
             _rhs(tmp, wa, pm, pc, x0, pa0, pb0, z, zd, F, k4)
