@@ -93,14 +93,18 @@ def test_the_lower_frame_between_samples_is_the_hermite_cubic_of_its_samples():
     dt = 1e-3
     tg = np.arange(6) * dt
     coef = [(0.01, 0.2, -3.0, 400.0), (0.002, -0.05, 8.0, -900.0), (-0.001, 0.03, 5.0, 700.0)]
-    w_grid = np.empty((tg.size, 6))
+    w_grid = np.empty((tg.size, Dist.SIZE))
     for j, (a, b, c, d) in enumerate(coef):
         w_grid[:, 2 * j] = a + b * tg + c * tg**2 + d * tg**3
         w_grid[:, 2 * j + 1] = b + 2 * c * tg + 3 * d * tg**2
+    w_grid[:, Dist.A_X], w_grid[:, Dist.A_Y] = 0.3 + 50 * tg, -0.2 - 80 * tg  # linear
     a_grid = np.zeros(tg.size)
-    w = np.empty(6)
+    w = np.empty(Dist.SIZE)
     for t in np.linspace(0.0, tg[-1], 137)[1:-1]:
         lower_frame_at(t, 1.0, w_grid, a_grid, dt, 0, w)
         for j, (a, b, c, d) in enumerate(coef):
             assert w[2 * j] == pytest.approx(a + b * t + c * t**2 + d * t**3, abs=1e-15)
             assert w[2 * j + 1] == pytest.approx(b + 2 * c * t + 3 * d * t**2, abs=1e-12)
+        assert w[Dist.A_X:] == pytest.approx([0.3 + 50 * t, -0.2 - 80 * t], abs=1e-12)
+    with pytest.raises(ValueError, match="disturbance"):  # a grid of the old six columns
+        lower_frame_at(0.002, 1.0, w_grid[:, :6].copy(), a_grid, dt, 0, w)

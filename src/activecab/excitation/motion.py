@@ -294,6 +294,8 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
     w : ndarray, shape (8,)
         Receives the disturbance.
     """
+    if w_grid.shape[1] < Dist.SIZE or w.shape[0] < Dist.SIZE:  # compiled: no bounds checks
+        raise ValueError("lower_frame_at: disturbance arrays of fewer than Dist.SIZE columns")
     n = w_grid.shape[0]
     if t <= 0.0:
         ramp = 0.5 * t_settle
