@@ -45,6 +45,24 @@ def lu_solve(w, piv, b, n):
         b[i] = s / w[i, i]
 
 
+@njit(cache=True, inline="always")
+def _pivot(w, piv, i, n):
+    """Partial pivoting at column i: the row r >= i of the largest |w[r, i]| is swapped
+    into row i, and r recorded in ``piv[i]``."""
+    k = i
+    big = abs(w[i, i])
+    for r in range(i + 1, n):
+        if abs(w[r, i]) > big:
+            big = abs(w[r, i])
+            k = r
+    piv[i] = k
+    if k != i:
+        for j in range(n):
+            t = w[i, j]
+            w[i, j] = w[k, j]
+            w[k, j] = t
+
+
 @njit(cache=True)
 def lu_factor(w, piv, n):
     """LU factorisation of ``w`` with partial pivoting, in place.
@@ -59,18 +77,7 @@ def lu_factor(w, piv, n):
         Order.
     """
     for i in range(n):
-        k = i
-        big = abs(w[i, i])
-        for r in range(i + 1, n):
-            if abs(w[r, i]) > big:
-                big = abs(w[r, i])
-                k = r
-        piv[i] = k
-        if k != i:
-            for j in range(n):
-                t = w[i, j]
-                w[i, j] = w[k, j]
-                w[k, j] = t
+        _pivot(w, piv, i, n)
         for r in range(i + 1, n):
             w[r, i] /= w[i, i]
             for j in range(i + 1, n):
@@ -98,18 +105,7 @@ def invert(w, piv, n):
         Order.
     """
     for k in range(n):
-        p = k
-        big = abs(w[k, k])
-        for r in range(k + 1, n):
-            if abs(w[r, k]) > big:
-                big = abs(w[r, k])
-                p = r
-        piv[k] = p
-        if p != k:
-            for j in range(n):
-                t = w[k, j]
-                w[k, j] = w[p, j]
-                w[p, j] = t
+        _pivot(w, piv, k, n)
         inv = 1.0 / w[k, k]
         w[k, k] = 1.0
         for j in range(n):
