@@ -22,8 +22,9 @@ stroke, its onset and full usage):
 a loop gain reduced towards the guard's centring as the strokes run out, and restored as
 they come back. Within the onset (40 mm), beta = 0 and the law is the thesis'; sigma = 0
 is the law as printed. Measured (60 s, seeds 0 / 1 / 2, A(8) m/s^2): at 2 m/s 2.07 / 14.9
-/ 1.19 printed, 1.80 / 1.63 / 1.06 with sigma = 0.8 (seed 1 touches its stops once,
-101 mm, and recovers); at 1 m/s 0.425 / 0.356 / 0.375 and 0.407 / 0.353 / 0.374. The
+/ 1.19 printed, 1.80 / 1.63 / 1.06 with sigma = 0.8 (seed 1 touches its stops twice,
+101 mm, and recovers); at 1 m/s 0.425 / 0.356 / 0.375 and 0.407 / 0.353 / 0.374 (before
+the drive's fidelity fixes of issue 17; seed 0 after them 0.426 and 0.408). The
 softening is the thesis law's own: applied to the skyhook laws, whose centring is part of
 their force, it takes that centring away and makes them strike (2 m/s seed 0: 1.96 -> 7.0).
 """
