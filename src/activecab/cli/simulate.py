@@ -56,6 +56,11 @@ def register(sub) -> None:
     parser.add_argument("--out", metavar="DIR", default="out/simulate",
                         help="output folder (default out/simulate)")
     add_overwrite_option(parser)
+    parser.add_argument("--horizontal-base", action="store_true",
+                        help="drive the plants with the mount's longitudinal and lateral "
+                             "acceleration too (the forwarder's sway and surge, a measured "
+                             "file's lateral/longitudinal columns; default: heave, roll and "
+                             "pitch only, as the thesis' drive)")
     parser.add_argument("--no-report", action="store_true",
                         help="skip report.html (default: write it)")
     parser.add_argument("--json", action="store_true",
@@ -141,7 +146,7 @@ def _simulate(args, params, scenario, columns, out: Path, start: float) -> int:
     law = f" (law {args.law})" if "active" in order else ""
     print(f"simulating {', '.join(order)}{law} on {motion.label} ({motion.duration:.0f} s), "
           f"parameter set {params.name!r}", file=sys.stderr)
-    settings = Settings()
+    settings = Settings(horizontal_base=args.horizontal_base)
     first = "detailed" if args.plant == "detailed" else "simplified"
     stream = {"out": out, "fmt": args.format, "log_every": args.store_every}
     job = run_variants(params, motion, order, law=args.law, seed=seed, settings=settings,

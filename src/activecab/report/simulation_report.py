@@ -220,6 +220,7 @@ def write_simulation_report(path: str | Path, job, params: ParameterSet,
     exc = s["excitation"]
     info = {"parameter set": f"{params.name} (base {params.base})",
             "excitation": f"{exc['label']} (kind {exc['kind']}, seed {exc['seed']})",
+            "lower-frame axes the plant takes": exc.get("plant_axes", "heave, roll, pitch"),
             "model": s["model"], "variants": ", ".join(runs),
             "control law (active)": (f"{s['law']['name']} ({s['law']['kind']})"
                                      if isinstance(s.get("law"), dict) else "thesis"),

@@ -511,7 +511,8 @@ class Cascade:
                              "log_every": s.log_every, "settle_s": s.settle_s,
                              "feedback_linearisation": s.feedback_linearisation,
                              "heave_drift_hz": s.heave_drift_hz,
-                             "stroke_rate_hz": s.stroke_rate_hz},
+                             "stroke_rate_hz": s.stroke_rate_hz,
+                             "horizontal_base": s.horizontal_base},
                 "package": f"activecab {__version__}"}
 
 

@@ -209,7 +209,10 @@ def run_main_job(params: ParameterSet, motion: MotionSource, controllers=CONTROL
     meta = dict(motion.meta)
     exc = {"kind": meta.get("kind"), "seed": meta.get("seed"),
            "speed": meta.get("speed_m_s"), "duration": motion.duration,
-           "label": motion.label, "file": meta.get("file")}
+           "label": motion.label, "file": meta.get("file"),
+           "plant_axes": ("heave, roll, pitch, longitudinal, lateral"
+                          if (settings or Settings()).horizontal_base
+                          else "heave, roll, pitch")}
     if fmt not in FORMATS:
         raise InputError("--format", fmt, f"one of {', '.join(FORMATS)}")
     for ctrl in controllers:
