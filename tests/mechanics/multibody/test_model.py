@@ -7,10 +7,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from activecab.mechanics.frame import State, input_matrix
+from activecab.errors import InputError
+from activecab.excitation.motion import SIX_AXES
+from activecab.mechanics.frame import Dist, State, input_matrix
 from activecab.mechanics.multibody.compare import sine_response, valve_closed
-from activecab.mechanics.multibody.linkage import bushing_rates, solve_pose
-from activecab.mechanics.multibody.model import DetailedModel, Numerics
+from activecab.mechanics.multibody.linkage import bushing_rates, rotation_zyx, solve_pose
+from activecab.mechanics.multibody.model import (LOWER_AXES, DetailedModel, Numerics,
+                                                 lower_feedforward)
 from activecab.params import default
 
 
@@ -35,17 +38,118 @@ def test_positive_tendon_force_pushes_the_frames_apart(frame):
     assert x[State.R] > 0 and x[State.P] > 0 and x[State.PHI] > 0 and x[State.THETA] > 0
 
 
+def _carry_upper(m, pos, vel):
+    """Put the upper frame where the lower frame's pose takes it at mid-stroke (O on the
+    lower frame's reference point, no relative rotation), moving with it: the rods and
+    cylinders are then undeformed and the lower frame feels no reaction."""
+    R = rotation_zyx(pos[3], pos[4], pos[5])
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, R.ravel())
+    psi, theta = pos[5], pos[4]
+    a_psi = np.array([0.0, 0.0, 1.0])
+    a_theta = np.array([-math.sin(psi), math.cos(psi), 0.0])
+    a_phi = np.array([math.cos(psi) * math.cos(theta), math.sin(psi) * math.cos(theta),
+                      -math.sin(theta)])
+    omega = vel[5] * a_psi + vel[4] * a_theta + vel[3] * a_phi
+    m.data.qpos[m._uq:m._uq + 7] = np.concatenate([pos[:3], quat])
+    m.data.qvel[m._uv:m._uv + 6] = np.concatenate([vel[:3], R.T @ omega])
+
+
 def test_feedforward_drive_gives_the_prescribed_acceleration(frame):
-    acc = np.array([2.0, 1.5, -0.8])           # heave m/s^2, roll, pitch rad/s^2
-    for drive, expect in (("feedforward", acc), ("overwrite", np.zeros(3))):
-        m = DetailedModel(frame, drive=drive)
-        m.set_lower_frame([0.01, 0.02, -0.01], [0.1, 0.2, 0.1], acc)
+    """All six axes of the lower frame (x, y, z, roll, pitch, yaw), at a pose with yaw and
+    pitch, where its joint-space inertia is not diagonal (lower_feedforward): the joints
+    accelerate as prescribed, to the suspension's reaction over the huge mass; the
+    three-axis form means (heave, roll, pitch). The overwrite drive leaves the body unforced: no translational and no angular
+    acceleration (a torque-free isotropic body keeps its omega), though its Euler angles
+    accelerate."""
+    assert LOWER_AXES == SIX_AXES
+    pos = np.array([0.03, -0.02, 0.01, 0.05, -0.04, 0.06])
+    vel = np.array([0.3, 0.2, 0.1, 0.4, -0.3, 0.5])
+    acc = np.array([0.7, -1.2, 2.0, 1.5, -0.8, 0.6])  # m/s^2 and rad/s^2
+    for drive in ("feedforward", "overwrite"):
+        m = DetailedModel(frame, drive=drive, gravity_compensated=True)
+        _carry_upper(m, pos, vel)
+        m.set_lower_frame(pos, vel, acc)
         m.step()
-        qacc = m.data.qacc[m._lv][[0, 2, 1]]
-        assert np.allclose(qacc, expect, atol=1e-5 * np.abs(acc).max())
-        w = m.disturbance()
+        got = m.lower_frame()
+        qacc = np.empty(6)
+        qacc[[0, 1, 2, 5, 4, 3]] = m.data.qacc[m._lv]     # joints x, y, z, yaw, pitch, roll
+        if drive == "feedforward":
+            assert np.allclose(qacc, acc, atol=1e-6 * np.abs(acc).max())
+        else:  # the forces that would give qacc: none
+            assert np.abs(lower_feedforward(got[0], got[1], qacc, 1.0, 1.0)).max() < 1e-6
+            assert np.abs(qacc[3:]).max() > 0.1
         h = m.model.opt.timestep
-        assert w[2] == pytest.approx(0.02 + 0.2 * h + 0.5 * 1.5 * h * h)
+        assert np.allclose(got[0], pos + vel * h + 0.5 * acc * h * h, atol=1e-15)
+        assert np.allclose(got[1], vel + acc * h, atol=1e-15)
+        w = m.disturbance()
+        assert w[Dist.PHI_L] == pytest.approx(pos[3] + vel[3] * h + 0.5 * acc[3] * h * h)
+        assert w[Dist.Z_L_DOT] == pytest.approx(vel[2] + acc[2] * h)
+    m = DetailedModel(frame)
+    m.set_lower_frame([0.01, 0.02, -0.01], [0.1, 0.2, 0.1], [2.0, 1.5, -0.8])
+    assert np.array_equal(m._drive.acc, [0.0, 0.0, 2.0, 1.5, -0.8, 0.0])
+    with pytest.raises(InputError):
+        m.set_lower_frame([0.0] * 6, [0.0] * 3)
+
+
+def _translate(m, axis, a, n, h=1e-3):
+    """Lower frame from rest at a constant acceleration ``a`` along x (0) or y (1) for n
+    steps of h."""
+    for k in range(n):
+        t = k * h
+        pos, vel, acc = np.zeros(6), np.zeros(6), np.zeros(6)
+        pos[axis], vel[axis], acc[axis] = 0.5 * a * t * t, a * t, a
+        m.set_lower_frame(pos, vel, acc)
+        m.step(h)
+
+
+def test_lateral_base_acceleration_on_the_locked_cab():
+    """Lower frame accelerating at a_y = 1 m/s^2 to the right (+y), cylinders locked at
+    mid-stroke, gravity compensated: the upper frame and cabin follow through the rods
+    (their lateral acceleration the base's, O lagging by the closures' give), and the
+    locks hold the roll moment of the cabin's inertial force about the joint plane.
+
+    By hand: D'Alembert's force -m_cab a_y e_y at the cabin's CG, h_cab above O, has the
+    moment h_cab e_z x (-m_cab a_y e_y) = +m_cab h_cab a_y e_x about O (positive roll,
+    right side up: the cabin leans away from the acceleration); the frame's own CG is at
+    O and the rods lie in the joint plane (geometry.rod_z = 0), so neither adds one. The
+    locks react it: sum(y_i F_i) = -m_cab h_cab a_y = -875 N m (1750 kg, 0.5 m), heave
+    and pitch unloaded."""
+    p = default("cabin")
+    a = 1.0
+    m = DetailedModel(p, gravity_compensated=True)
+    m.lock_cylinders(True)
+    _translate(m, 1, a, 400)
+    x_j, y_j = p.geometry.joints()
+    F = m.lock_forces()
+    expect = -p.cabin.mass * p.cabin.h_cab * a
+    assert y_j @ F == pytest.approx(expect, rel=5e-3)
+    assert abs(F.sum()) < 1.0 and abs(x_j @ F) < 1.0
+    assert m.data.qacc[m._uv + 1] == pytest.approx(a, rel=2e-3)
+    rel = m.relative_pose()
+    assert -2e-5 < rel[1] < 0.0          # O lags the base by the closures' give (um)
+    assert np.abs(rel[3:]).max() < 1e-6  # and neither rolls nor pitches on the locks
+
+
+@pytest.mark.parametrize("axis", [1, 0])
+def test_horizontal_base_acceleration_tilts_the_free_cab(axis):
+    """Cylinders without force, gravity compensated: a step of base acceleration a = 1
+    m/s^2 starts the cab rolling (lateral, +y) at +m_cab h_cab a / I_xx,O or pitching
+    (longitudinal, +x backward) at -m_cab h_cab a / I_yy,O (the moment of the cabin's
+    inertial force about O, pitch about y: h e_z x (-m a e_x) = -m h a e_y), I_O the
+    frame's and cabin's inertia about O; the bushings have not yet deflected."""
+    p = default("cabin")
+    c, f = p.cabin, p.frame
+    m = DetailedModel(p, gravity_compensated=True)
+    _translate(m, axis, 1.0, 40)
+    if axis == 1:
+        expect = c.mass * c.h_cab / (f.I_xx + c.I_xx + c.mass * c.h_cab**2)
+        got, other = m.data.qacc[m._uv + 3], m.data.qacc[m._uv + 4]
+    else:
+        expect = -c.mass * c.h_cab / (f.I_yy + c.I_yy + c.mass * c.h_cab**2)
+        got, other = m.data.qacc[m._uv + 4], m.data.qacc[m._uv + 3]
+    assert got == pytest.approx(expect, rel=0.01)
+    assert abs(other) < 1e-3 * abs(expect)
 
 
 @pytest.mark.parametrize("config, axis, amplitude, bound", [

@@ -3,14 +3,20 @@
 The thesis checks its 3-DOF model against a SimMechanics model generated from the CAD file;
 this is its counterpart, generated from the parameter set (:func:`mjcf`):
 
-- **lower frame**: a body on three driven joints (heave slide, pitch hinge, roll hinge, so
-  its rotation is Ry(theta_l) Rx(phi_l) as in :mod:`activecab.mechanics.kinematics`). Its
-  motion is prescribed with the right acceleration inside every step by the large-mass
-  method: the body has a huge isotropic mass and inertia (:attr:`Numerics.lower_mass`,
-  centre of mass at its joint origin, gravity compensated), so its joint-space inertia is
-  the constant diagonal diag(m, I, I); at each step its qpos and qvel are set to the
-  prescribed values and the generalized force diag(m, I, I) a is applied, so its
-  acceleration is the prescribed a to a relative error of (suspension reaction) / m.
+- **lower frame**: a body on six driven joints, all six axes of
+  :data:`~activecab.excitation.motion.SIX_AXES`: three slides along the world x, y, z
+  (longitudinal, lateral, heave of its reference point, which coincides with O at
+  mid-stroke), then hinges about z, y, x (yaw, pitch, roll), so its rotation is
+  Rz(psi_l) Ry(theta_l) Rx(phi_l), the z-y-x Euler angles of
+  :mod:`activecab.mechanics.kinematics` (MuJoCo composes a body's joints in order, each
+  hinge's axis turned by those before it). Its motion is prescribed with the right
+  acceleration inside every step by the large-mass method: the body has a huge isotropic
+  mass and inertia (:attr:`Numerics.lower_mass`, centre of mass at its joint origin,
+  gravity compensated); at each step its qpos and qvel are set to the prescribed values
+  and the generalized force of the prescribed acceleration is applied
+  (:func:`lower_feedforward`: m a on the slides and I J^T omega' on the hinges, exact for
+  an isotropic body, whose joint-space inertia I J^T J is diagonal only without yaw), so
+  its acceleration is the prescribed one to a relative error of (suspension reaction) / m.
   Overwriting qpos/qvel alone (``drive="overwrite"``) leaves a zero acceleration inside
   the step: with the cylinders locked the upper frame still follows (the stiff locks
   absorb the velocity jumps), but everything hanging on the lower frame (the rods) feels
@@ -56,9 +62,16 @@ from activecab.mechanics.multibody.linkage import (ROD_NAMES, Linkage, bushing_r
                                                    linkage_geometry)
 from activecab.params.schema import ParameterSet
 
-__all__ = ["Numerics", "mjcf", "DetailedModel", "DRIVES"]
+__all__ = ["Numerics", "mjcf", "DetailedModel", "DRIVES", "LOWER_AXES", "lower_feedforward"]
 
 DRIVES = ("feedforward", "overwrite")
+LOWER_AXES: tuple[str, ...] = ("longitudinal", "lateral", "heave", "roll", "pitch", "yaw")
+"""Columns of the lower frame's six-axis pose :meth:`DetailedModel.set_lower_frame` takes:
+x, y, z (m), roll, pitch, yaw (rad), the order of
+:data:`~activecab.excitation.motion.SIX_AXES` (a layer above; a test checks they agree)."""
+_JOINTS = ("lower_x", "lower_y", "lower_z", "lower_yaw", "lower_pitch", "lower_roll")
+_JOINT_AXIS = np.array([0, 1, 2, 5, 4, 3])  # column of LOWER_AXES each joint takes
+_THREE = np.array([2, 3, 4])  # (heave, roll, pitch) of the three-axis form in LOWER_AXES
 
 
 @dataclass(frozen=True)
@@ -175,7 +188,10 @@ def mjcf(params: ParameterSet, numerics: Numerics = Numerics(),
     M = numerics.lower_mass
     w('    <body name="lower" pos="0 0 0" gravcomp="1">')
     w(f'      <inertial pos="0 0 0" mass="{M:.9g}" diaginertia="{M:.9g} {M:.9g} {M:.9g}"/>')
+    w('      <joint name="lower_x" type="slide" axis="1 0 0"/>')
+    w('      <joint name="lower_y" type="slide" axis="0 1 0"/>')
     w('      <joint name="lower_z" type="slide" axis="0 0 1"/>')
+    w('      <joint name="lower_yaw" type="hinge" axis="0 0 1"/>')
     w('      <joint name="lower_pitch" type="hinge" axis="0 1 0"/>')
     w('      <joint name="lower_roll" type="hinge" axis="1 0 0"/>')
     zl = -L - beam
@@ -293,11 +309,67 @@ def mjcf(params: ParameterSet, numerics: Numerics = Numerics(),
     return "\n".join(out) + "\n"
 
 
+def lower_feedforward(pos, vel, acc, mass: float, inertia: float) -> np.ndarray:
+    """Generalized forces that give the driven lower frame a prescribed acceleration.
+
+    The lower frame is a rigid body of mass m and isotropic inertia I about its centre of
+    mass, at the joints' origin, on the joints of :func:`mjcf` (slides x, y, z, then
+    hinges about z, y, x). Its angular velocity is omega = psi' a_psi + theta' a_theta +
+    phi' a_phi with the hinge axes a_psi = e_z, a_theta = Rz(psi) e_y and a_phi =
+    Rz(psi) Ry(theta) e_x, so
+
+        omega' = psi'' a_psi + theta'' a_theta + phi'' a_phi + theta' psi' (a_psi x a_theta)
+                 + phi' (psi' a_psi + theta' a_theta) x a_phi,
+
+    and, as I omega is the whole angular momentum of an isotropic body (no gyroscopic
+    term), the generalized forces are m a on the slides and I a_j . omega' on hinge j
+    (virtual work of the torque I omega'). Without yaw this is I (theta'', phi''), the
+    feedforward of the three-joint model.
+
+    Parameters
+    ----------
+    pos, vel, acc : array_like, shape (6,)
+        Pose, rates and accelerations in the order of :data:`LOWER_AXES`.
+    mass, inertia : float
+        m (kg) and I (kg m^2) of the lower frame.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        The forces (N) and torques (N m) on the joints in the order of :func:`mjcf`
+        (x, y, z, yaw, pitch, roll).
+    """
+    psi, theta = pos[5], pos[4]
+    d_phi, d_theta, d_psi = vel[3], vel[4], vel[5]
+    cp, sp, ct, st = math.cos(psi), math.sin(psi), math.cos(theta), math.sin(theta)
+    a_psi = np.array([0.0, 0.0, 1.0])
+    a_theta = np.array([-sp, cp, 0.0])
+    a_phi = np.array([cp * ct, sp * ct, -st])
+    wdot = (acc[5] * a_psi + acc[4] * a_theta + acc[3] * a_phi
+            + d_theta * d_psi * np.cross(a_psi, a_theta)
+            + d_phi * np.cross(d_psi * a_psi + d_theta * a_theta, a_phi))
+    return np.array([mass * acc[0], mass * acc[1], mass * acc[2], inertia * (a_psi @ wdot),
+                     inertia * (a_theta @ wdot), inertia * (a_phi @ wdot)])
+
+
+def _six(a, name: str) -> np.ndarray:
+    """A six-axis vector (:data:`LOWER_AXES`) of a three- or six-axis one."""
+    a = np.asarray(a, float)
+    if a.shape == (3,):  # (heave, roll, pitch) of LowerFrameMotion.position
+        out = np.zeros(6)
+        out[_THREE] = a
+        return out
+    if a.shape != (6,) or not np.isfinite(a).all():
+        raise InputError(f"lower frame {name}", np.asarray(a).tolist(), "three (heave, "
+                         "roll, pitch) or six (x, y, z, roll, pitch, yaw) finite numbers")
+    return a.copy()
+
+
 @dataclass
 class _Drive:
-    pos: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    vel: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    acc: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    pos: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    vel: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    acc: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
 
 class DetailedModel:
@@ -336,8 +408,7 @@ class DetailedModel:
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         m = self.model
-        jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
-               for n in ("lower_z", "lower_pitch", "lower_roll")]
+        jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in _JOINTS]
         self._lq = np.array([m.jnt_qposadr[j] for j in jid])
         self._lv = np.array([m.jnt_dofadr[j] for j in jid])
         up = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "upper")
@@ -350,8 +421,6 @@ class DetailedModel:
                                                   f"lock{i + 1}") for i in range(4)])
         self._sens_len = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "length1")
         self._sens_rate = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "rate1")
-        # joint-space inertia of the lower frame's three driven joints: diag(m, I, I)
-        self._lower_inertia = np.full(3, numerics.lower_mass)
         self._rv = np.zeros(3)
         self.reset()
 
@@ -367,16 +436,30 @@ class DetailedModel:
     def time(self) -> float:
         return float(self.data.time)
 
-    def set_lower_frame(self, position, velocity, acceleration=(0.0, 0.0, 0.0)) -> None:
-        """Prescribe the lower frame's heave (m), roll and pitch (rad) and their rates.
+    def set_lower_frame(self, position, velocity, acceleration=None) -> None:
+        """Prescribe the lower frame's pose, rates and accelerations.
 
-        Values hold at the current time; within :meth:`step` they are extrapolated with
-        constant acceleration. Columns in the order (heave, roll, pitch) of
-        :class:`~activecab.excitation.motion.LowerFrameMotion`.
+        Six axes in the order of :data:`LOWER_AXES` (x, y, z of its reference point in m,
+        roll, pitch, yaw in rad: :meth:`~activecab.excitation.motion.LowerFrameMotion.six_axis`),
+        or three, (heave, roll, pitch) as
+        :attr:`~activecab.excitation.motion.LowerFrameMotion.position`, the others then
+        zero. Values hold at the current time; within :meth:`step` they are extrapolated
+        with constant acceleration (default zero).
+
+        Raises
+        ------
+        InputError
+            If an argument is not three or six finite numbers, or their lengths differ.
         """
-        self._drive = _Drive(np.asarray(position, float).copy(),
-                             np.asarray(velocity, float).copy(),
-                             np.asarray(acceleration, float).copy())
+        pos, vel = _six(position, "position"), _six(velocity, "velocity")
+        acc = (np.zeros(6) if acceleration is None
+               else _six(acceleration, "acceleration"))
+        if len({np.size(a) for a in (position, velocity, acceleration)
+                if a is not None}) > 1:
+            raise InputError("lower frame", (np.size(position), np.size(velocity),
+                                             np.size(acceleration)),
+                             "position, velocity and acceleration of the same axes")
+        self._drive = _Drive(pos, vel, acc)
 
     def set_cylinder_forces(self, F) -> None:
         """Cylinder forces F_1..F_4 (N), positive pushing the frames apart (eq. 3.18)."""
@@ -427,11 +510,10 @@ class DetailedModel:
         d, dr = self.data, self._drive
         pos = dr.pos + dr.vel * tau + 0.5 * dr.acc * tau * tau
         vel = dr.vel + dr.acc * tau
-        # joint order (z, pitch, roll) against (heave, roll, pitch)
-        order = [0, 2, 1]
-        d.qpos[self._lq] = pos[order]
-        d.qvel[self._lv] = vel[order]
-        d.qfrc_applied[self._lv] = (self._lower_inertia * dr.acc[order]
+        d.qpos[self._lq] = pos[_JOINT_AXIS]
+        d.qvel[self._lv] = vel[_JOINT_AXIS]
+        m = self.numerics.lower_mass
+        d.qfrc_applied[self._lv] = (lower_feedforward(pos, vel, dr.acc, m, m)
                                     if self.drive == "feedforward" else 0.0)
 
     def step(self, dt: float | None = None) -> None:
@@ -472,18 +554,41 @@ class DetailedModel:
         x[State.V_BZ] = (R.T @ v_world)[2]
         x[State.PHI], x[State.THETA] = phi, theta
         x[State.R], x[State.P] = w_body[0], w_body[1]
-        x[State.PHI_D] = phi - d.qpos[self._lq[2]]
-        x[State.THETA_D] = theta - d.qpos[self._lq[1]]
+        x[State.PHI_D] = phi - d.qpos[self._lq[5]]
+        x[State.THETA_D] = theta - d.qpos[self._lq[4]]
         return x
 
     def disturbance(self) -> np.ndarray:
         """The lower frame's present motion as the 3-DOF disturbance (:class:`Dist`)."""
         d = self.data
         w = np.empty(Dist.SIZE)
-        w[Dist.Z_L], w[Dist.Z_L_DOT] = d.qpos[self._lq[0]], d.qvel[self._lv[0]]
-        w[Dist.PHI_L], w[Dist.PHI_L_DOT] = d.qpos[self._lq[2]], d.qvel[self._lv[2]]
-        w[Dist.THETA_L], w[Dist.THETA_L_DOT] = d.qpos[self._lq[1]], d.qvel[self._lv[1]]
+        w[Dist.Z_L], w[Dist.Z_L_DOT] = d.qpos[self._lq[2]], d.qvel[self._lv[2]]
+        w[Dist.PHI_L], w[Dist.PHI_L_DOT] = d.qpos[self._lq[5]], d.qvel[self._lv[5]]
+        w[Dist.THETA_L], w[Dist.THETA_L_DOT] = d.qpos[self._lq[4]], d.qvel[self._lv[4]]
         return w
+
+    def lower_frame(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The lower frame's present six-axis pose, rates and prescribed accelerations
+        (:data:`LOWER_AXES`)."""
+        d = self.data
+        pos, vel = np.empty(6), np.empty(6)
+        pos[_JOINT_AXIS] = d.qpos[self._lq]
+        vel[_JOINT_AXIS] = d.qvel[self._lv]
+        return pos, vel, self._drive.acc.copy()
+
+    def lock_forces(self) -> np.ndarray:
+        """The forces (N) the locked cylinders carry, positive pushing the frames apart
+        (as :meth:`set_cylinder_forces`): the tendon equalities' constraint forces at the
+        present state (each :meth:`step` ends with a forward pass), zero for an unlocked
+        cylinder. MuJoCo applies J^T f to the system with
+        J the gradient of the constraint L - L_0 - polycoef[0], that of the tendon
+        length, so a positive f extends the cylinder."""
+        d = self.data
+        out = np.zeros(4)
+        rows = np.flatnonzero(d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY)
+        for i, eq in enumerate(self._locks):
+            out[i] = d.efc_force[rows[d.efc_id[rows] == eq]].sum()
+        return out
 
     def strokes(self) -> tuple[np.ndarray, np.ndarray]:
         """Stroke sensors: cylinder displacement from mid-stroke (m) and rate (m/s)."""
