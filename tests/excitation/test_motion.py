@@ -94,3 +94,41 @@ def test_segments_skip_the_finite_check_but_not_the_shapes():
     assert np.isnan(unchecked.segment(0, 5).position[3, 0])
     with pytest.raises(InputError, match="shape"):
         LowerFrameMotion(m.t, bad[1:], m.velocity, m.acceleration, "x", check_finite=False)
+
+
+def test_horizontal_at_settles_like_the_lower_frame_and_interpolates():
+    """horizontal_at: at rest at the start of settling, rates ramping linearly to the
+    first rates, positions the integral of the rates meeting the first sample at t = 0,
+    the acceleration the ramp's slope; then the samples interpolated, the last held; and
+    the same ramp on the heave, roll and pitch as lower_frame_at's."""
+    from activecab.excitation.motion import horizontal_at, lower_frame_at
+
+    m = _motion()
+    hp, hv, ha = m.horizontal_position, m.horizontal_velocity, m.horizontal_acceleration
+    t_settle = 2.0
+    t = np.linspace(-t_settle, 0.0, 20001)
+    out = [horizontal_at(ti, t_settle, hp, hv, ha, m.dt, 0) for ti in t]
+    pos, vel, acc = (np.array([o[k] for o in out]) for k in range(3))
+    assert np.all(vel[t <= -1.0] == 0.0) and np.all(acc[t < -1.0] == 0.0)
+    assert np.allclose(pos[-1], hp[0], rtol=0, atol=1e-15)
+    assert np.allclose(vel[-1], hv[0], rtol=0, atol=1e-15)
+    integral = np.concatenate([np.zeros((1, 3)), np.cumsum(
+        0.5 * (vel[1:] + vel[:-1]) * np.diff(t)[:, None], axis=0)])
+    assert np.allclose(pos - pos[0], integral, atol=1e-9)
+    assert np.allclose(acc[t > -1.0], hv[0] / 1.0)
+    # the three axes of lower_frame_at on the same ramp: its position at -t_settle
+    w_grid = np.ascontiguousarray(m.disturbance())
+    w = np.empty(w_grid.shape[1])
+    lower_frame_at(-0.3, t_settle, w_grid, m.acceleration[:, 0].copy(), m.dt, 0, w)
+    p3, v3, _ = horizontal_at(-0.3, t_settle, m.position, m.velocity, m.acceleration,
+                              m.dt, 0)
+    assert np.allclose(p3, w[0:6:2], atol=1e-15) and np.allclose(v3, w[1:6:2], atol=1e-15)
+    # interpolation in a segment that starts at sample 10, and the end held
+    seg = m.segment(10, 20)
+    p, v, a = horizontal_at(0.1234, t_settle, seg.horizontal_position,
+                            seg.horizontal_velocity, seg.horizontal_acceleration, m.dt, 10)
+    f = 0.34
+    assert np.allclose(p, hp[12] + f * (hp[13] - hp[12]))
+    assert np.allclose(a, ha[12] + f * (ha[13] - ha[12]))
+    p, v, a = horizontal_at(5.0, t_settle, hp, hv, ha, m.dt, 0)
+    assert np.array_equal(p, hp[-1]) and np.array_equal(v, hv[-1])

@@ -38,7 +38,7 @@ from activecab.mechanics.frame import Dist
 from activecab.names import AXES
 
 __all__ = ["LowerFrameMotion", "MotionSource", "AXES", "HORIZONTAL_AXES", "SIX_AXES",
-           "lower_frame_at"]
+           "lower_frame_at", "horizontal_at"]
 
 HORIZONTAL_AXES: tuple[str, ...] = ("longitudinal", "lateral", "yaw")
 """Columns of the horizontal arrays: x (m, backward), y (m, right), yaw psi (rad)."""
@@ -300,3 +300,57 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
     for j in range(Dist.SIZE):
         w[j] = w_grid[i, j] + f * (w_grid[i + 1, j] - w_grid[i, j])
     return a_grid[i] + f * (a_grid[i + 1] - a_grid[i])
+
+
+def horizontal_at(t: float, t_settle: float, position: np.ndarray, velocity: np.ndarray,
+                  acceleration: np.ndarray, dt_w: float, i0: int
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The mount's horizontal motion at time ``t``: the sibling of :func:`lower_frame_at`
+    for the arrays of :data:`HORIZONTAL_AXES`.
+
+    From t = 0 on, the motion's samples, linearly interpolated (the last held past the
+    end). While the suspension settles (t < 0) the same ramp as :func:`lower_frame_at`:
+    at rest until -t_settle / 2, then the rates ramp linearly from zero to the motion's
+    first rates v_0, arriving at its first position x_0 at t = 0:
+
+        x(t) = x_0 - v_0 T (1 - s^2) / 2,   x'(t) = v_0 s,   x''(t) = v_0 / T,
+        s = 1 + t / T,   T = t_settle / 2,
+
+    a position, rate and acceleration consistent with each other (a body driven by them,
+    as the multibody model's lower frame, moves without a jump).
+
+    Parameters
+    ----------
+    t : float
+        Time (s).
+    t_settle : float
+        Length of the settling phase before t = 0 (s).
+    position, velocity, acceleration : ndarray, shape (M, 3)
+        A segment of the motion's horizontal arrays (its samples ``i0`` .. ``i0 + M - 1``,
+        :meth:`MotionSource.segment`): it must hold the two samples about ``t``, and the
+        first sample (i0 = 0) while settling.
+    dt_w : float
+        Sample time (s).
+    i0 : int
+        The motion's sample at the segment's first row.
+
+    Returns
+    -------
+    position, velocity, acceleration : ndarray, shape (3,)
+        Columns of :data:`HORIZONTAL_AXES` (m, rad and their derivatives).
+    """
+    if t <= 0.0:
+        ramp = 0.5 * t_settle
+        s = 1.0 if ramp <= 0.0 else max(0.0, 1.0 + t / ramp)
+        v0 = np.asarray(velocity[0], float)
+        acc = v0 / ramp if ramp > 0.0 and s > 0.0 else np.zeros(3)
+        return position[0] - 0.5 * v0 * ramp * (1.0 - s * s), v0 * s, acc
+    n = position.shape[0]
+    u = t / dt_w
+    i = int(u)
+    f = u - i
+    i -= i0
+    if i >= n - 1:
+        return (np.array(position[n - 1], float), np.array(velocity[n - 1], float),
+                np.array(acceleration[n - 1], float))
+    return tuple(a[i] + f * (a[i + 1] - a[i]) for a in (position, velocity, acceleration))

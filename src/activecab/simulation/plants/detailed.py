@@ -11,6 +11,14 @@ pressures advanced with the cylinder positions and rates at its start (ROS2 of
 accurate for the oil column's 30-250 Hz at that step. During the settling phase the lower
 frame moves smoothly from rest to its first pose.
 
+The lower frame is driven in all six axes (:meth:`DetailedModel.set_lower_frame`): the
+heave, roll and pitch of the run's drive (the same as the 3-DOF plant's, read with
+:func:`~activecab.excitation.motion.lower_frame_at`'s settling ramp) and the mount's
+longitudinal and lateral translation and yaw (the drive's horizontal arrays,
+:func:`~activecab.excitation.motion.horizontal_at`, the same ramp); zero for a drive
+without them. So the rods carry the base's horizontal accelerations to the upper frame
+and the cabin, whose inertial moments about the joints the roll and pitch loops fight.
+
 It runs in Python around compiled pieces, at a few simulated seconds per wall second: for
 comparisons, not for sweeps.
 """
@@ -22,7 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
-from activecab.excitation.motion import lower_frame_at
+from activecab.excitation.motion import horizontal_at, lower_frame_at
 from activecab.hydraulics.cylinder import piston_force
 from activecab.hydraulics.locked import valve_closed_force
 from activecab.hydraulics.single import chamber_rhs_flows
@@ -145,17 +153,30 @@ class DetailedPlant:
         self._w = np.empty(Dist.SIZE)
         d = run.drive
         lower_frame_at(-self._settle, self._settle, d.w, d.a, d.dt, d.i0, self._w)
-        self._rest = self._w[0::2].copy()
+        self._rest = self._six(self._w[0:6:2], self._horizontal(run, -self._settle)[0])
         self._prev = None  # the frame's rates at the last sample, for the accelerometer
 
+    @staticmethod
+    def _six(heave_roll_pitch, horizontal) -> np.ndarray:
+        """Six axes (x, y, z, roll, pitch, yaw: SIX_AXES) of the two three-axis parts."""
+        (z, phi, theta), (x, y, psi) = heave_roll_pitch, horizontal
+        return np.array([x, y, z, phi, theta, psi])
+
+    def _horizontal(self, run, t: float):
+        m = run.window
+        return horizontal_at(t, self._settle, m.horizontal_position, m.horizontal_velocity,
+                             m.horizontal_acceleration, run.drive.dt, run.drive.i0)
+
     def _lower(self, run, t: float):
+        """The lower frame's six-axis pose, rates and accelerations at ``t`` (SIX_AXES) and
+        its heave acceleration (m/s^2) as the 3-DOF plant's drive gives it."""
         m = run.window  # the segment of the motion this call reaches (Cascade._window)
         d = run.drive
         if t <= 0.0:
             # settling: the MuJoCo linkage starts level at zero, so the lower frame first
             # moves smoothly to the simplified plant's resting pose, then follows its ramp
-            # of the rates into the first motion (lower_frame_at), meeting it at t = 0
-            # without a velocity step
+            # of the rates into the first motion (lower_frame_at, horizontal_at), meeting
+            # it at t = 0 without a velocity step
             half = 0.5 * self._settle
             if t <= -half:
                 s, ds, dds = _smooth((t + self._settle) / half)
@@ -163,13 +184,16 @@ class DetailedPlant:
                 return r * s, r * ds / half, r * dds / half**2, 0.0
             w = self._w
             a_l = lower_frame_at(t, self._settle, d.w, d.a, d.dt, d.i0, w)
-            return w[0::2].copy(), w[1::2].copy(), m.velocity[0] / half, float(a_l)
+            hp, hv, ha = self._horizontal(run, t)
+            return (self._six(w[0:6:2], hp), self._six(w[1:6:2], hv),
+                    self._six(m.velocity[0] / half, ha), float(a_l))
         i = min(int(t / d.dt), run.motion.n_samples - 2)
         f = t / d.dt - i
         i -= d.i0
         lerp = lambda a: a[i] + f * (a[i + 1] - a[i])  # noqa: E731
-        return lerp(m.position), lerp(m.velocity), lerp(m.acceleration), float(
-            lerp(m.acceleration[:, 0]))
+        hp, hv, ha = self._horizontal(run, t)
+        return (self._six(lerp(m.position), hp), self._six(lerp(m.velocity), hv),
+                self._six(lerp(m.acceleration), ha), float(lerp(m.acceleration[:, 0])))
 
     def _truth(self, run, x, z, a_l, truth) -> None:
         """True values of the measured channels (:data:`~activecab.sensors.channels.Meas`)."""
@@ -246,7 +270,7 @@ class DetailedPlant:
         ctl = run.ctl
         row[Log.T] = t
         row[Log.FRAME:Log.FRAME + State.SIZE] = x
-        row[Log.W:Log.W + 6] = (pos[0], vel[0], pos[1], vel[1], pos[2], vel[2])
+        row[Log.W:Log.W + 6] = (pos[2], vel[2], pos[3], vel[3], pos[4], vel[4])
         row[Log.A_L] = a_l
         row[Log.X:Log.X + 4] = xs
         row[Log.F:Log.F + 4] = F
