@@ -6,8 +6,9 @@ import math
 import pytest
 
 from activecab.cli import main
-from activecab.mechanics.multibody.compare import (drive_check, neglected_motions,
-                                                   sine_response, valve_closed)
+from activecab.mechanics.multibody.compare import (base_sine_response, drive_check,
+                                                   neglected_motions, sine_response,
+                                                   valve_closed)
 from activecab.mechanics.multibody.linkage import bushing_rates
 from activecab.mechanics.multibody.model import Numerics
 from activecab.params import default
@@ -22,8 +23,11 @@ def small():
                           drive=d) for d in ("feedforward", "overwrite")]
     drive = drive_check(p, duration=4.5, ramp=0.5, numerics=Numerics())
     conv = {"axis": "roll", "freq_hz": 3.0, "timestep_s": 5e-4, "amplitude_change_rel": 0.0}
+    cabin = default("cabin")
+    base = [base_sine_response(cabin, "lateral", 3.0, duration=5.0, ramp=0.5)]
     return ModelComparison(p, Numerics(), 8.0, [case], valve, drive, conv,
-                           neglected_motions(p, n_grid=3), bushing_rates(p), 1.0)
+                           neglected_motions(p, n_grid=3), bushing_rates(p), 1.0, base,
+                           cabin)
 
 
 def test_summary_has_the_keys_the_issue_asks_for(small):
@@ -37,13 +41,30 @@ def test_summary_has_the_keys_the_issue_asks_for(small):
     assert out["loop_closure"]["max_position_m"] < 1e-5
     assert out["provenance"]["params"] == "frame"
     assert out["drive_check"]["ratio_to_simplified"]["feedforward"] > 0
+    b = out["base_excitation"]
+    assert b["params"] == "cabin" and "gravity off" in b["conditions"]
+    c = b["cases"][0]
+    assert (c["excitation"], c["response"], c["freq_hz"]) == ("lateral", "roll", 3.0)
+    assert c["acceleration_amplitude_m_s2"] == 0.5
+    assert c["detailed_over_by_hand"] == pytest.approx(1.0, abs=0.02)
+    assert {"amplitude_simplified_rad", "phase_simplified_deg", "amplitude_detailed_rad",
+            "phase_detailed_deg", "amplitude_ratio", "phase_diff_deg"} <= set(c)
+
+
+def test_the_table_prints_the_base_cases(small, capsys):
+    from activecab.cli.compare_models import _print_base
+
+    _print_base(json.loads(json.dumps(summary(small)["base_excitation"])))
+    text = capsys.readouterr().out
+    assert "lateral" in text and "roll" in text and "0.5 m/s^2" in text
 
 
 def test_figures_are_written(small, tmp_path):
     from activecab.report.model_figures import comparison_figures
 
     paths = comparison_figures(small, tmp_path)
-    assert {p.name for p in paths} == {"comparison_roll.png", "valve_closed.png"}
+    assert {p.name for p in paths} == {"comparison_roll.png", "valve_closed.png",
+                                       "comparison_base_lateral.png"}
     assert all(p.stat().st_size > 1000 for p in paths)
 
 

@@ -1,5 +1,7 @@
 """``activecab compare-models``: the detailed multibody model against the 3-DOF model
-(thesis 3.10), on the ``frame`` configuration as the thesis compares them."""
+(thesis 3.10), on the ``frame`` configuration as the thesis compares them, and 3.10.3
+repeated with the base moving laterally and longitudinally on the ``cabin``
+configuration (the frame alone has no moment about its joints to show)."""
 
 from __future__ import annotations
 
@@ -14,7 +16,7 @@ from activecab.errors import InputError
 def register(sub) -> None:
     parser = sub.add_parser("compare-models", help="compare the MuJoCo multibody model "
                             "with the 3-DOF model (3.10): sine cases, valve closed, "
-                            "neglected motions")
+                            "neglected motions, lateral and longitudinal base sines")
     add_params_options(parser, config=False)
     add_json_option(parser, "the comparison as JSON")
     parser.add_argument("--out", metavar="DIR", default=None,
@@ -37,6 +39,7 @@ def _run(args) -> int:
     from activecab.params import resolve
 
     params = resolve("frame", args.params)
+    cabin = _cabin(args.params)
     from activecab.studies.compare_models import compare_models, summary
 
     folder = None if args.out is None else OutputFolder(args.out, args.overwrite)
@@ -47,7 +50,8 @@ def _run(args) -> int:
         print(f"  compare-models: {done}/{total} {label} ({time.perf_counter() - t0:.0f} s)",
               file=sys.stderr, flush=True)
 
-    result = compare_models(params, duration=args.duration, progress=progress)
+    result = compare_models(params, duration=args.duration, progress=progress,
+                            base_params=cabin)
     out = summary(result)
     if folder is not None:
         from activecab.outputs import write_text
@@ -64,6 +68,22 @@ def _run(args) -> int:
         return 0
     _print(out)
     return 0
+
+
+def _cabin(params_file):
+    """The ``cabin`` configuration with the file's overrides, for the base cases: the
+    file is a ``frame`` set (or sets no base), its overrides go on the cabin's base."""
+    from activecab.params import default, from_mapping
+
+    if params_file is None:
+        return default("cabin")
+    from activecab.files import read_toml
+
+    data = read_toml(params_file, "parameter file")
+    data["base"] = "cabin"
+    data.setdefault("name", Path(params_file).stem)
+    data["name"] = f"{data['name']} on the cabin"
+    return from_mapping(data, origin=params_file)
 
 
 def _render(params, d: Path, skip: bool, files: list) -> dict:
@@ -116,7 +136,33 @@ def _print(out: dict) -> None:
           f"{lc['max_orientation_rad']:.3g} rad; halving the step changes the "
           f"{ts['axis']} {ts['freq_hz']:g} Hz amplitude by "
           f"{100 * ts['amplitude_change_rel']:.3g} %")
+    _print_base(out.get("base_excitation"))
     sp = out["speed_sim_s_per_wall_s"]
     print(f"speed: {sp['min']:.3g}-{sp['max']:.3g} simulated s per wall s")
     for f in out.get("files", []):
         print(f"wrote {f}")
+
+
+def _print_base(b) -> None:
+    if not b:
+        return
+    c0 = b["cases"][0] if b["cases"] else {}
+    print(f"\nbase excitation (3.10.3 with the lower frame moving): parameter set "
+          f"{b['params']!r}, {c0.get('acceleration_amplitude_m_s2', 0):g} m/s^2 sine, "
+          f"cylinders without force, gravity off; angle amplitude (rad) and phase (deg) "
+          "against the acceleration")
+    print(f"{'base':<12} {'angle':<5} {'f (Hz)':>6} {'A 3-DOF':>10} {'ph 3-DOF':>8} "
+          f"{'A MuJoCo':>10} {'ph MuJoCo':>9} {'A by hand':>10} {'ph hand':>8} "
+          f"{'ratio':>6} {'dphase':>7}")
+
+    def num(v, fmt):
+        return "-" if v is None else format(v, fmt)
+
+    for c in b["cases"]:
+        print(f"{c['excitation']:<12} {c['response']:<5} {c['freq_hz']:>6g} "
+              f"{num(c['amplitude_simplified_rad'], '10.4g'):>10} "
+              f"{num(c['phase_simplified_deg'], '8.2f'):>8} "
+              f"{c['amplitude_detailed_rad']:>10.4g} {c['phase_detailed_deg']:>9.2f} "
+              f"{c['amplitude_by_hand_rad']:>10.4g} {c['phase_by_hand_deg']:>8.2f} "
+              f"{num(c['amplitude_ratio'], '6.3f'):>6} {num(c['phase_diff_deg'], '7.2f'):>7}")
+    print(f"3-DOF: {b['simplified']}")

@@ -27,8 +27,9 @@ def _save(fig, path: Path) -> Path:
 
 
 def comparison_figures(result, out_dir: str | Path) -> list[Path]:
-    """Write ``comparison_<axis>.png`` (figs. 3.8-3.10) and ``valve_closed.png``
-    (figs. 3.6-3.7) for a :class:`~activecab.studies.compare_models.ModelComparison`.
+    """Write ``comparison_<axis>.png`` (figs. 3.8-3.10), ``valve_closed.png``
+    (figs. 3.6-3.7) and ``comparison_base_<excitation>.png`` (the base-excitation cases)
+    for a :class:`~activecab.studies.compare_models.ModelComparison`.
 
     Parameters
     ----------
@@ -42,7 +43,8 @@ def comparison_figures(result, out_dir: str | Path) -> list[Path]:
     Returns
     -------
     list of Path
-        The files written, in the order roll, pitch, heave, valve closed.
+        The files written, in the order roll, pitch, heave, valve closed, lateral and
+        longitudinal base excitation.
     """
     out = Path(out_dir)
     paths = []
@@ -92,4 +94,34 @@ def comparison_figures(result, out_dir: str | Path) -> list[Path]:
                      "gravity acting; synthetic lower-frame sines", fontsize=8)
         fig.tight_layout()
         paths.append(_save(fig, out / "valve_closed.png"))
+    for excitation in ("lateral", "longitudinal"):
+        cases = [c for c in result.base if c.excitation == excitation]
+        if cases:
+            paths.append(_base_figure(result, excitation, cases, out))
     return paths
+
+
+def _base_figure(result, excitation: str, cases: list, out: Path) -> Path:
+    name, unit, scale = _LABEL[cases[0].response]
+    fig, axes = plt.subplots(len(cases), 1, figsize=(8, 2.2 * len(cases) + 0.8),
+                             squeeze=False)
+    for ax, c in zip(axes[:, 0], cases):
+        keep = c.t >= c.t[-1] - max(4.0, 2.0 / c.freq_hz)
+        if c.y_simplified is not None:
+            ax.plot(c.t[keep], scale * c.y_simplified[keep], label="3-DOF (simplified)")
+        ax.plot(c.t[keep], scale * c.y_detailed[keep], "--", label="multibody (detailed)")
+        ax.set_ylabel(f"{name} ({unit})")
+        title = (f"{c.freq_hz:g} Hz, {c.acceleration_amplitude:g} m/s^2: detailed / by hand "
+                 f"{c.detailed.amplitude / abs(c.reference):.3f}")
+        if c.amplitude_ratio is not None:
+            title += (f", detailed / 3-DOF {c.amplitude_ratio:.3f}, phase "
+                      f"{c.phase_diff_deg:+.2f} deg")
+        ax.set_title(title, fontsize=9)
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=8, loc="upper right")
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.suptitle(f"{name} under a {excitation} base sine: cylinders without force, gravity "
+                 f"off\nparameter set {cases[0].params!r}; 3-DOF model vs MuJoCo multibody "
+                 "model; synthetic lower-frame sine accelerations", fontsize=8)
+    fig.tight_layout()
+    return _save(fig, out / f"comparison_base_{excitation}.png")

@@ -9,7 +9,12 @@
   qpos/qvel alone;
 - the drive check (:func:`~activecab.mechanics.multibody.compare.drive_check`);
 - the time-step convergence: one case again at half the MuJoCo step;
-- the motions the 3-DOF model neglects, next to eqs. 3.1-3.4.
+- the motions the 3-DOF model neglects, next to eqs. 3.1-3.4;
+- 3.10.3 repeated with the base moving (with ``base_params``, the ``cabin``
+  configuration): the lower frame in a lateral and a longitudinal sine acceleration of
+  0.5 m/s^2 at the same frequencies, the cylinders without force, gravity off; the
+  upper frame's roll and pitch on both models and by hand
+  (:func:`~activecab.mechanics.multibody.compare.base_sine_response`).
 
 It returns a :class:`ModelComparison`; :func:`summary` turns it into the JSON the CLI
 prints. Nothing here prints or writes files.
@@ -17,14 +22,17 @@ prints. Nothing here prints or writes files.
 
 from __future__ import annotations
 
+import cmath
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 from activecab import __version__
-from activecab.mechanics.multibody.compare import (THESIS_AMPLITUDES, THESIS_FREQUENCIES_HZ,
-                                                   DriveCheck, Neglected, SineResponse,
-                                                   ValveClosed, drive_check,
+from activecab.mechanics.multibody.compare import (BASE_ACCELERATION, BASE_AXES,
+                                                   THESIS_AMPLITUDES, THESIS_FREQUENCIES_HZ,
+                                                   BaseSineResponse, DriveCheck, Neglected,
+                                                   SineResponse, ValveClosed,
+                                                   base_sine_response, drive_check,
                                                    neglected_motions, sine_response,
                                                    valve_closed)
 from activecab.mechanics.multibody.linkage import BushingRates, bushing_rates
@@ -54,12 +62,15 @@ class ModelComparison:
     neglected: Neglected
     bushings: BushingRates
     wall_s: float
+    base: list[BaseSineResponse] = field(default_factory=list)
+    base_params: ParameterSet | None = None
 
 
 def compare_models(params: ParameterSet, numerics: Numerics = Numerics(),
                    freqs=THESIS_FREQUENCIES_HZ, axes=AXES, duration: float = 16.0,
                    convergence_case: tuple[str, float] = ("roll", 1.0),
-                   progress=None) -> ModelComparison:
+                   progress=None, base_params: ParameterSet | None = None,
+                   base_excitations=tuple(BASE_AXES)) -> ModelComparison:
     """Run the comparison of 3.10 (see the module docstring).
 
     Parameters
@@ -75,13 +86,19 @@ def compare_models(params: ParameterSet, numerics: Numerics = Numerics(),
     convergence_case : (axis, freq_hz)
     progress : callable, optional
         Called as ``progress(done, total, label)`` after each case (``label`` names it).
+    base_params : ParameterSet, optional
+        A set with a cabin for the base-excitation cases (the frame alone has its CG at O,
+        so no moment arises); none run without it.
+    base_excitations : sequence
+        Their excitations (``"lateral"``, ``"longitudinal"``), each at every frequency.
     """
     t0 = time.perf_counter()
     axis, freq = convergence_case
     n_sine = len(axes) * len(freqs)
     n_valve = 2 * len(VALVE_CLOSED_CASES)
     extra = not any(a == axis and f == freq for a in axes for f in freqs)
-    total = n_sine + n_valve + 2 + int(extra)
+    n_base = 0 if base_params is None else len(base_excitations) * len(freqs)
+    total = n_sine + n_valve + 2 + int(extra) + n_base
     done = 0
 
     def tick(label: str) -> None:
@@ -117,17 +134,70 @@ def compare_models(params: ParameterSet, numerics: Numerics = Numerics(),
             "phase_change_deg": abs(math.degrees(half.detailed.phase
                                                  - base.detailed.phase)),
             "closure_pos_m": base.closure_pos_m, "closure_pos_half_m": half.closure_pos_m}
+    base = []
+    if base_params is not None:
+        for e in base_excitations:
+            for f in freqs:
+                base.append(base_sine_response(base_params, e, f, duration=duration,
+                                               numerics=numerics))
+                tick(f"{e} base sine {f:g} Hz")
     return ModelComparison(params, numerics, duration, cases, valve, drive, conv,
                            neglected_motions(params), bushing_rates(params),
-                           time.perf_counter() - t0)
+                           time.perf_counter() - t0, base, base_params)
 
 
 def _units(axis: str) -> str:
     return "m" if axis == "heave" else "rad"
 
 
+def _base_summary(result: ModelComparison) -> dict | None:
+    """The base-excitation cases, or None when none ran."""
+    if result.base_params is None:
+        return None
+    rows = []
+    for c in result.base:
+        s, ref = c.simplified, c.reference
+        rows.append({
+            "excitation": c.excitation, "response": c.response, "freq_hz": c.freq_hz,
+            "acceleration_amplitude_m_s2": c.acceleration_amplitude,
+            "amplitude_simplified_rad": None if s is None else s.amplitude,
+            "phase_simplified_deg": None if s is None else math.degrees(s.phase),
+            "amplitude_detailed_rad": c.detailed.amplitude,
+            "phase_detailed_deg": math.degrees(c.detailed.phase),
+            "amplitude_by_hand_rad": abs(ref),
+            "phase_by_hand_deg": math.degrees(cmath.phase(ref)),
+            "amplitude_ratio": c.amplitude_ratio, "phase_diff_deg": c.phase_diff_deg,
+            "detailed_over_by_hand": c.detailed.amplitude / abs(ref) if ref else None,
+            "cross_amplitude_detailed_rad": c.cross_detailed,
+            "max_relative_displacement_mm": c.max_relative_mm,
+            "max_relative_yaw_deg": c.max_yaw_deg,
+            "fit_rms_residual_rel_detailed": c.detailed.rms_residual / c.detailed.amplitude,
+            "closure_max_position_m": c.closure_pos_m,
+            "closure_max_orientation_rad": c.closure_ang_rad,
+            "sim_s_per_wall_s": c.sim_s_per_wall_s})
+    bp = result.base_params
+    return {"cases": rows, "params": bp.name, "base": bp.base,
+            "overrides": provenance(bp),
+            "excitation": "synthetic: the lower frame translating in a lateral (y, right) "
+                          "or longitudinal (x, backward) sine acceleration of "
+                          f"{result.base[0].acceleration_amplitude if result.base else BASE_ACCELERATION:g}"
+                          " m/s^2, faded in over 3 s, held over 1 ms on both models; no "
+                          "rotation",
+            "conditions": "cabin configuration, gravity off (environment.g = 0: with it "
+                          "the cab on its bushings alone tips), cylinders without force: "
+                          "roll and pitch held by the bushings alone",
+            "phase": "of the angle against sin(w t) of the base acceleration",
+            "by_hand": "+/- m_cab h_cab a / (k - I_O w^2 + i d w): the cabin's inertial "
+                       "moment about O on the lumped bushings (base_reference)",
+            "simplified": "3-DOF model with the base's horizontal acceleration"
+                          if any(c.simplified is not None for c in result.base) else
+                          "not run: the 3-DOF model does not take the base's horizontal "
+                          "acceleration yet"}
+
+
 def summary(result: ModelComparison) -> dict:
-    """The JSON-ready summary: cases, neglected motions, closure, time step, provenance."""
+    """The JSON-ready summary: cases, neglected motions, closure, time step, provenance,
+    and the base-excitation cases (``base_excitation``, None when none ran)."""
     p = result.params
     cases = [{"axis": c.axis, "freq_hz": c.freq_hz,
               "input_amplitude": c.input_amplitude,
@@ -183,6 +253,7 @@ def summary(result: ModelComparison) -> dict:
         "speed_sim_s_per_wall_s": {"min": min(speeds), "max": max(speeds),
                                    "note": "stepping with 1 ms force updates and 5 ms "
                                            "sampling of state, closure and extras"},
+        "base_excitation": _base_summary(result),
         "wall_s": result.wall_s,
         "provenance": {"params": p.name, "base": p.base, "overrides": provenance(p),
                        "models": {"simplified": "3-DOF nonlinear model (3.15-3.36), RK4 "

@@ -1,6 +1,7 @@
 """The MuJoCo model: signs, prescribed lower frame, locked cylinders, loop closure,
 time-step convergence, and agreement with the 3-DOF model and the linkage kinematics."""
 
+import cmath
 import math
 
 import mujoco
@@ -10,7 +11,7 @@ import pytest
 from activecab.errors import InputError
 from activecab.excitation.motion import SIX_AXES
 from activecab.mechanics.frame import Dist, State, input_matrix
-from activecab.mechanics.multibody.compare import sine_response, valve_closed
+from activecab.mechanics.multibody.compare import base_sine_response, sine_response, valve_closed
 from activecab.mechanics.multibody.linkage import bushing_rates, rotation_zyx, solve_pose
 from activecab.mechanics.multibody.model import (LOWER_AXES, DetailedModel, Numerics,
                                                  lower_feedforward)
@@ -257,3 +258,25 @@ def test_place_upper_closes_the_loops(frame):
     assert phi == pytest.approx(pose[1], abs=2e-3)
     assert theta == pytest.approx(pose[2], abs=2e-3)
     assert zd == pytest.approx(pose[0], abs=1e-3)
+
+
+@pytest.mark.parametrize("excitation", ["lateral", "longitudinal"])
+def test_base_sine_answers_as_the_cabin_inertial_moment_by_hand(excitation):
+    """3.10.3 with the base moving: the lower frame in a 0.5 m/s^2 sine acceleration at
+    1 Hz, cylinders without force, gravity off. The cab's roll (lateral) or pitch
+    (longitudinal) is the cabin's inertial moment about O on the bushings,
+    +/- m_cab h_cab a / (k - I_O w^2 + i d w) (base_reference): roll in antiphase with
+    a_y (above the 0.12 Hz bushing mode the cab swings against its moment, which
+    leans it away from the acceleration), pitch in phase with a_x; amplitude within 1 %, phase within
+    0.5 deg; the other angle, the relative yaw and the shift of O stay small."""
+    r = base_sine_response(default("cabin"), excitation, 1.0, duration=11.0)
+    ref = r.reference
+    assert r.detailed.amplitude == pytest.approx(abs(ref), rel=0.01)
+    assert abs(math.degrees(r.detailed.phase - cmath.phase(ref) + math.pi) % 360.0
+               - 180.0) < 0.5
+    assert abs(abs(math.degrees(cmath.phase(ref))) - (180.0 if excitation == "lateral"
+                                                       else 0.0)) < 1.0
+    assert r.cross_detailed < 1e-3 * r.detailed.amplitude
+    assert r.max_yaw_deg < 0.01 and r.max_relative_mm < 0.1
+    assert r.closure_pos_m < 1e-5
+    assert r.simplified is None or r.amplitude_ratio == pytest.approx(1.0, abs=0.02)

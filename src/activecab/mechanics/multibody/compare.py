@@ -8,6 +8,9 @@
   (figs. 3.6-3.7).
 - :func:`neglected_motions`: the longitudinal, lateral and yaw motion and the cylinder
   inclinations the linkage makes over the stroke workspace, next to eqs. 3.1-3.4.
+- :func:`base_sine_response`: 3.10.3 repeated with the base moving: the lower frame in a
+  lateral (or longitudinal) sine acceleration, the cylinders without force, gravity off;
+  amplitude and phase of the upper frame's roll (or pitch) on both models and by hand.
 
 Thesis inputs (3.10.3): 15 N m in roll and pitch, 10 N in heave, at 0.5, 1, 2 and 3 Hz.
 """
@@ -47,6 +50,12 @@ __all__ = [
     "neglected_motions",
     "DriveCheck",
     "drive_check",
+    "BASE_ACCELERATION",
+    "BASE_AXES",
+    "BaseSineResponse",
+    "base_sine_response",
+    "base_reference",
+    "weightless",
 ]
 
 THESIS_AMPLITUDES = {"heave": 10.0, "roll": 15.0, "pitch": 15.0}   # N, N m, N m (3.10.3)
@@ -538,3 +547,171 @@ def drive_check(params: ParameterSet, freq_hz: float = 2.0,
             det[drive][ts] = sine_fit(t[win], y[win], freq_hz).amplitude
     return DriveCheck(freq_hz, amplitude, simp, det,
                       {d: det[d][numerics.timestep] / simp for d in det})
+
+
+BASE_ACCELERATION = 0.5     # m/s^2: the base sines' acceleration amplitude
+"""Acceleration amplitude of :func:`base_sine_response` (m/s^2). The default drive's mount
+has 1.34 m/s^2 r.m.s. laterally and 0.58 fore-aft; 0.5 keeps the 0.5 Hz pitch of the
+cab on its bushings alone (2 deg) within the +/- 50 mm stroke, 1 would not."""
+BASE_AXES = {"lateral": (1, "roll", State.PHI), "longitudinal": (0, "pitch", State.THETA)}
+"""Base excitation -> (column of the six-axis pose, answering angle, its State index)."""
+
+
+def weightless(params: ParameterSet) -> ParameterSet:
+    """The parameter set with gravity off (``environment.g`` = 0), named so.
+
+    With gravity the cab on its bushings alone tips over (the tipping stiffness
+    m_cab g h_cab = 8.6 kN m/rad against k_roll = 0.69): the base cases compare the
+    motion about the weightless equilibrium, as MuJoCo's gravity compensation and the
+    static forces of 3.10.3 do for the frame alone.
+    """
+    env = params.environment.model_copy(update={"g": 0.0})
+    return params.model_copy(update={"environment": env,
+                                     "name": f"{params.name} (gravity off)"})
+
+
+def base_reference(params: ParameterSet, excitation: str, freq_hz: float,
+                   amplitude: float = BASE_ACCELERATION) -> complex:
+    """The answer by hand: the upper frame and cabin as one rigid body turning about O,
+    held by the lumped bushings alone, driven by the cabin's inertial moment.
+
+    D'Alembert's force -m_cab a at the cabin's CG, h_cab above O, has the moment
+    h_cab e_z x (-m_cab a) about O: +m_cab h_cab a_y about x (roll, right side up) for a
+    lateral a_y, -m_cab h_cab a_x about y (pitch) for a longitudinal a_x (x backward);
+    the frame's CG is at O and the rods lie in the joint plane (``geometry.rod_z`` = 0),
+    so they add none. With the inertia I_O = I_frame + I_cab + m_cab h_cab^2 about O
+    and the bushings' k, d (3.20-3.23), linear and weightless:
+
+        angle / a = +/- m_cab h_cab / (k - I_O w^2 + i d w).
+
+    Parameters
+    ----------
+    params : ParameterSet
+        With a cabin (without one the moment is zero).
+    excitation : {"lateral", "longitudinal"}
+    freq_hz : float
+    amplitude : float
+        Acceleration amplitude (m/s^2).
+
+    Returns
+    -------
+    complex
+        The angle's phasor (rad) against the acceleration a sin(w t): its modulus is the
+        amplitude, its argument the phase.
+    """
+    if excitation not in BASE_AXES:
+        raise ValueError(f"excitation must be one of {tuple(BASE_AXES)}")
+    c, f, b = params.cabin, params.frame, params.bushings
+    if c is None:
+        return 0j
+    w = 2 * math.pi * freq_hz
+    if excitation == "lateral":
+        moment, inertia, k, d = c.mass * c.h_cab, f.I_xx + c.I_xx, b.k_roll, b.d_roll
+    else:
+        moment, inertia, k, d = -c.mass * c.h_cab, f.I_yy + c.I_yy, b.k_pitch, b.d_pitch
+    inertia += c.mass * c.h_cab**2
+    return amplitude * moment / (k - inertia * w * w + 1j * d * w)
+
+
+@dataclass(frozen=True)
+class BaseSineResponse:
+    """One case of the base-excitation comparison (:func:`base_sine_response`)."""
+
+    excitation: str                 # "lateral" or "longitudinal"
+    response: str                   # "roll" or "pitch": the angle fitted
+    freq_hz: float
+    acceleration_amplitude: float   # m/s^2
+    params: str                     # name of the (weightless) parameter set
+    detailed: SineFit               # of the angle (rad), phase against the acceleration
+    simplified: SineFit | None      # None while the 3-DOF model lacks the base's motion
+    reference: complex              # base_reference: by hand (rad phasor)
+    amplitude_ratio: float | None   # detailed over simplified
+    phase_diff_deg: float | None    # detailed minus simplified, wrapped to (-180, 180]
+    cross_detailed: float           # amplitude of the other angle on the detailed model
+    max_relative_mm: float          # largest displacement of O along the base's axis
+    max_yaw_deg: float              # relative to the lower frame
+    closure_pos_m: float
+    closure_ang_rad: float
+    sim_s_per_wall_s: float
+    t: np.ndarray
+    y_detailed: np.ndarray
+    y_simplified: np.ndarray | None
+
+
+def _wrap_deg(x: float) -> float:
+    return (x + 180.0) % 360.0 - 180.0
+
+
+def base_sine_response(params: ParameterSet, excitation: str, freq_hz: float,
+                       amplitude: float = BASE_ACCELERATION, duration: float = 16.0,
+                       ramp: float = 3.0, fit_periods_min_s: float = 4.0, h: float = 1e-3,
+                       numerics: Numerics = Numerics(), sample_dt: float = 5e-3
+                       ) -> BaseSineResponse:
+    """3.10.3 with the base moving: a lateral or longitudinal sine of the lower frame.
+
+    The lower frame translates along y (lateral) or x (longitudinal) with the
+    acceleration a(t) = amplitude s(t) sin(w t), s a half-cosine fade-in over ``ramp``
+    (position, rate and acceleration consistent, :func:`_faded_sine`); it does not turn.
+    The cylinders exert no force and gravity is off (:func:`weightless`): the cab is held
+    in roll and pitch by the bushings alone, so the answer is the mechanics' own (the
+    inertial moment of the cabin about the joint plane, the inertia about O, what the
+    rods and bushings transmit), with no hydraulics, locks or controller in it. The
+    acceleration is held over each ``h`` (zero-order hold, as the forces of
+    :func:`sine_response`); the fit (:func:`sine_fit`, phase against sin(w t) of the
+    acceleration) uses the last whole periods spanning at least ``fit_periods_min_s``.
+
+    Parameters
+    ----------
+    params : ParameterSet
+        With a cabin: the ``cabin`` configuration (the frame alone has its CG at O, and
+        no moment arises). Gravity is switched off here.
+    excitation : {"lateral", "longitudinal"}
+    freq_hz : float
+    amplitude : float
+        Acceleration amplitude (m/s^2), default :data:`BASE_ACCELERATION`.
+    duration, ramp : float
+        Simulated time and fade-in time (s).
+    fit_periods_min_s : float
+    h : float
+        Hold interval (s), a multiple of the MuJoCo step.
+    numerics : Numerics
+    sample_dt : float
+        Output sample interval (s), a multiple of ``h``.
+    """
+    if excitation not in BASE_AXES:
+        raise ValueError(f"excitation must be one of {tuple(BASE_AXES)}")
+    col, response, i = BASE_AXES[excitation]
+    other = State.THETA if i == State.PHI else State.PHI
+    p0 = weightless(params)
+    w = 2 * math.pi * freq_hz
+    n = int(round(duration / h))
+    every = int(round(sample_dt / h))
+    k_out = (n + every - 1) // every
+    model = DetailedModel(p0, numerics)
+    st = np.empty((k_out, State.SIZE))
+    rel = np.empty((k_out, 6))
+    cp = ca = 0.0
+    pos, vel, acc = np.zeros(6), np.zeros(6), np.zeros(6)
+    t0 = time.perf_counter()
+    for k in range(n):
+        pos[col], vel[col], acc[col] = _faded_sine(-amplitude / (w * w), w, ramp, k * h)
+        model.set_lower_frame(pos, vel, acc)
+        if k % every == 0:
+            j = k // every
+            st[j] = model.read()
+            rel[j] = model.relative_pose()
+            e = model.closure_error()
+            cp, ca = max(cp, e[0]), max(ca, e[1])
+        model.step(h)
+    wall = time.perf_counter() - t0
+    ts = np.arange(k_out) * sample_dt
+    period = 1.0 / freq_hz
+    n_per = max(1, math.ceil(fit_periods_min_s / period))
+    win = ts >= ts[-1] + sample_dt - n_per * period - 1e-9
+    fd = sine_fit(ts[win], st[win, i], freq_hz)
+    cross = sine_fit(ts[win], st[win, other], freq_hz).amplitude
+    return BaseSineResponse(excitation, response, freq_hz, amplitude, p0.name, fd, None,
+                            base_reference(params, excitation, freq_hz, amplitude), None,
+                            None, cross, 1e3 * np.abs(rel[:, col]).max(),
+                            math.degrees(np.abs(rel[:, 5]).max()), cp, ca,
+                            duration / wall, ts, st[:, i], None)
