@@ -42,8 +42,10 @@ this is its counterpart, generated from the parameter set (:func:`mjcf`):
   length (valve closed, 3.10.1); its polycoef[0] is an offset from the length at qpos0.
 
 :class:`DetailedModel` is the step-wise face an outer simulation loop drives:
-``set_lower_frame``, ``set_cylinder_forces``, ``step``, ``read`` (the state in the 3-DOF
-model's terms, :class:`~activecab.mechanics.frame.State`), ``strokes``.
+``set_lower_frame`` (six axes, or the three of the 3-DOF model), ``set_cylinder_forces``,
+``step``, ``read`` (the state in the 3-DOF model's terms,
+:class:`~activecab.mechanics.frame.State`), ``strokes``, ``lower_frame`` (its six-axis
+pose and rates now), ``lock_forces`` (what locked cylinders carry).
 """
 
 from __future__ import annotations
