@@ -123,12 +123,19 @@ def test_horizontal_at_settles_like_the_lower_frame_and_interpolates():
     p3, v3, _ = horizontal_at(-0.3, t_settle, m.position, m.velocity, m.acceleration,
                               m.dt, 0)
     assert np.allclose(p3, w[0:6:2], atol=1e-15) and np.allclose(v3, w[1:6:2], atol=1e-15)
-    # interpolation in a segment that starts at sample 10, and the end held
+    # between samples, in a segment that starts at sample 10: the same interpolation as
+    # lower_frame_at's on the three other axes (Hermite positions and rates)
     seg = m.segment(10, 20)
     p, v, a = horizontal_at(0.1234, t_settle, seg.horizontal_position,
                             seg.horizontal_velocity, seg.horizontal_acceleration, m.dt, 10)
-    f = 0.34
-    assert np.allclose(p, hp[12] + f * (hp[13] - hp[12]))
-    assert np.allclose(a, ha[12] + f * (ha[13] - ha[12]))
+    grid = np.zeros((seg.t.size, w_grid.shape[1]))
+    grid[:, 0:6:2], grid[:, 1:6:2] = seg.horizontal_position, seg.horizontal_velocity
+    lower_frame_at(0.1234, t_settle, grid, seg.horizontal_acceleration[:, 0].copy(),
+                   m.dt, 10, w)
+    assert np.allclose(p, w[0:6:2], rtol=0, atol=1e-14)
+    assert np.allclose(v, w[1:6:2], rtol=0, atol=1e-12)
+    assert np.allclose(a, ha[12] + 0.34 * (ha[13] - ha[12]))
+    p, v, a = horizontal_at(0.12, t_settle, hp, hv, ha, m.dt, 0)   # on a sample
+    assert np.allclose(p, hp[12], atol=1e-15) and np.allclose(v, hv[12], atol=1e-13)
     p, v, a = horizontal_at(5.0, t_settle, hp, hv, ha, m.dt, 0)
     assert np.array_equal(p, hp[-1]) and np.array_equal(v, hv[-1])

@@ -330,8 +330,11 @@ def horizontal_at(t: float, t_settle: float, position: np.ndarray, velocity: np.
     """The mount's horizontal motion at time ``t``: the sibling of :func:`lower_frame_at`
     for the arrays of :data:`HORIZONTAL_AXES`.
 
-    From t = 0 on, the motion's samples, linearly interpolated (the last held past the
-    end). While the suspension settles (t < 0) the same ramp as :func:`lower_frame_at`:
+    From t = 0 on, the motion's samples interpolated as :func:`lower_frame_at` does:
+    position and rate by the cubic Hermite polynomial of the two samples' positions and
+    rates (the rate the position's own derivative), the acceleration linearly; the last
+    sample held past the end. While the suspension settles (t < 0) the same ramp as
+    :func:`lower_frame_at`:
     at rest until -t_settle / 2, then the rates ramp linearly from zero to the motion's
     first rates v_0, arriving at its first position x_0 at t = 0:
 
@@ -375,4 +378,14 @@ def horizontal_at(t: float, t_settle: float, position: np.ndarray, velocity: np.
     if i >= n - 1:
         return (np.array(position[n - 1], float), np.array(velocity[n - 1], float),
                 np.array(acceleration[n - 1], float))
-    return tuple(a[i] + f * (a[i + 1] - a[i]) for a in (position, velocity, acceleration))
+    f2 = f * f  # the Hermite basis on [0, 1] and its derivative, as lower_frame_at's
+    h00 = (2.0 * f - 3.0) * f2 + 1.0
+    h10 = ((f - 2.0) * f + 1.0) * f
+    h11 = (f - 1.0) * f2
+    d00 = 6.0 * f * (f - 1.0)
+    d10 = (3.0 * f - 4.0) * f + 1.0
+    d11 = (3.0 * f - 2.0) * f
+    x0, x1, v0, v1 = position[i], position[i + 1], velocity[i], velocity[i + 1]
+    return (h00 * x0 + (1.0 - h00) * x1 + dt_w * (h10 * v0 + h11 * v1),
+            d00 * (x0 - x1) / dt_w + d10 * v0 + d11 * v1,
+            acceleration[i] + f * (acceleration[i + 1] - acceleration[i]))

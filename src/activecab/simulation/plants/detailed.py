@@ -187,13 +187,17 @@ class DetailedPlant:
             hp, hv, ha = self._horizontal(run, t)
             return (self._six(w[0:6:2], hp), self._six(w[1:6:2], hv),
                     self._six(m.velocity[0] / half, ha), float(a_l))
+        # heave, roll and pitch as the 3-DOF plant's drive (Hermite between samples),
+        # their accelerations the samples' linearly interpolated, as lower_frame_at's heave
+        w = self._w
+        a_l = lower_frame_at(t, self._settle, d.w, d.a, d.dt, d.i0, w)
         i = min(int(t / d.dt), run.motion.n_samples - 2)
         f = t / d.dt - i
         i -= d.i0
-        lerp = lambda a: a[i] + f * (a[i + 1] - a[i])  # noqa: E731
+        acc = m.acceleration[i] + f * (m.acceleration[i + 1] - m.acceleration[i])
         hp, hv, ha = self._horizontal(run, t)
-        return (self._six(lerp(m.position), hp), self._six(lerp(m.velocity), hv),
-                self._six(lerp(m.acceleration), ha), float(lerp(m.acceleration[:, 0])))
+        return (self._six(w[0:6:2], hp), self._six(w[1:6:2], hv), self._six(acc, ha),
+                float(a_l))
 
     def _truth(self, run, x, z, a_l, truth) -> None:
         """True values of the measured channels (:data:`~activecab.sensors.channels.Meas`)."""
