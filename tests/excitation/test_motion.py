@@ -99,7 +99,7 @@ def test_segments_skip_the_finite_check_but_not_the_shapes():
 def test_horizontal_at_settles_like_the_lower_frame_and_interpolates():
     """horizontal_at: at rest at the start of settling, rates ramping linearly to the
     first rates, positions the integral of the rates meeting the first sample at t = 0,
-    the acceleration the ramp's slope; then the samples interpolated, the last held; and
+    the acceleration the ramp's slope; from t = 0 the samples interpolated, the last held; and
     the same ramp on the heave, roll and pitch as lower_frame_at's."""
     from activecab.excitation.motion import horizontal_at, lower_frame_at
 
@@ -115,7 +115,8 @@ def test_horizontal_at_settles_like_the_lower_frame_and_interpolates():
     integral = np.concatenate([np.zeros((1, 3)), np.cumsum(
         0.5 * (vel[1:] + vel[:-1]) * np.diff(t)[:, None], axis=0)])
     assert np.allclose(pos - pos[0], integral, atol=1e-9)
-    assert np.allclose(acc[t > -1.0], hv[0] / 1.0)
+    assert np.allclose(acc[(t > -1.0) & (t < 0.0)], hv[0] / 1.0)
+    assert np.array_equal(acc[-1], ha[0])           # at t = 0 the first sample
     # the three axes of lower_frame_at on the same ramp: its position at -t_settle
     w_grid = np.ascontiguousarray(m.disturbance())
     w = np.empty(w_grid.shape[1])

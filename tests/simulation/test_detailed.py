@@ -37,11 +37,21 @@ def test_lateral_drive_rolls_the_locked_cab_on_its_oil_columns():
     plane rolls the cab on the four oil columns, quasi-statically (1 Hz, far below the
     locked roll mode): phi = m_cab h_cab a_y / K, K = sum(k_c y_i^2) + k_roll
     - m_cab g h_cab - I_xx,O w^2, k_c the sealed cylinder's stiffness at mid-stroke; in
-    phase with a_y (positive a_y, to the right, rolls the right side up)."""
+    phase with a_y (positive a_y, to the right, rolls the right side up); the log's
+    y_l_ddot (what the seat reads) is the drive's. Without ``horizontal_base`` (the
+    default, as for the 3-DOF plant) the lower frame stays put and the cab does not roll
+    at 1 Hz."""
     amp, f = 0.02, 1.0
     motion = sine("lateral", amp, f, 2.75)
-    run = Cascade(PARAMS, motion, "locked", settings=SETTINGS, plant="detailed").run()
+    off = Cascade(PARAMS, motion, "locked", settings=SETTINGS, plant="detailed").run()
+    assert np.abs(off.plant.mj.lower_frame()[0]).max() == 0.0
+    settings = Settings(settle_s=1.0, horizontal_base=True)
+    run = Cascade(PARAMS, motion, "locked", settings=settings, plant="detailed").run()
     ts = run.result()
+    assert np.allclose(ts["y_l_ddot"], np.interp(ts.t, motion.t,
+                                                 motion.horizontal_acceleration[:, 1]),
+                       rtol=0, atol=1e-9)
+    assert np.abs(ts["x_l_ddot"]).max() == 0.0
     w = 2 * math.pi * f
     # past its end the drive holds its last sample, extrapolated over one MuJoCo step
     pos, vel, acc = run.plant.mj.lower_frame()
@@ -59,6 +69,8 @@ def test_lateral_drive_rolls_the_locked_cab_on_its_oil_columns():
     late = ts.t > 0.75
     fit = sine_fit(ts.t[late], ts["phi"][late], f)
     assert fit.amplitude == pytest.approx(c.mass * c.h_cab * amp * w * w / K, rel=0.03)
+    ts_off = off.result()
+    assert sine_fit(ts_off.t[late], ts_off["phi"][late], f).amplitude < 0.01 * fit.amplitude
     # a_y = -Y w^2 sin(w t): phase pi against sin(w t)
     assert abs(abs(math.degrees(fit.phase)) - 180.0) < 3.0
 

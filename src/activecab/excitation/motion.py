@@ -193,10 +193,13 @@ class LowerFrameMotion:
         return self
 
     def disturbance(self) -> np.ndarray:
-        """The (N, 6) disturbance array of :class:`~activecab.mechanics.frame.Dist`."""
+        """The (N, 8) disturbance array of :class:`~activecab.mechanics.frame.Dist`: heave,
+        roll and pitch with their rates, the longitudinal and lateral acceleration."""
         w = np.empty((self.t.size, Dist.SIZE))
         w[:, Dist.Z_L], w[:, Dist.PHI_L], w[:, Dist.THETA_L] = self.position.T
         w[:, Dist.Z_L_DOT], w[:, Dist.PHI_L_DOT], w[:, Dist.THETA_L_DOT] = self.velocity.T
+        w[:, Dist.A_X] = self.horizontal_acceleration[:, 0]
+        w[:, Dist.A_Y] = self.horizontal_acceleration[:, 1]
         return w
 
     def disturbance_at(self, t: float) -> np.ndarray:
@@ -266,7 +269,8 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
     suspension settles (t < 0) the lower frame rests until -t_settle / 2, then its heave,
     roll and pitch rates ramp linearly from zero to the motion's first rates, arriving at
     its first pose at t = 0: a run starts without a velocity step (which would strike the
-    cabin with an impulse no terrain makes).
+    cabin with an impulse no terrain makes). The horizontal accelerations are interpolated
+    linearly, as the heave's, and ramp from zero to the first ones while settling.
 
     The grids hold a segment of the motion, its samples ``i0`` .. ``i0 + M - 1``
     (:meth:`MotionSource.segment`): it must hold the two samples about ``t`` (and the
@@ -279,7 +283,7 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
         Time (s).
     t_settle : float
         Length of the settling phase before t = 0 (s).
-    w_grid : ndarray, shape (M, 6)
+    w_grid : ndarray, shape (M, 8)
         Disturbance (:class:`~activecab.mechanics.frame.Dist`) at t = (i0 + i) ``dt_w``.
     a_grid : ndarray, shape (M,)
         Heave acceleration on the same grid (m/s^2).
@@ -287,17 +291,19 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
         Sample time of the grid (s).
     i0 : int
         The motion's sample at the grids' first row.
-    w : ndarray, shape (6,)
+    w : ndarray, shape (8,)
         Receives the disturbance.
     """
     n = w_grid.shape[0]
     if t <= 0.0:
         ramp = 0.5 * t_settle
         s = 1.0 if ramp <= 0.0 else max(0.0, 1.0 + t / ramp)  # 0 until -ramp, 1 at t = 0
-        for j in range(0, Dist.SIZE, 2):  # (position, rate) pairs
+        for j in range(0, Dist.A_X, 2):  # (position, rate) pairs
             v0 = w_grid[0, j + 1]
             w[j] = w_grid[0, j] - 0.5 * v0 * ramp * (1.0 - s * s)
             w[j + 1] = v0 * s
+        w[Dist.A_X] = s * w_grid[0, Dist.A_X]
+        w[Dist.A_Y] = s * w_grid[0, Dist.A_Y]
         return w_grid[0, Dist.Z_L_DOT] / ramp if ramp > 0.0 and s > 0.0 else 0.0
     s = t / dt_w
     i = int(s)
@@ -316,11 +322,13 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
     d00 = 6.0 * f * (f - 1.0)
     d10 = (3.0 * f - 4.0) * f + 1.0
     d11 = (3.0 * f - 2.0) * f
-    for j in range(0, Dist.SIZE, 2):  # (position, rate) pairs
+    for j in range(0, Dist.A_X, 2):  # (position, rate) pairs
         x0, v0 = w_grid[i, j], w_grid[i, j + 1]
         x1, v1 = w_grid[i + 1, j], w_grid[i + 1, j + 1]
         w[j] = h00 * x0 + h01 * x1 + dt_w * (h10 * v0 + h11 * v1)
         w[j + 1] = d00 * (x0 - x1) / dt_w + d10 * v0 + d11 * v1
+    for j in range(Dist.A_X, Dist.SIZE):
+        w[j] = w_grid[i, j] + f * (w_grid[i + 1, j] - w_grid[i, j])
     return a_grid[i] + f * (a_grid[i + 1] - a_grid[i])
 
 
@@ -342,7 +350,9 @@ def horizontal_at(t: float, t_settle: float, position: np.ndarray, velocity: np.
         s = 1 + t / T,   T = t_settle / 2,
 
     a position, rate and acceleration consistent with each other (a body driven by them,
-    as the multibody model's lower frame, moves without a jump).
+    as the multibody model's lower frame, moves without a jump). At t = 0 the first
+    sample, its acceleration included (the 3-DOF plant's ``Dist.A_X``, ``A_Y`` ramp to
+    it too).
 
     Parameters
     ----------
@@ -364,7 +374,7 @@ def horizontal_at(t: float, t_settle: float, position: np.ndarray, velocity: np.
     position, velocity, acceleration : ndarray, shape (3,)
         Columns of :data:`HORIZONTAL_AXES` (m, rad and their derivatives).
     """
-    if t <= 0.0:
+    if t < 0.0:
         ramp = 0.5 * t_settle
         s = 1.0 if ramp <= 0.0 else max(0.0, 1.0 + t / ramp)
         v0 = np.asarray(velocity[0], float)

@@ -13,11 +13,14 @@ frame moves smoothly from rest to its first pose.
 
 The lower frame is driven in all six axes (:meth:`DetailedModel.set_lower_frame`): the
 heave, roll and pitch of the run's drive (the same as the 3-DOF plant's, read with
-:func:`~activecab.excitation.motion.lower_frame_at`'s settling ramp) and the mount's
-longitudinal and lateral translation and yaw (the drive's horizontal arrays,
-:func:`~activecab.excitation.motion.horizontal_at`, the same ramp); zero for a drive
-without them. So the rods carry the base's horizontal accelerations to the upper frame
-and the cabin, whose inertial moments about the joints the roll and pitch loops fight.
+:func:`~activecab.excitation.motion.lower_frame_at`, its settling ramp and Hermite
+interpolation) and, when the run takes them (``Settings.horizontal_base``, as the 3-DOF
+plant does), the mount's longitudinal and lateral translation and yaw (the drive's
+horizontal arrays, :func:`~activecab.excitation.motion.horizontal_at`, the same ramp and
+interpolation; zero for a drive without them). So the rods carry the base's horizontal
+accelerations to the upper frame and the cabin, whose inertial moments about the joints
+the roll and pitch loops fight; the log's ``x_l_ddot``, ``y_l_ddot`` (which the seat
+reads) are the accelerations the lower frame was driven with.
 
 It runs in Python around compiled pieces, at a few simulated seconds per wall second: for
 comparisons, not for sweeps.
@@ -117,6 +120,9 @@ def chambers_step(p, x, xdot, spool, u, vstep, dt, pc, ph, q_sup):
         spool[2 * i + 1] = xvd1
 
 
+_STILL = (np.zeros(3), np.zeros(3), np.zeros(3))
+
+
 def _smooth(tau: float) -> tuple[float, float, float]:
     """C2 ramp 0 -> 1 over tau in [0, 1]: value, and first and second derivatives."""
     tau = min(max(tau, 0.0), 1.0)
@@ -153,7 +159,7 @@ class DetailedPlant:
         self._w = np.empty(Dist.SIZE)
         d = run.drive
         lower_frame_at(-self._settle, self._settle, d.w, d.a, d.dt, d.i0, self._w)
-        self._rest = self._six(self._w[0:6:2], self._horizontal(run, -self._settle)[0])
+        self._rest = self._six(self._w[0:Dist.A_X:2], self._horizontal(run, -self._settle)[0])
         self._prev = None  # the frame's rates at the last sample, for the accelerometer
 
     @staticmethod
@@ -163,6 +169,10 @@ class DetailedPlant:
         return np.array([x, y, z, phi, theta, psi])
 
     def _horizontal(self, run, t: float):
+        """The mount's horizontal motion at ``t`` (HORIZONTAL_AXES), zero unless the run
+        takes it (``Settings.horizontal_base``, as the 3-DOF plant's drive)."""
+        if not run.settings.horizontal_base:
+            return _STILL
         m = run.window
         return horizontal_at(t, self._settle, m.horizontal_position, m.horizontal_velocity,
                              m.horizontal_acceleration, run.drive.dt, run.drive.i0)
@@ -185,7 +195,7 @@ class DetailedPlant:
             w = self._w
             a_l = lower_frame_at(t, self._settle, d.w, d.a, d.dt, d.i0, w)
             hp, hv, ha = self._horizontal(run, t)
-            return (self._six(w[0:6:2], hp), self._six(w[1:6:2], hv),
+            return (self._six(w[0:Dist.A_X:2], hp), self._six(w[1:Dist.A_X:2], hv),
                     self._six(m.velocity[0] / half, ha), float(a_l))
         # heave, roll and pitch as the 3-DOF plant's drive (Hermite between samples),
         # their accelerations the samples' linearly interpolated, as lower_frame_at's heave
@@ -196,7 +206,7 @@ class DetailedPlant:
         i -= d.i0
         acc = m.acceleration[i] + f * (m.acceleration[i + 1] - m.acceleration[i])
         hp, hv, ha = self._horizontal(run, t)
-        return (self._six(w[0:6:2], hp), self._six(w[1:6:2], hv), self._six(acc, ha),
+        return (self._six(w[0:Dist.A_X:2], hp), self._six(w[1:Dist.A_X:2], hv), self._six(acc, ha),
                 float(a_l))
 
     def _truth(self, run, x, z, a_l, truth) -> None:
@@ -264,17 +274,19 @@ class DetailedPlant:
                 else:
                     passive_forces(z, zdot, pa.pb[2], pa.pb[3], pa.pb[4:8], F)
                 if j == 0 and log_now and n_log < run.log.shape[0]:
-                    self._log_row(run.log[n_log], run, t, x, pos, vel, a_l, xs, F, q_sup)
+                    self._log_row(run.log[n_log], run, t, x, pos, vel, acc, a_l, xs, F,
+                                  q_sup)
                     n_log += 1
                 mdl.set_cylinder_forces(F)
                 mdl.step(self.mujoco_dt)
         return n_log
 
-    def _log_row(self, row, run, t, x, pos, vel, a_l, xs, F, q_sup) -> None:
+    def _log_row(self, row, run, t, x, pos, vel, acc, a_l, xs, F, q_sup) -> None:
         ctl = run.ctl
         row[Log.T] = t
         row[Log.FRAME:Log.FRAME + State.SIZE] = x
-        row[Log.W:Log.W + 6] = (pos[2], vel[2], pos[3], vel[3], pos[4], vel[4])
+        row[Log.W:Log.W + Dist.A_X] = (pos[2], vel[2], pos[3], vel[3], pos[4], vel[4])
+        row[Log.W + Dist.A_X], row[Log.W + Dist.A_Y] = acc[0], acc[1]  # x, y of SIX_AXES
         row[Log.A_L] = a_l
         row[Log.X:Log.X + 4] = xs
         row[Log.F:Log.F + 4] = F

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from activecab.mechanics.frame import State
+from activecab.mechanics.frame import Dist, State
 from activecab.simulation.kernel import Integration, run_segment
 from activecab.simulation.plant import Plant
 
@@ -36,7 +36,7 @@ class SimplifiedPlant:
     def __init__(self, run):
         self.integ = Integration(y=run.y0.copy(), spool=run.spool0.copy(),
                                  mat=np.zeros((Plant.SIZE, Plant.SIZE)),
-                                 piv=np.zeros(Plant.SIZE), jw=np.zeros((Plant.SIZE, 6)),
+                                 piv=np.zeros(Plant.SIZE), jw=np.zeros((Plant.SIZE, Dist.SIZE)),
                                  mat_h=np.zeros(1), slope=np.zeros(State.SIZE + 1))
 
     @property
