@@ -24,7 +24,8 @@ def small():
     drive = drive_check(p, duration=4.5, ramp=0.5, numerics=Numerics())
     conv = {"axis": "roll", "freq_hz": 3.0, "timestep_s": 5e-4, "amplitude_change_rel": 0.0}
     cabin = default("cabin")
-    base = [base_sine_response(cabin, "lateral", 3.0, duration=5.0, ramp=0.5)]
+    base = [base_sine_response(cabin, "lateral", 3.0, duration=4.0, ramp=0.5,
+                               fit_periods_min_s=2.0)]
     return ModelComparison(p, Numerics(), 8.0, [case], valve, drive, conv,
                            neglected_motions(p, n_grid=3), bushing_rates(p), 1.0, base,
                            cabin)
@@ -49,6 +50,8 @@ def test_summary_has_the_keys_the_issue_asks_for(small):
     assert c["detailed_over_by_hand"] == pytest.approx(1.0, abs=0.02)
     assert {"amplitude_simplified_rad", "phase_simplified_deg", "amplitude_detailed_rad",
             "phase_detailed_deg", "amplitude_ratio", "phase_diff_deg"} <= set(c)
+    assert c["amplitude_ratio"] == pytest.approx(1.0, abs=0.02)
+    assert abs(c["phase_diff_deg"]) < 1.0
 
 
 def test_the_table_prints_the_base_cases(small, capsys):

@@ -165,4 +165,4 @@ def _print_base(b) -> None:
               f"{c['amplitude_detailed_rad']:>10.4g} {c['phase_detailed_deg']:>9.2f} "
               f"{c['amplitude_by_hand_rad']:>10.4g} {c['phase_by_hand_deg']:>8.2f} "
               f"{num(c['amplitude_ratio'], '6.3f'):>6} {num(c['phase_diff_deg'], '7.2f'):>7}")
-    print(f"3-DOF: {b['simplified']}")
+    print(f"3-DOF: {b['models']['simplified']}; by hand: {b['by_hand']}")

@@ -107,16 +107,13 @@ def _base_figure(result, excitation: str, cases: list, out: Path) -> Path:
                              squeeze=False)
     for ax, c in zip(axes[:, 0], cases):
         keep = c.t >= c.t[-1] - max(4.0, 2.0 / c.freq_hz)
-        if c.y_simplified is not None:
-            ax.plot(c.t[keep], scale * c.y_simplified[keep], label="3-DOF (simplified)")
+        ax.plot(c.t[keep], scale * c.y_simplified[keep], label="3-DOF (simplified)")
         ax.plot(c.t[keep], scale * c.y_detailed[keep], "--", label="multibody (detailed)")
         ax.set_ylabel(f"{name} ({unit})")
-        title = (f"{c.freq_hz:g} Hz, {c.acceleration_amplitude:g} m/s^2: detailed / by hand "
-                 f"{c.detailed.amplitude / abs(c.reference):.3f}")
-        if c.amplitude_ratio is not None:
-            title += (f", detailed / 3-DOF {c.amplitude_ratio:.3f}, phase "
-                      f"{c.phase_diff_deg:+.2f} deg")
-        ax.set_title(title, fontsize=9)
+        ax.set_title(f"{c.freq_hz:g} Hz, {c.acceleration_amplitude:g} m/s^2: detailed / "
+                     f"3-DOF {c.amplitude_ratio:.4f}, phase {c.phase_diff_deg:+.2f} deg; "
+                     f"detailed / by hand {c.detailed.amplitude / abs(c.reference):.4f}",
+                     fontsize=9)
         ax.grid(True, alpha=0.3)
     axes[0, 0].legend(fontsize=8, loc="upper right")
     axes[-1, 0].set_xlabel("time (s)")

@@ -160,8 +160,8 @@ def _base_summary(result: ModelComparison) -> dict | None:
         rows.append({
             "excitation": c.excitation, "response": c.response, "freq_hz": c.freq_hz,
             "acceleration_amplitude_m_s2": c.acceleration_amplitude,
-            "amplitude_simplified_rad": None if s is None else s.amplitude,
-            "phase_simplified_deg": None if s is None else math.degrees(s.phase),
+            "amplitude_simplified_rad": s.amplitude,
+            "phase_simplified_deg": math.degrees(s.phase),
             "amplitude_detailed_rad": c.detailed.amplitude,
             "phase_detailed_deg": math.degrees(c.detailed.phase),
             "amplitude_by_hand_rad": abs(ref),
@@ -189,10 +189,10 @@ def _base_summary(result: ModelComparison) -> dict | None:
             "phase": "of the angle against sin(w t) of the base acceleration",
             "by_hand": "+/- m_cab h_cab a / (k - I_O w^2 + i d w): the cabin's inertial "
                        "moment about O on the lumped bushings (base_reference)",
-            "simplified": "3-DOF model with the base's horizontal acceleration"
-                          if any(c.simplified is not None for c in result.base) else
-                          "not run: the 3-DOF model does not take the base's horizontal "
-                          "acceleration yet"}
+            "models": {"simplified": "3-DOF nonlinear model with the base's horizontal "
+                                     "acceleration (Dist.A_X, A_Y), RK4 1 ms",
+                       "detailed": f"MuJoCo {_mujoco_version()} multibody linkage, lower "
+                                   "frame driven in six axes"}}
 
 
 def summary(result: ModelComparison) -> dict:

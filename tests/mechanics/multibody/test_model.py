@@ -268,7 +268,8 @@ def test_base_sine_answers_as_the_cabin_inertial_moment_by_hand(excitation):
     +/- m_cab h_cab a / (k - I_O w^2 + i d w) (base_reference): roll in antiphase with
     a_y (above the 0.12 Hz bushing mode the cab swings against its moment, which
     leans it away from the acceleration), pitch in phase with a_x; amplitude within 1 %, phase within
-    0.5 deg; the other angle, the relative yaw and the shift of O stay small."""
+    0.5 deg, on MuJoCo and on the 3-DOF model; the other angle, the relative yaw and the
+    shift of O stay small on MuJoCo."""
     r = base_sine_response(default("cabin"), excitation, 1.0, duration=11.0)
     ref = r.reference
     assert r.detailed.amplitude == pytest.approx(abs(ref), rel=0.01)
@@ -279,4 +280,7 @@ def test_base_sine_answers_as_the_cabin_inertial_moment_by_hand(excitation):
     assert r.cross_detailed < 1e-3 * r.detailed.amplitude
     assert r.max_yaw_deg < 0.01 and r.max_relative_mm < 0.1
     assert r.closure_pos_m < 1e-5
-    assert r.simplified is None or r.amplitude_ratio == pytest.approx(1.0, abs=0.02)
+    # the 3-DOF model with Dist.A_Y / A_X: the same answer (to 1 %, 0.3 deg)
+    assert r.simplified.amplitude == pytest.approx(abs(ref), rel=0.01)
+    assert r.amplitude_ratio == pytest.approx(1.0, abs=0.01)
+    assert abs(r.phase_diff_deg) < 0.3

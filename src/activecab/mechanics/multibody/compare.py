@@ -10,7 +10,9 @@
   inclinations the linkage makes over the stroke workspace, next to eqs. 3.1-3.4.
 - :func:`base_sine_response`: 3.10.3 repeated with the base moving: the lower frame in a
   lateral (or longitudinal) sine acceleration, the cylinders without force, gravity off;
-  amplitude and phase of the upper frame's roll (or pitch) on both models and by hand.
+  amplitude and phase of the upper frame's roll (or pitch) on both models (the 3-DOF
+  model with the base's horizontal acceleration, :class:`Dist` ``A_X``, ``A_Y``) and by
+  hand.
 
 Thesis inputs (3.10.3): 15 N m in roll and pitch, 10 N in heave, at 0.5, 1, 2 and 3 Hz.
 """
@@ -623,10 +625,10 @@ class BaseSineResponse:
     acceleration_amplitude: float   # m/s^2
     params: str                     # name of the (weightless) parameter set
     detailed: SineFit               # of the angle (rad), phase against the acceleration
-    simplified: SineFit | None      # None while the 3-DOF model lacks the base's motion
+    simplified: SineFit             # of the 3-DOF model with Dist.A_X / A_Y
     reference: complex              # base_reference: by hand (rad phasor)
-    amplitude_ratio: float | None   # detailed over simplified
-    phase_diff_deg: float | None    # detailed minus simplified, wrapped to (-180, 180]
+    amplitude_ratio: float          # detailed over simplified
+    phase_diff_deg: float           # detailed minus simplified, wrapped to (-180, 180]
     cross_detailed: float           # amplitude of the other angle on the detailed model
     max_relative_mm: float          # largest displacement of O along the base's axis
     max_yaw_deg: float              # relative to the lower frame
@@ -635,7 +637,23 @@ class BaseSineResponse:
     sim_s_per_wall_s: float
     t: np.ndarray
     y_detailed: np.ndarray
-    y_simplified: np.ndarray | None
+    y_simplified: np.ndarray
+
+
+@njit(cache=True)
+def _rk4_driven(x0, F0, W, p, h, every, out):
+    """RK4 (:func:`~activecab.mechanics.frame.rk4_frame_step`) of the 3-DOF model with the
+    forces F0 held and the disturbance on half steps: W[2k], W[2k + 1], W[2k + 2] at the
+    start, middle and end of step k."""
+    x = x0.copy()
+    work = np.empty((5, x.size))
+    j = 0
+    for k in range((W.shape[0] - 1) // 2):
+        if k % every == 0:
+            out[j] = x
+            j += 1
+        rk4_frame_step(x, F0, W[2 * k], W[2 * k + 1], W[2 * k + 2], p, h, work, x)
+    return out
 
 
 def _wrap_deg(x: float) -> float:
@@ -652,13 +670,17 @@ def base_sine_response(params: ParameterSet, excitation: str, freq_hz: float,
     The lower frame translates along y (lateral) or x (longitudinal) with the
     acceleration a(t) = amplitude s(t) sin(w t), s a half-cosine fade-in over ``ramp``
     (position, rate and acceleration consistent, :func:`_faded_sine`); it does not turn.
+    The MuJoCo lower frame is moved so (six-axis :meth:`DetailedModel.set_lower_frame`);
+    the 3-DOF model gets a(t) as :class:`Dist` ``A_Y`` or ``A_X`` (the field -a on the
+    cabin's CG, :mod:`activecab.mechanics.frame`), integrated by RK4 at ``h`` from rest
+    with a(t) at its stages. MuJoCo's lower frame is set to the exact pose, rate and
+    acceleration every ``h`` and moves with that acceleration held in between.
     The cylinders exert no force and gravity is off (:func:`weightless`): the cab is held
     in roll and pitch by the bushings alone, so the answer is the mechanics' own (the
     inertial moment of the cabin about the joint plane, the inertia about O, what the
-    rods and bushings transmit), with no hydraulics, locks or controller in it. The
-    acceleration is held over each ``h`` (zero-order hold, as the forces of
-    :func:`sine_response`); the fit (:func:`sine_fit`, phase against sin(w t) of the
-    acceleration) uses the last whole periods spanning at least ``fit_periods_min_s``.
+    rods and bushings transmit), with no hydraulics, locks or controller in it. The fit
+    (:func:`sine_fit`, phase against sin(w t) of the acceleration) uses the last whole
+    periods spanning at least ``fit_periods_min_s``.
 
     Parameters
     ----------
@@ -704,14 +726,22 @@ def base_sine_response(params: ParameterSet, excitation: str, freq_hz: float,
             cp, ca = max(cp, e[0]), max(ca, e[1])
         model.step(h)
     wall = time.perf_counter() - t0
+    W = np.zeros((2 * n + 1, Dist.SIZE))
+    W[:, Dist.A_X if col == 0 else Dist.A_Y] = [
+        _faded_sine(-amplitude / (w * w), w, ramp, 0.5 * k * h)[2] for k in range(2 * n + 1)]
+    xs = _rk4_driven(np.zeros(State.SIZE), static_forces(p0), W, mechanics_array(p0), h,
+                   every, np.empty((k_out, State.SIZE)))
     ts = np.arange(k_out) * sample_dt
     period = 1.0 / freq_hz
     n_per = max(1, math.ceil(fit_periods_min_s / period))
     win = ts >= ts[-1] + sample_dt - n_per * period - 1e-9
     fd = sine_fit(ts[win], st[win, i], freq_hz)
+    fs = sine_fit(ts[win], xs[win, i], freq_hz)
     cross = sine_fit(ts[win], st[win, other], freq_hz).amplitude
-    return BaseSineResponse(excitation, response, freq_hz, amplitude, p0.name, fd, None,
-                            base_reference(params, excitation, freq_hz, amplitude), None,
-                            None, cross, 1e3 * np.abs(rel[:, col]).max(),
+    return BaseSineResponse(excitation, response, freq_hz, amplitude, p0.name, fd, fs,
+                            base_reference(params, excitation, freq_hz, amplitude),
+                            fd.amplitude / fs.amplitude,
+                            _wrap_deg(math.degrees(fd.phase - fs.phase)), cross,
+                            1e3 * np.abs(rel[:, col]).max(),
                             math.degrees(np.abs(rel[:, 5]).max()), cp, ca,
-                            duration / wall, ts, st[:, i], None)
+                            duration / wall, ts, st[:, i], xs[:, i])
