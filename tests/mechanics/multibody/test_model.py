@@ -86,6 +86,7 @@ def test_feedforward_drive_gives_the_prescribed_acceleration(frame):
         w = m.disturbance()
         assert w[Dist.PHI_L] == pytest.approx(pos[3] + vel[3] * h + 0.5 * acc[3] * h * h)
         assert w[Dist.Z_L_DOT] == pytest.approx(vel[2] + acc[2] * h)
+        assert (w[Dist.A_X], w[Dist.A_Y]) == (acc[0], acc[1])
     m = DetailedModel(frame)
     m.set_lower_frame([0.01, 0.02, -0.01], [0.1, 0.2, 0.1], [2.0, 1.5, -0.8])
     assert np.array_equal(m._drive.acc, [0.0, 0.0, 2.0, 1.5, -0.8, 0.0])

@@ -561,12 +561,15 @@ class DetailedModel:
         return x
 
     def disturbance(self) -> np.ndarray:
-        """The lower frame's present motion as the 3-DOF disturbance (:class:`Dist`)."""
+        """The lower frame's present motion as the 3-DOF disturbance (:class:`Dist`): heave,
+        roll, pitch and their rates, and the prescribed longitudinal and lateral
+        acceleration (``A_X``, ``A_Y``)."""
         d = self.data
         w = np.empty(Dist.SIZE)
         w[Dist.Z_L], w[Dist.Z_L_DOT] = d.qpos[self._lq[2]], d.qvel[self._lv[2]]
         w[Dist.PHI_L], w[Dist.PHI_L_DOT] = d.qpos[self._lq[5]], d.qvel[self._lv[5]]
         w[Dist.THETA_L], w[Dist.THETA_L_DOT] = d.qpos[self._lq[4]], d.qvel[self._lv[4]]
+        w[Dist.A_X], w[Dist.A_Y] = self._drive.acc[0], self._drive.acc[1]
         return w
 
     def lower_frame(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
