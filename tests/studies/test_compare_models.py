@@ -78,3 +78,16 @@ def test_cli_refuses_bad_input(tmp_path, capsys):
     f.write_text('base = "cabin"\n', encoding="utf-8")
     assert main(["compare-models", "--params", str(f)]) == 2
     assert "frame" in capsys.readouterr().err
+
+
+def test_the_base_cases_take_a_frame_files_overrides_onto_the_cabin(tmp_path):
+    """The frame alone has no moment to show, so compare-models runs the base cases on
+    the cabin configuration with the --params file's overrides."""
+    from activecab.cli.compare_models import _cabin
+
+    f = tmp_path / "light.toml"
+    f.write_text('base = "frame"\n[frame]\nmass = 300.0\n', encoding="utf-8")
+    p = _cabin(str(f))
+    assert p.base == "cabin" and p.cabin is not None
+    assert p.frame.mass == 300.0 and p.name == "light on the cabin"
+    assert _cabin(None).name == "cabin"
