@@ -251,6 +251,23 @@ class MotionSource(Protocol):
         """All samples as one :class:`LowerFrameMotion`."""
 
 
+@njit(cache=True, inline="always")
+def hermite_basis(f):
+    """The cubic Hermite basis on [0, 1] at ``f`` and the derivatives (per unit f) that the
+    interpolation of :func:`lower_frame_at` and :func:`horizontal_at` needs.
+
+    x(f) = h00 x_0 + (1 - h00) x_1 + dt (h10 v_0 + h11 v_1) and
+    x'(f) = d00 (x_0 - x_1) / dt + d10 v_0 + d11 v_1 between samples 0 and 1 dt apart.
+
+    Returns
+    -------
+    h00, h10, h11, d00, d10, d11 : float
+    """
+    f2 = f * f
+    return ((2.0 * f - 3.0) * f2 + 1.0, ((f - 2.0) * f + 1.0) * f, (f - 1.0) * f2,
+            6.0 * f * (f - 1.0), (3.0 * f - 4.0) * f + 1.0, (3.0 * f - 2.0) * f)
+
+
 @njit(cache=True)
 def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
     """Lower-frame disturbance at time ``t`` into ``w``; returns its heave acceleration.
@@ -315,15 +332,8 @@ def lower_frame_at(t, t_settle, w_grid, a_grid, dt_w, i0, w):
         for j in range(Dist.SIZE):
             w[j] = w_grid[n - 1, j]
         return a_grid[n - 1]
-    # the Hermite basis on [0, 1] and its derivative (per unit f)
-    f2 = f * f
-    h00 = (2.0 * f - 3.0) * f2 + 1.0
-    h10 = ((f - 2.0) * f + 1.0) * f
+    h00, h10, h11, d00, d10, d11 = hermite_basis(f)
     h01 = 1.0 - h00
-    h11 = (f - 1.0) * f2
-    d00 = 6.0 * f * (f - 1.0)
-    d10 = (3.0 * f - 4.0) * f + 1.0
-    d11 = (3.0 * f - 2.0) * f
     for j in range(0, Dist.A_X, 2):  # (position, rate) pairs
         x0, v0 = w_grid[i, j], w_grid[i, j + 1]
         x1, v1 = w_grid[i + 1, j], w_grid[i + 1, j + 1]
@@ -390,13 +400,7 @@ def horizontal_at(t: float, t_settle: float, position: np.ndarray, velocity: np.
     if i >= n - 1:
         return (np.array(position[n - 1], float), np.array(velocity[n - 1], float),
                 np.array(acceleration[n - 1], float))
-    f2 = f * f  # the Hermite basis on [0, 1] and its derivative, as lower_frame_at's
-    h00 = (2.0 * f - 3.0) * f2 + 1.0
-    h10 = ((f - 2.0) * f + 1.0) * f
-    h11 = (f - 1.0) * f2
-    d00 = 6.0 * f * (f - 1.0)
-    d10 = (3.0 * f - 4.0) * f + 1.0
-    d11 = (3.0 * f - 2.0) * f
+    h00, h10, h11, d00, d10, d11 = hermite_basis(f)
     x0, x1, v0, v1 = position[i], position[i + 1], velocity[i], velocity[i + 1]
     return (h00 * x0 + (1.0 - h00) * x1 + dt_w * (h10 * v0 + h11 * v1),
             d00 * (x0 - x1) / dt_w + d10 * v0 + d11 * v1,

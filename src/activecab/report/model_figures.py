@@ -58,15 +58,10 @@ def comparison_figures(result, out_dir: str | Path) -> list[Path]:
         fig, axes = plt.subplots(len(cases), 1, figsize=(8, 2.2 * len(cases) + 0.8),
                                  squeeze=False)
         for ax, c in zip(axes[:, 0], cases):
-            keep = c.t >= c.t[-1] - max(4.0, 2.0 / c.freq_hz)
-            ax.plot(c.t[keep], scale * c.y_simplified[keep], label="3-DOF (simplified)")
-            ax.plot(c.t[keep], scale * c.y_detailed[keep], "--", label="multibody (detailed)")
-            ax.set_ylabel(f"{name} ({unit})")
-            ax.set_title(f"{c.freq_hz:g} Hz, {c.input_amplitude:g} "
+            _both_plants(ax, c, f"{name} ({unit})", scale,
+                         f"{c.freq_hz:g} Hz, {c.input_amplitude:g} "
                          f"{'N' if axis == 'heave' else 'N m'}: amplitude ratio "
-                         f"{c.amplitude_ratio:.3f}, phase {c.phase_diff_deg:+.1f} deg",
-                         fontsize=9)
-            ax.grid(True, alpha=0.3)
+                         f"{c.amplitude_ratio:.3f}, phase {c.phase_diff_deg:+.1f} deg")
         axes[0, 0].legend(fontsize=8, loc="upper right")
         axes[-1, 0].set_xlabel("time (s)")
         fig.suptitle(f"{axis}: simplified vs detailed (thesis fig. "
@@ -101,20 +96,25 @@ def comparison_figures(result, out_dir: str | Path) -> list[Path]:
     return paths
 
 
+def _both_plants(ax, case, ylabel: str, scale: float, title: str) -> None:
+    """One case's last periods on both plants (3-DOF solid, MuJoCo dashed)."""
+    keep = case.t >= case.t[-1] - max(4.0, 2.0 / case.freq_hz)
+    ax.plot(case.t[keep], scale * case.y_simplified[keep], label="3-DOF (simplified)")
+    ax.plot(case.t[keep], scale * case.y_detailed[keep], "--", label="multibody (detailed)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.grid(True, alpha=0.3)
+
+
 def _base_figure(result, excitation: str, cases: list, out: Path) -> Path:
     name, unit, scale = _LABEL[cases[0].response]
     fig, axes = plt.subplots(len(cases), 1, figsize=(8, 2.2 * len(cases) + 0.8),
                              squeeze=False)
     for ax, c in zip(axes[:, 0], cases):
-        keep = c.t >= c.t[-1] - max(4.0, 2.0 / c.freq_hz)
-        ax.plot(c.t[keep], scale * c.y_simplified[keep], label="3-DOF (simplified)")
-        ax.plot(c.t[keep], scale * c.y_detailed[keep], "--", label="multibody (detailed)")
-        ax.set_ylabel(f"{name} ({unit})")
-        ax.set_title(f"{c.freq_hz:g} Hz, {c.acceleration_amplitude:g} m/s^2: detailed / "
+        _both_plants(ax, c, f"{name} ({unit})", scale,
+                     f"{c.freq_hz:g} Hz, {c.acceleration_amplitude:g} m/s^2: detailed / "
                      f"3-DOF {c.amplitude_ratio:.4f}, phase {c.phase_diff_deg:+.2f} deg; "
-                     f"detailed / by hand {c.detailed.amplitude / abs(c.reference):.4f}",
-                     fontsize=9)
-        ax.grid(True, alpha=0.3)
+                     f"detailed / by hand {c.detailed.amplitude / abs(c.reference):.4f}")
     axes[0, 0].legend(fontsize=8, loc="upper right")
     axes[-1, 0].set_xlabel("time (s)")
     fig.suptitle(f"{name} under a {excitation} base sine: cylinders without force, gravity "
