@@ -21,7 +21,10 @@ stroke_guard_hz`` with damping ratio ``control.stroke_guard_zeta``: k_c = (m / 4
 d_c = 2 zeta w m / 4 (roll and pitch, with their larger corner masses, sit lower). It runs
 at the outer rate after the law (or a Python controller), so every law gets it without
 writing it; ``control.stroke_guard = false`` turns it off. While the strokes stay within
-s_a (the forest track at 1 m/s, 60-78 mm), beta stays 0 and the laws are untouched.
+s_a, beta stays 0 and the laws are untouched; on the forest track at 1 m/s they reach
+60-78 mm, so the guard acts there a little (0-14 % of A(8) at 1 and 1.5 m/s, README).
+:func:`stroke_usage` (the envelope and beta) is shared with the thesis law's softening
+(:mod:`activecab.control.laws.thesis`).
 """
 
 from __future__ import annotations
