@@ -183,6 +183,12 @@ class LowerFrameMotion:
                                 **{f: None if _absent(x) else x[keep]
                                    for f, x in zip(_FIELDS[3:], a[3:])}, check_finite=False)
 
+    def three_axis(self) -> LowerFrameMotion:
+        """The heave, roll and pitch alone: the same samples with the horizontal motion
+        absent (zeros that hold no memory), as the thesis' drive was."""
+        return LowerFrameMotion(self.t, self.position, self.velocity, self.acceleration,
+                                label=self.label, meta=self.meta, check_finite=False)
+
     @property
     def has_horizontal(self) -> bool:
         """Whether the source gave horizontal motion (else its arrays are zeros)."""

@@ -331,11 +331,11 @@ class Cascade:
         t_b = (k_to - self.n_settle) * self.ts  # the last step of the call reaches it
         i_a = 0 if t_a <= 0.0 else max(0, int(t_a / dt_w) - 2)
         i_b = max(int(max(t_b, 0.0) / dt_w) + 3, i_a + 2)
-        self.window = seg = self.motion.segment(i_a, i_b)
-        w = seg.disturbance()
-        if not self.settings.horizontal_base:
-            w[:, Dist.A_X:] = 0.0
-        self.drive = Drive(w=w,
+        seg = self.motion.segment(i_a, i_b)
+        if not self.settings.horizontal_base:  # neither plant takes the mount's sway
+            seg = seg.three_axis()
+        self.window = seg
+        self.drive = Drive(w=np.ascontiguousarray(seg.disturbance()),
                            a=np.ascontiguousarray(seg.acceleration[:, 0]), dt=dt_w,
                            t_settle=float(self.n_settle * self.ts), i0=int(i_a))
 

@@ -170,10 +170,11 @@ class DetailedPlant:
 
     def _horizontal(self, run, t: float):
         """The mount's horizontal motion at ``t`` (HORIZONTAL_AXES), zero unless the run
-        takes it (``Settings.horizontal_base``, as the 3-DOF plant's drive)."""
-        if not run.settings.horizontal_base:
-            return _STILL
+        takes it (``Settings.horizontal_base``: the run's window has none otherwise, as
+        the 3-DOF plant's drive)."""
         m = run.window
+        if not m.has_horizontal:
+            return _STILL
         return horizontal_at(t, self._settle, m.horizontal_position, m.horizontal_velocity,
                              m.horizontal_acceleration, run.drive.dt, run.drive.i0)
 
