@@ -39,6 +39,7 @@ from activecab.control.interface import LAW_STEP, BuiltLaw, Law
 from activecab.control.outer import (Ctl, CState, controller_array, controller_state,
                                      thesis_forces, thesis_reset)
 from activecab.control.stroke_guard import stroke_usage, usage_coefficients
+from activecab.mechanics.frame import static_forces
 from activecab.numerics.layout import layout
 from activecab.params.schema import ParameterSet
 
@@ -70,8 +71,6 @@ def build(params: ParameterSet, options) -> BuiltLaw:
         softening's (:data:`Soft`); state likewise (:class:`~activecab.control.outer.CState`,
         :data:`SoftState`).
     """
-    from activecab.mechanics.frame import static_forces
-
     soft = np.zeros(Soft.SIZE)
     soft[Soft.SIGMA] = params.control.thesis_soften
     soft[Soft.S_A], soft[Soft.S_B], soft[Soft.DECAY] = usage_coefficients(params)
