@@ -75,7 +75,6 @@ class RunStatistics:
         self.err_sq = np.zeros(4)
         self.force_peak = np.zeros(4)
         self.saturated = 0
-        self.valve_samples = 0
         self.upper = Moments(3)
         self.lower = Moments(3)
 
@@ -104,9 +103,7 @@ class RunStatistics:
             err = ts["force"] - ts["force_ref"]
             self.err_sq += (err ** 2).sum(axis=0)
             self.force_peak = np.maximum(self.force_peak, np.abs(ts["force"]).max(axis=0))
-            u = ts["u_valve"]
-            self.saturated += int(np.count_nonzero(np.abs(u) >= 0.999 * h.U_max))
-            self.valve_samples += u.size
+            self.saturated += int(np.count_nonzero(np.abs(ts["u_valve"]) >= 0.999 * h.U_max))
         self.upper.add(upper_motion(ts)[0])
         self.lower.add(lower_motion(ts)[0])
         self.n += ts.t.size
@@ -134,8 +131,7 @@ class RunStatistics:
         if self.controller == "active":
             out["force"] = {"rms_tracking_error_n": np.sqrt(self.err_sq / n).tolist(),
                             "peak_n": self.force_peak.tolist(),
-                            "valve_saturated_fraction": float(self.saturated
-                                                                 / self.valve_samples)}
+                            "valve_saturated_fraction": float(self.saturated / (4 * n))}
         out["warnings"] = run_warnings(out, self.controller)
         up, low = self.upper.std, self.lower.std
         out["motion"] = {"rms_upper": {"heave_mm": float(up[0] * 1e3),
